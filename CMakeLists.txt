@@ -1,0 +1,62 @@
+cmake_minimum_required(VERSION 3.25)
+project(phase VERSION 0.1.0 DESCRIPTION "Particle systems on black-box ODE solvers" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(PHASE_BUILD_APPS "Build the phase command line" ON)
+option(PHASE_BUILD_TESTS "Build the tests" ON)
+option(PHASE_BUILD_BENCH "Build the benchmarks (needs Google Benchmark, Boost)" ON)
+option(PHASE_WERROR "Treat warnings as errors" ON)
+option(PHASE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+# Warnings and sanitizers apply to the project's own targets only (phase_options), never to
+# consumers of the installed library.
+add_library(phase_options INTERFACE)
+target_compile_options(phase_options INTERFACE -Wall -Wextra -Wpedantic
+                       $<$<BOOL:${PHASE_WERROR}>:-Werror>)
+if(PHASE_SANITIZE)
+  target_compile_options(phase_options INTERFACE -fsanitize=address,undefined
+                         -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  target_link_options(phase_options INTERFACE -fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+# The library: the solver side (src/ode) and the particle side (src/particles).
+file(GLOB_RECURSE PHASE_SOURCES CONFIGURE_DEPENDS src/*.cpp)
+add_library(phase ${PHASE_SOURCES})
+add_library(phase::phase ALIAS phase)
+target_include_directories(phase PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                        $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(phase PUBLIC cxx_std_20)
+target_link_libraries(phase PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:phase_options>)
+set_target_properties(phase PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS phase EXPORT phaseTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/phase DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT phaseTargets NAMESPACE phase:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/phase)
+configure_package_config_file(cmake/phaseConfig.cmake.in
+                              ${CMAKE_CURRENT_BINARY_DIR}/phaseConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/phase)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/phaseConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/phaseConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/phaseConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/phase)
+
+if(PHASE_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
+if(PHASE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(PHASE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

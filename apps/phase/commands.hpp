@@ -1,0 +1,19 @@
+#pragma once
+// The subcommands of `phase`. Each returns the process exit code and throws UsageError or
+// RunFailure for the caller to report.
+#include <ostream>
+#include <string>
+
+#include "settings.hpp"
+
+namespace phase::cli {
+
+int runCommand(const SimulationSettings& settings, const std::string& outDir, std::ostream& out);
+int compareCommand(const SimulationSettings& settings, std::ostream& out);
+int systemsCommand(std::ostream& out);
+
+/// The whole command line: parses argv, runs the subcommand, reports errors on `err` as one
+/// line, and returns the exit code (0 ok, 1 failed run, 2 bad input).
+int runCli(int argc, const char* const* argv, std::ostream& out, std::ostream& err);
+
+}  // namespace phase::cli

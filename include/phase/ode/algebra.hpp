@@ -1,0 +1,26 @@
+#pragma once
+/// \file
+/// Vector algebra kept apart from the methods (as in Boost.Odeint): the one kernel a
+/// Runge–Kutta stage needs, out = base + sum_j coeff_j * vec_j, in a single fused pass.
+
+#include <cstddef>
+#include <span>
+
+namespace phase {
+
+/// One term coeff * vec of a linear combination; vec points at n contiguous doubles.
+struct Term {
+  double coeff;
+  const double* vec;
+};
+
+/// out[i] = base[i] + sum_j terms[j].coeff * terms[j].vec[i] for i < n, in one pass over memory
+/// (the cost of a stage is memory traffic, so terms are fused rather than added one by one).
+/// `out` may be the same array as `base`; it must not overlap any term's vector.
+void linearCombination(double* out, const double* base, std::span<const Term> terms,
+                       std::size_t n);
+
+/// True when every one of the n values is finite (no NaN, no infinity).
+bool allFinite(std::span<const double> values);
+
+}  // namespace phase

@@ -1,0 +1,63 @@
+#pragma once
+/// \file
+/// A Stepper advances any OdeSystem by one step of size h. It reads the state, evaluates f
+/// where its method needs to, and writes the new state back; it knows nothing else.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "phase/ode/ode_system.hpp"
+
+namespace phase {
+
+class Stepper {
+ public:
+  virtual ~Stepper() = default;
+
+  /// Advances `system` from time t to t + h: getState, the method's stages, setState.
+  /// h must be finite and non-zero (std::invalid_argument otherwise). A stepper allocates only
+  /// when the system's dimension differs from the previous step's.
+  virtual void step(OdeSystem& system, double t, double h) = 0;
+
+  /// The name makeStepper knows this method by.
+  virtual std::string_view name() const = 0;
+
+  /// Order of accuracy p: the global error falls as h^p.
+  virtual int order() const = 0;
+
+  /// Forgets what was carried over from the previous step (history, a reusable stage). Call it
+  /// when the state was changed from outside between steps.
+  virtual void reset() {}
+
+  /// Evaluations of f made since construction or the last resetEvaluations().
+  std::uint64_t evaluations() const noexcept { return evaluations_; }
+  void resetEvaluations() noexcept { evaluations_ = 0; }
+
+ protected:
+  std::uint64_t evaluations_ = 0;
+};
+
+/// What the registry knows of a method without building it.
+struct StepperInfo {
+  std::string name;
+  int order = 0;
+  std::string description;
+};
+
+/// The stepper called `name` (see stepperNames()). Throws std::invalid_argument whose message
+/// lists the valid names when the name is unknown.
+std::unique_ptr<Stepper> makeStepper(std::string_view name);
+
+/// Names makeStepper accepts, in a stable order.
+std::vector<std::string> stepperNames();
+
+/// Name, order and a one-line description of every method, in the order of stepperNames().
+const std::vector<StepperInfo>& stepperInfos();
+
+/// Throws std::invalid_argument unless h is finite and non-zero.
+void requireStepSize(double h);
+
+}  // namespace phase

@@ -1,0 +1,33 @@
+#pragma once
+/// \file
+/// A force is a small object that adds its share to the force accumulators for a given state
+/// (Witkin & Baraff, "Physically Based Modeling", particle dynamics). Forces compose: the
+/// system sums them. One force per header under forces/.
+
+#include <cstddef>
+#include <string_view>
+
+#include "phase/particles/particle_state.hpp"
+
+namespace phase {
+
+class Force {
+ public:
+  virtual ~Force() = default;
+
+  /// Adds this force's contribution for state X (any state, not only the current one).
+  virtual void accumulate(const ParticleState& state, double t, ForceAccumulator& forces) const = 0;
+
+  /// Potential energy stored in this force at state X, in joules; 0 for dissipative forces.
+  virtual double potentialEnergy(const ParticleState& state) const {
+    (void)state;
+    return 0;
+  }
+
+  /// Throws std::invalid_argument if the force names a particle index >= particleCount.
+  virtual void checkIndices(std::size_t particleCount) const { (void)particleCount; }
+
+  virtual std::string_view name() const = 0;
+};
+
+}  // namespace phase

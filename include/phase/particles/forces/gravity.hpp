@@ -1,0 +1,20 @@
+#pragma once
+#include "phase/particles/force.hpp"
+
+namespace phase {
+
+/// Uniform gravity F = m g on every particle. Default g: 9.81 m/s^2 down the y axis.
+class Gravity final : public Force {
+ public:
+  explicit Gravity(const Vec3& g = Vec3(0, -9.81, 0)) : g_(g) {}
+  void accumulate(const ParticleState& state, double t, ForceAccumulator& forces) const override;
+  /// -m g . x, zero at the origin.
+  double potentialEnergy(const ParticleState& state) const override;
+  std::string_view name() const override { return "gravity"; }
+  const Vec3& acceleration() const { return g_; }
+
+ private:
+  Vec3 g_;
+};
+
+}  // namespace phase

@@ -1,0 +1,18 @@
+#pragma once
+#include "phase/particles/force.hpp"
+
+namespace phase {
+
+/// Viscous drag F = -k_d v on every particle (k_d in kg/s, >= 0).
+class ViscousDrag final : public Force {
+ public:
+  explicit ViscousDrag(double coefficient);
+  void accumulate(const ParticleState& state, double t, ForceAccumulator& forces) const override;
+  std::string_view name() const override { return "drag"; }
+  double coefficient() const { return kd_; }
+
+ private:
+  double kd_;
+};
+
+}  // namespace phase

@@ -1,0 +1,68 @@
+#pragma once
+/// \file
+/// A system of 3-D point masses under composable forces: the lecture's particle system.
+///
+/// State layout: [x1, v1, x2, v2, ...], 6N contiguous doubles. f(X, t) = [v1, F1/m1, ...],
+/// where F_i sums every force's share; a pinned particle has zero derivative.
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "phase/particles/force.hpp"
+#include "phase/particles/particle_state.hpp"
+#include "phase/particles/physical_system.hpp"
+
+namespace phase {
+
+struct Particle {
+  Vec3 position = Vec3::Zero();  ///< m
+  Vec3 velocity = Vec3::Zero();  ///< m/s
+  double mass = 1;               ///< kg, > 0
+  bool pinned = false;           ///< a pinned particle never moves
+};
+
+class ParticleSystem : public PhysicalSystem {
+ public:
+  /// Adds a particle and returns its index. Throws std::invalid_argument for a mass that is
+  /// not positive and finite or a non-finite position or velocity.
+  std::size_t addParticle(const Particle& particle);
+
+  /// Adds a force and returns it for further set-up. Throws std::invalid_argument when the
+  /// force names a particle that does not exist.
+  template <class F>
+  F& addForce(std::unique_ptr<F> force) {
+    F& ref = *force;
+    addForceImpl(std::move(force));
+    return ref;
+  }
+
+  std::size_t particleCount() const { return mass_.size(); }
+  Particle particle(std::size_t i) const;
+  bool pinned(std::size_t i) const { return pinned_[i] != 0; }
+  void setPinned(std::size_t i, bool pinned);
+  double mass(std::size_t i) const { return mass_[i]; }
+  std::span<const double> masses() const { return mass_; }
+  const std::vector<std::unique_ptr<Force>>& forces() const { return forces_; }
+
+  /// The current state, for reading without a copy.
+  std::span<const double> state() const { return state_; }
+
+  std::size_t dimension() const override { return state_.size(); }
+  void getState(std::span<double> X) const override;
+  void setState(std::span<const double> X) override;
+  void evaluateDerivatives(std::span<const double> X, double t,
+                           std::span<double> dXdt) const override;
+  Energy energy(std::span<const double> X) const override;
+
+ private:
+  void addForceImpl(std::unique_ptr<Force> force);
+
+  std::vector<double> state_;  // [x1, v1, ...]
+  std::vector<double> mass_;
+  std::vector<double> inverseMass_;
+  std::vector<std::uint8_t> pinned_;
+  std::vector<std::unique_ptr<Force>> forces_;
+};
+
+}  // namespace phase

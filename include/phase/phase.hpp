@@ -1,0 +1,26 @@
+#pragma once
+/// \file
+/// The whole public API of phase.
+
+// The solver side: knows only X, t and f.
+#include "phase/ode/algebra.hpp"
+#include "phase/ode/explicit_rk.hpp"
+#include "phase/ode/hermite.hpp"
+#include "phase/ode/integrate.hpp"
+#include "phase/ode/ode_system.hpp"
+#include "phase/ode/stepper.hpp"
+#include "phase/ode/tableau.hpp"
+
+// The particle side: knows nothing of solvers.
+#include "phase/particles/force.hpp"
+#include "phase/particles/forces/anchor_spring.hpp"
+#include "phase/particles/forces/gravity.hpp"
+#include "phase/particles/forces/springs.hpp"
+#include "phase/particles/forces/viscous_drag.hpp"
+#include "phase/particles/particle_state.hpp"
+#include "phase/particles/particle_system.hpp"
+#include "phase/particles/physical_system.hpp"
+#include "phase/particles/systems.hpp"
+#include "phase/particles/systems/circle.hpp"
+#include "phase/particles/systems/pendulum.hpp"
+#include "phase/particles/systems/string.hpp"

@@ -1,0 +1,68 @@
+#include "phase/ode/algebra.hpp"
+
+#include <array>
+#include <cmath>
+
+namespace phase {
+namespace {
+
+// K terms at once: with K a compile-time constant the inner sum unrolls and the loop
+// vectorises.
+template <std::size_t K>
+void combineFixed(double* out, const double* base, const Term* terms, std::size_t n) {
+  std::array<double, K> c;
+  std::array<const double*, K> v;
+  for (std::size_t j = 0; j < K; ++j) {
+    c[j] = terms[j].coeff;
+    v[j] = terms[j].vec;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    double sum = base[i];
+    for (std::size_t j = 0; j < K; ++j) sum += c[j] * v[j][i];
+    out[i] = sum;
+  }
+}
+
+void combineUpTo8(double* out, const double* base, const Term* terms, std::size_t k,
+                  std::size_t n) {
+  switch (k) {
+    case 1: return combineFixed<1>(out, base, terms, n);
+    case 2: return combineFixed<2>(out, base, terms, n);
+    case 3: return combineFixed<3>(out, base, terms, n);
+    case 4: return combineFixed<4>(out, base, terms, n);
+    case 5: return combineFixed<5>(out, base, terms, n);
+    case 6: return combineFixed<6>(out, base, terms, n);
+    case 7: return combineFixed<7>(out, base, terms, n);
+    default: return combineFixed<8>(out, base, terms, n);
+  }
+}
+
+}  // namespace
+
+void linearCombination(double* out, const double* base, std::span<const Term> terms,
+                       std::size_t n) {
+  if (terms.empty()) {
+    if (out != base) {
+      for (std::size_t i = 0; i < n; ++i) out[i] = base[i];
+    }
+    return;
+  }
+  // Eight terms per pass; a method with more stages (dop853 has 12) takes a second pass that
+  // adds to the partial result.
+  std::size_t done = 0;
+  while (done < terms.size()) {
+    const std::size_t k = std::min<std::size_t>(8, terms.size() - done);
+    combineUpTo8(out, done == 0 ? base : out, terms.data() + done, k, n);
+    done += k;
+  }
+}
+
+bool allFinite(std::span<const double> values) {
+  // Summing multiplies by zero: x * 0 is NaN exactly when x is NaN or infinite, and one pass
+  // with no branch is faster than testing each value.
+  double probe = 0;
+  for (double x : values) probe += x * 0.0;
+  return probe == 0.0;
+}
+
+}  // namespace phase

@@ -1,0 +1,47 @@
+#include "phase/ode/integrate.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "drivers.hpp"
+
+namespace phase {
+namespace {
+
+void validate(double t0, double t1, const IntegrateOptions& o) {
+  if (!std::isfinite(t0) || !std::isfinite(t1)) {
+    throw std::invalid_argument("integrate: t0 and t1 must be finite");
+  }
+  if (t1 < t0) throw std::invalid_argument("integrate: t1 must not be before t0");
+  if (!(o.rtol > 0) || !std::isfinite(o.rtol)) {
+    throw std::invalid_argument("integrate: rtol must be positive and finite");
+  }
+  if (!(o.atol > 0) || !std::isfinite(o.atol)) {
+    throw std::invalid_argument("integrate: atol must be positive and finite");
+  }
+  if (!(o.hmax > 0)) throw std::invalid_argument("integrate: hmax must be positive");
+  double previous = t0;
+  for (double t : o.outputTimes) {
+    if (!(t >= previous) || t > t1) {
+      throw std::invalid_argument(
+          "integrate: output times must be ascending and inside [t0, t1]");
+    }
+    previous = t;
+  }
+}
+
+}  // namespace
+
+IntegrateResult integrate(OdeSystem& system, double t0, double t1,
+                          const IntegrateOptions& options) {
+  validate(t0, t1, options);
+  auto stepper = makeStepper(options.method);
+  if (!(options.dt > 0) || !std::isfinite(options.dt)) {
+    throw std::invalid_argument("integrate: method '" + options.method +
+                                "' takes a fixed step: set dt > 0");
+  }
+  return detail::integrateFixed(system, *stepper, t0, t1, options);
+}
+
+}  // namespace phase

@@ -1,0 +1,95 @@
+#include "phase/particles/particle_system.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace phase {
+
+std::size_t ParticleSystem::addParticle(const Particle& p) {
+  if (!(p.mass > 0) || !std::isfinite(p.mass)) {
+    throw std::invalid_argument("particle mass must be positive and finite, got " +
+                                std::to_string(p.mass));
+  }
+  if (!p.position.allFinite() || !p.velocity.allFinite()) {
+    throw std::invalid_argument("particle position and velocity must be finite");
+  }
+  const Vec3 velocity = p.pinned ? Vec3::Zero() : p.velocity;
+  state_.insert(state_.end(), {p.position.x(), p.position.y(), p.position.z(), velocity.x(),
+                               velocity.y(), velocity.z()});
+  mass_.push_back(p.mass);
+  inverseMass_.push_back(1.0 / p.mass);
+  pinned_.push_back(p.pinned ? 1 : 0);
+  return mass_.size() - 1;
+}
+
+Particle ParticleSystem::particle(std::size_t i) const {
+  if (i >= particleCount()) throw std::out_of_range("particle index out of range");
+  const ParticleState view(state_, mass_);
+  return {view.position(i), view.velocity(i), mass_[i], pinned_[i] != 0};
+}
+
+void ParticleSystem::setPinned(std::size_t i, bool pinned) {
+  if (i >= particleCount()) throw std::out_of_range("particle index out of range");
+  pinned_[i] = pinned ? 1 : 0;
+  if (pinned) std::fill_n(state_.begin() + static_cast<std::ptrdiff_t>(6 * i + 3), 3, 0.0);
+}
+
+void ParticleSystem::addForceImpl(std::unique_ptr<Force> force) {
+  if (!force) throw std::invalid_argument("addForce: null force");
+  force->checkIndices(particleCount());
+  forces_.push_back(std::move(force));
+}
+
+void ParticleSystem::getState(std::span<double> X) const {
+  requireSize(X.size(), state_.size(), "ParticleSystem::getState");
+  std::copy(state_.begin(), state_.end(), X.begin());
+}
+
+void ParticleSystem::setState(std::span<const double> X) {
+  requireSize(X.size(), state_.size(), "ParticleSystem::setState");
+  std::copy(X.begin(), X.end(), state_.begin());
+}
+
+void ParticleSystem::evaluateDerivatives(std::span<const double> X, double t,
+                                         std::span<double> dXdt) const {
+  requireSize(X.size(), state_.size(), "ParticleSystem::evaluateDerivatives (X)");
+  requireSize(dXdt.size(), state_.size(), "ParticleSystem::evaluateDerivatives (dXdt)");
+  const std::size_t n = particleCount();
+  // Stage 1: dx/dt = v, and clear the force accumulators (the acceleration slots).
+  for (std::size_t i = 0; i < n; ++i) {
+    const double* x = X.data() + kParticleStride * i;
+    double* d = dXdt.data() + kParticleStride * i;
+    d[0] = x[3];
+    d[1] = x[4];
+    d[2] = x[5];
+    d[3] = d[4] = d[5] = 0;
+  }
+  // Stage 2: every force adds its share for this X.
+  const ParticleState state(X, mass_);
+  ForceAccumulator accumulator(dXdt);
+  for (const auto& force : forces_) force->accumulate(state, t, accumulator);
+  // Stage 3: dv/dt = F / m; a pinned particle neither moves nor accelerates.
+  for (std::size_t i = 0; i < n; ++i) {
+    double* d = dXdt.data() + kParticleStride * i;
+    const double scale = pinned_[i] ? 0.0 : inverseMass_[i];
+    if (pinned_[i]) d[0] = d[1] = d[2] = 0;
+    d[3] *= scale;
+    d[4] *= scale;
+    d[5] *= scale;
+  }
+}
+
+Energy ParticleSystem::energy(std::span<const double> X) const {
+  requireSize(X.size(), state_.size(), "ParticleSystem::energy");
+  const ParticleState state(X, mass_);
+  Energy e;
+  for (std::size_t i = 0; i < particleCount(); ++i) {
+    e.kinetic += 0.5 * mass_[i] * state.velocity(i).squaredNorm();
+  }
+  for (const auto& force : forces_) e.potential += force->potentialEnergy(state);
+  return e;
+}
+
+}  // namespace phase

@@ -1,0 +1,47 @@
+#include "phase/particles/forces/springs.hpp"
+
+#include <stdexcept>
+#include <string>
+
+#include "spring_law.hpp"
+
+namespace phase {
+
+void Springs::add(const Spring& spring) {
+  if (spring.i == spring.j) {
+    throw std::invalid_argument("spring: both ends are particle " + std::to_string(spring.i));
+  }
+  detail::checkSpringConstants(spring.stiffness, spring.damping, spring.restLength, "spring");
+  springs_.push_back(spring);
+}
+
+void Springs::accumulate(const ParticleState& state, double, ForceAccumulator& forces) const {
+  for (const Spring& s : springs_) {
+    const Vec3 f = detail::springForce(state.position(s.i) - state.position(s.j),
+                                       state.velocity(s.i) - state.velocity(s.j), s.stiffness,
+                                       s.damping, s.restLength);
+    forces.add(s.i, f);
+    forces.add(s.j, -f);
+  }
+}
+
+double Springs::potentialEnergy(const ParticleState& state) const {
+  double energy = 0;
+  for (const Spring& s : springs_) {
+    energy += detail::springEnergy(state.position(s.i) - state.position(s.j), s.stiffness,
+                                   s.restLength);
+  }
+  return energy;
+}
+
+void Springs::checkIndices(std::size_t particleCount) const {
+  for (const Spring& s : springs_) {
+    if (s.i >= particleCount || s.j >= particleCount) {
+      throw std::invalid_argument("spring " + std::to_string(s.i) + "-" + std::to_string(s.j) +
+                                  " names a particle past the last (" +
+                                  std::to_string(particleCount) + " particles)");
+    }
+  }
+}
+
+}  // namespace phase

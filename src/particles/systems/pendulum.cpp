@@ -1,0 +1,31 @@
+#include "phase/particles/systems/pendulum.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "phase/particles/forces/anchor_spring.hpp"
+#include "phase/particles/forces/gravity.hpp"
+#include "phase/particles/forces/viscous_drag.hpp"
+
+namespace phase {
+
+std::unique_ptr<ParticleSystem> makePendulum(const PendulumOptions& o) {
+  if (!(o.length > 0) || !std::isfinite(o.length)) {
+    throw std::invalid_argument("pendulum: length must be positive");
+  }
+  if (!std::isfinite(o.angle)) throw std::invalid_argument("pendulum: angle must be finite");
+  const double angle = o.angle * std::numbers::pi / 180;
+  auto system = std::make_unique<ParticleSystem>();
+  Particle bob;
+  bob.position = o.length * Vec3(std::sin(angle), -std::cos(angle), 0);
+  bob.mass = o.mass;
+  system->addParticle(bob);
+  system->addForce(std::make_unique<Gravity>());
+  system->addForce(std::make_unique<ViscousDrag>(o.drag));
+  system->addForce(
+      std::make_unique<AnchorSpring>(0, Vec3::Zero(), o.stiffness, o.damping, o.length));
+  return system;
+}
+
+}  // namespace phase

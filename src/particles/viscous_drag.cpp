@@ -1,0 +1,20 @@
+#include "phase/particles/forces/viscous_drag.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace phase {
+
+ViscousDrag::ViscousDrag(double coefficient) : kd_(coefficient) {
+  if (!(coefficient >= 0) || !std::isfinite(coefficient)) {
+    throw std::invalid_argument("drag: coefficient must be >= 0, got " +
+                                std::to_string(coefficient));
+  }
+}
+
+void ViscousDrag::accumulate(const ParticleState& state, double, ForceAccumulator& forces) const {
+  for (std::size_t i = 0; i < state.size(); ++i) forces.add(i, -kd_ * state.velocity(i));
+}
+
+}  // namespace phase

@@ -1,0 +1,36 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test program per side of the design, mirroring src/.
+function(phase_test_program name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE phase::phase GTest::gtest_main phase_options)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    PHASE_REFERENCE_DIR="${PROJECT_SOURCE_DIR}/../shared/reference")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+file(GLOB ODE_TESTS CONFIGURE_DEPENDS ode/*_test.cpp)
+phase_test_program(phase_ode_tests ${ODE_TESTS})
+
+file(GLOB PARTICLE_TESTS CONFIGURE_DEPENDS particles/*_test.cpp)
+phase_test_program(phase_particle_tests ${PARTICLE_TESTS})
+
+# Replaces the global operator new to count allocations, so it is a program of its own.
+phase_test_program(phase_allocation_tests allocation/no_allocation_test.cpp)
+
+if(PHASE_BUILD_APPS)
+  file(GLOB APP_TESTS CONFIGURE_DEPENDS apps/*_test.cpp)
+  phase_test_program(phase_app_tests ${APP_TESTS})
+  target_link_libraries(phase_app_tests PRIVATE phase_cli_lib)
+  add_dependencies(phase_app_tests phase_cli)
+  target_compile_definitions(phase_app_tests PRIVATE PHASE_CLI="$<TARGET_FILE:phase_cli>")
+endif()
+
+# Installs the library into a scratch prefix and builds an outside project against it with
+# find_package(phase CONFIG REQUIRED).
+add_test(NAME install_consumer
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check.sh ${PROJECT_BINARY_DIR}
+                 ${CMAKE_CURRENT_SOURCE_DIR}/consumer ${CMAKE_CURRENT_BINARY_DIR}/consumer-work)
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)

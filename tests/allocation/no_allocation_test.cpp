@@ -1,0 +1,79 @@
+// After its first step at a given dimension, a stepper allocates nothing. Counted by replacing
+// the global operator new for this test program.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "phase/phase.hpp"
+
+namespace {
+std::atomic<long> allocations{0};
+}
+
+void* operator new(std::size_t size) {
+  allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace phase {
+namespace {
+
+long allocationsDuring(const std::function<void()>& work) {
+  const long before = allocations.load();
+  work();
+  return allocations.load() - before;
+}
+
+TEST(NoAllocation, CounterSeesAnAllocation) {
+  // The counter itself works: a vector allocates.
+  EXPECT_GE(allocationsDuring([] { std::vector<double> v(10); (void)v; }), 1);
+}
+
+TEST(NoAllocation, EveryStepperOnTheStringAfterTheFirstStep) {
+  for (const auto& name : stepperNames()) {
+    SCOPED_TRACE(name);
+    auto system = makeString({.particles = 20});
+    auto stepper = makeStepper(name);
+    stepper->step(*system, 0.0, 1e-3);
+    EXPECT_EQ(allocationsDuring([&] {
+                for (int k = 1; k <= 50; ++k) stepper->step(*system, k * 1e-3, 1e-3);
+              }),
+              0);
+  }
+}
+
+TEST(NoAllocation, CallableSystemAfterTheFirstStep) {
+  auto system = makeOdeSystem(
+      [](std::span<const double> y, double, std::span<double> dy) {
+        dy[0] = y[1];
+        dy[1] = -y[0];
+      },
+      {1.0, 0.0});
+  for (const auto& name : stepperNames()) {
+    SCOPED_TRACE(name);
+    auto stepper = makeStepper(name);
+    stepper->step(system, 0.0, 0.01);
+    EXPECT_EQ(allocationsDuring([&] {
+                for (int k = 1; k <= 50; ++k) stepper->step(system, k * 0.01, 0.01);
+              }),
+              0);
+  }
+}
+
+TEST(NoAllocation, ResizesOnceWhenTheDimensionChanges) {
+  auto small = makeString({.particles = 5});
+  auto large = makeString({.particles = 50});
+  auto stepper = makeStepper("rk4");
+  stepper->step(*small, 0.0, 1e-3);
+  // A larger system once needs bigger work vectors; after that, none.
+  EXPECT_GT(allocationsDuring([&] { stepper->step(*large, 0.0, 1e-3); }), 0);
+  EXPECT_EQ(allocationsDuring([&] { stepper->step(*large, 1e-3, 1e-3); }), 0);
+}
+
+}  // namespace
+}  // namespace phase

@@ -1,0 +1,6 @@
+# An outside project that uses an installed phase, as the README shows.
+cmake_minimum_required(VERSION 3.25)
+project(phase_consumer LANGUAGES CXX)
+find_package(phase CONFIG REQUIRED)
+add_executable(consumer main.cpp)
+target_link_libraries(consumer PRIVATE phase::phase)

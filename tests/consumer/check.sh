@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# check.sh BUILD_DIR CONSUMER_SOURCE WORK_DIR: install BUILD_DIR into WORK_DIR/prefix, then
+# configure, build and run the consumer project against that prefix alone.
+set -euo pipefail
+build=$1 source=$2 work=$3
+rm -rf "$work"
+cmake --install "$build" --prefix "$work/prefix" >/dev/null
+cmake -S "$source" -B "$work/build" -DCMAKE_PREFIX_PATH="$work/prefix" \
+  -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$work/build" >/dev/null
+"$work/build/consumer"

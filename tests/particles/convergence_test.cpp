@@ -1,0 +1,63 @@
+// Empirical order of convergence of every stepper, within 0.15 of its theoretical order, on the
+// lecture's circle and on a particle harmonic oscillator.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "phase/ode/integrate.hpp"
+#include "phase/ode/stepper.hpp"
+#include "phase/particles/forces/anchor_spring.hpp"
+#include "phase/particles/particle_system.hpp"
+#include "phase/particles/systems/circle.hpp"
+
+namespace phase {
+namespace {
+
+constexpr double kT = 2.0;
+
+double circleError(const std::string& method, double h) {
+  CircleSystem circle;
+  IntegrateOptions options;
+  options.method = method;
+  options.dt = h;
+  EXPECT_TRUE(integrate(circle, 0.0, kT, options).ok());
+  std::vector<double> X(3), exact(3);
+  circle.getState(X);
+  circle.exactState(kT, exact);
+  return std::hypot(X[0] - exact[0], X[1] - exact[1]);
+}
+
+// A 2 kg particle on a zero-rest-length spring of stiffness 8 N/m: omega = 2, x = cos(2t).
+double oscillatorError(const std::string& method, double h) {
+  ParticleSystem system;
+  system.addParticle({Vec3(1, 0, 0), Vec3::Zero(), 2.0, false});
+  system.addForce(std::make_unique<AnchorSpring>(0, Vec3::Zero(), 8.0, 0.0, 0.0));
+  IntegrateOptions options;
+  options.method = method;
+  options.dt = h;
+  EXPECT_TRUE(integrate(system, 0.0, kT, options).ok());
+  const auto p = system.particle(0);
+  return std::hypot(p.position.x() - std::cos(2 * kT), p.velocity.x() + 2 * std::sin(2 * kT));
+}
+
+double observedOrder(double (*error)(const std::string&, double), const std::string& method,
+                     double h) {
+  return std::log2(error(method, h) / error(method, h / 2));
+}
+
+TEST(Convergence, EveryStepperOnTheCircle) {
+  for (const auto& info : stepperInfos()) {
+    const double p = observedOrder(circleError, info.name, 0.01);
+    EXPECT_NEAR(p, info.order, 0.15) << info.name;
+  }
+}
+
+TEST(Convergence, EveryStepperOnAParticleOscillator) {
+  for (const auto& info : stepperInfos()) {
+    const double p = observedOrder(oscillatorError, info.name, 0.005);
+    EXPECT_NEAR(p, info.order, 0.15) << info.name;
+  }
+}
+
+}  // namespace
+}  // namespace phase

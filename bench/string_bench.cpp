@@ -65,7 +65,8 @@ void BM_four_evaluations(benchmark::State& state) {
   std::vector<double> x(system->dimension()), dxdt(system->dimension());
   system->getState(x);
   for (auto _ : state) {
-    for (int i = 0; i < 4; ++i) system->evaluateDerivatives(x, 0.0, dxdt);
+    for (int i = 0; i < 4; ++i)
+      system->evaluateDerivatives(x, 0.0, dxdt);
     benchmark::DoNotOptimize(dxdt.data());
   }
   reportPerParticleStep(state, particles);

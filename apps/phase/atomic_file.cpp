@@ -1,10 +1,10 @@
 #include "atomic_file.hpp"
 
+#include <unistd.h>
 #include <cerrno>
 #include <cstring>
 #include <string>
 #include <system_error>
-#include <unistd.h>
 
 #include "errors.hpp"
 

@@ -37,7 +37,7 @@ int runCli(int argc, const char* const* argv, std::ostream& out, std::ostream& e
 
   SimulationSettings compareSettings;
   compareSettings.dt = 0.01;
-  compareSettings.duration = 10;
+  compareSettings.duration = 3;
   CLI::App* compare =
       app.add_subcommand("compare", "run every integrator on one system and step, side by side");
   addSimulationOptions(*compare, compareSettings);

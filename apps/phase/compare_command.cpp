@@ -63,8 +63,17 @@ Trajectory reference(const SimulationSettings& settings, const std::vector<doubl
 
 double energyDrift(const Trajectory& t) {
   double drift = 0;
-  for (double e : t.energy) drift = std::max(drift, std::abs(e - t.energy.front()));
+  for (double e : t.energy)
+    drift = std::max(drift, std::abs(e - t.energy.front()));
   return drift;
+}
+
+/// The largest |E| along the reference: the scale against which a run's energy "blew up".
+double energyScale(const Trajectory& t) {
+  double scale = 0;
+  for (double e : t.energy)
+    scale = std::max(scale, std::abs(e));
+  return scale;
 }
 
 double maxError(const Trajectory& t, const Trajectory& ref) {
@@ -92,12 +101,19 @@ int compareCommand(const SimulationSettings& settings, std::ostream& out) {
              settings.system, settings.dt, settings.duration, referenceLabel);
   fmt::print(out, "{:<12} {:>5} {:>12} {:>14} {:>12} {:>10}  {}\n", "integrator", "order",
              "f evals", "energy drift", "max error", "wall s", "status");
+  const double scale = energyScale(ref) + energyDrift(ref);
   for (const StepperInfo& info : stepperInfos()) {
     const Trajectory run = simulate(settings, info.name, settings.dt, times);
     const bool ok = run.result.ok();
+    const double drift = ok ? energyDrift(run) : NAN;
+    // Still finite at the end is not the same as stable: an energy ten times the system's
+    // own scale means the method is blowing up, only not yet to infinity.
+    const std::string status = !ok                  ? run.result.message
+                               : drift > 10 * scale ? "unstable: energy is blowing up"
+                                                    : "ok";
     fmt::print(out, "{:<12} {:>5} {:>12} {:>14.4g} {:>12.4g} {:>10.4f}  {}\n", info.name,
-               info.order, run.result.stats.evaluations, ok ? energyDrift(run) : NAN,
-               ok ? maxError(run, ref) : NAN, run.wall, ok ? "ok" : run.result.message);
+               info.order, run.result.stats.evaluations, drift, ok ? maxError(run, ref) : NAN,
+               run.wall, status);
   }
   fmt::print(out, "{:<12} {:>5} {:>12} {:>14.4g} {:>12} {:>10}  {}\n", "reference", "", "",
              energyDrift(ref), "0", "", "(physical energy loss shows here too)");

@@ -21,7 +21,8 @@ class CsvWriter {
   }
   void row(double t, std::span<const double> values) {
     fmt::format_to(std::back_inserter(buffer_), "{}", t);
-    for (double v : values) fmt::format_to(std::back_inserter(buffer_), ",{}", v);
+    for (double v : values)
+      fmt::format_to(std::back_inserter(buffer_), ",{}", v);
     buffer_.push_back('\n');
     if (buffer_.size() > (1u << 20)) flush();
   }

@@ -26,7 +26,8 @@ int runCommand(const SimulationSettings& settings, const std::string& outDir, st
   CsvWriter energy(energyFile);
 
   std::string header = "t";
-  for (std::size_t i = 0; i < system->dimension(); ++i) header += fmt::format(",X{}", i);
+  for (std::size_t i = 0; i < system->dimension(); ++i)
+    header += fmt::format(",X{}", i);
   states.header(header);
   energy.header("t,kinetic,potential,total");
 
@@ -48,7 +49,8 @@ int runCommand(const SimulationSettings& settings, const std::string& outDir, st
 
   const auto start = std::chrono::steady_clock::now();
   const IntegrateResult result = integrate(*system, 0.0, settings.duration, options);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!result.ok()) throw RunFailure(result.message);
 
   states.flush();

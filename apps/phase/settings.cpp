@@ -62,7 +62,8 @@ std::unique_ptr<PhysicalSystem> buildSystem(const SimulationSettings& s) {
 std::vector<double> frameTimes(double duration, double fps) {
   std::vector<double> times;
   const auto frames = static_cast<std::size_t>(std::floor(duration * fps * (1 + 1e-12)));
-  for (std::size_t k = 0; k <= frames; ++k) times.push_back(static_cast<double>(k) / fps);
+  for (std::size_t k = 0; k <= frames; ++k)
+    times.push_back(static_cast<double>(k) / fps);
   if (times.back() > duration) times.back() = duration;
   if (times.back() < duration * (1 - 1e-12)) times.push_back(duration);
   return times;

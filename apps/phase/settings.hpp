@@ -13,9 +13,9 @@ struct SimulationSettings {
   std::string system{kDefaultSystem};
   std::vector<std::string> assignments;  ///< --set name=value
   std::string integrator = "rk4";
-  double dt = 1e-3;      ///< s
-  double duration = 5;   ///< s
-  double fps = 30;       ///< frames per simulated second
+  double dt = 1e-3;     ///< s
+  double duration = 5;  ///< s
+  double fps = 30;      ///< frames per simulated second
 };
 
 /// "name=value" pairs to parameters; throws UsageError for a malformed one.

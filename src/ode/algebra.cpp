@@ -18,7 +18,8 @@ void combineFixed(double* out, const double* base, const Term* terms, std::size_
   }
   for (std::size_t i = 0; i < n; ++i) {
     double sum = base[i];
-    for (std::size_t j = 0; j < K; ++j) sum += c[j] * v[j][i];
+    for (std::size_t j = 0; j < K; ++j)
+      sum += c[j] * v[j][i];
     out[i] = sum;
   }
 }
@@ -26,14 +27,22 @@ void combineFixed(double* out, const double* base, const Term* terms, std::size_
 void combineUpTo8(double* out, const double* base, const Term* terms, std::size_t k,
                   std::size_t n) {
   switch (k) {
-    case 1: return combineFixed<1>(out, base, terms, n);
-    case 2: return combineFixed<2>(out, base, terms, n);
-    case 3: return combineFixed<3>(out, base, terms, n);
-    case 4: return combineFixed<4>(out, base, terms, n);
-    case 5: return combineFixed<5>(out, base, terms, n);
-    case 6: return combineFixed<6>(out, base, terms, n);
-    case 7: return combineFixed<7>(out, base, terms, n);
-    default: return combineFixed<8>(out, base, terms, n);
+    case 1:
+      return combineFixed<1>(out, base, terms, n);
+    case 2:
+      return combineFixed<2>(out, base, terms, n);
+    case 3:
+      return combineFixed<3>(out, base, terms, n);
+    case 4:
+      return combineFixed<4>(out, base, terms, n);
+    case 5:
+      return combineFixed<5>(out, base, terms, n);
+    case 6:
+      return combineFixed<6>(out, base, terms, n);
+    case 7:
+      return combineFixed<7>(out, base, terms, n);
+    default:
+      return combineFixed<8>(out, base, terms, n);
   }
 }
 
@@ -43,7 +52,8 @@ void linearCombination(double* out, const double* base, std::span<const Term> te
                        std::size_t n) {
   if (terms.empty()) {
     if (out != base) {
-      for (std::size_t i = 0; i < n; ++i) out[i] = base[i];
+      for (std::size_t i = 0; i < n; ++i)
+        out[i] = base[i];
     }
     return;
   }
@@ -61,7 +71,8 @@ bool allFinite(std::span<const double> values) {
   // Summing multiplies by zero: x * 0 is NaN exactly when x is NaN or infinite, and one pass
   // with no branch is faster than testing each value.
   double probe = 0;
-  for (double x : values) probe += x * 0.0;
+  for (double x : values)
+    probe += x * 0.0;
   return probe == 0.0;
 }
 

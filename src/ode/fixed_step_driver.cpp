@@ -20,7 +20,8 @@ IntegrateResult integrateFixed(OdeSystem& system, Stepper& stepper, double t0, d
   system.getState(before);
   if (output.active()) {
     if (output.everyStep()) output.emit(t0, before);
-    while (output.due(t0)) output.emit(output.nextTime(), before);
+    while (output.due(t0))
+      output.emit(output.nextTime(), before);
   }
 
   // Step k starts at t0 + k*dt (not a running sum, so no drift in t); the last step is
@@ -38,7 +39,8 @@ IntegrateResult integrateFixed(OdeSystem& system, Stepper& stepper, double t0, d
     const double tEnd = (k + 1 == steps) ? t1 : t0 + static_cast<double>(k + 1) * options.dt;
     if (system.dimension() != n) {  // particles were born or removed since the last step
       n = system.dimension();
-      for (auto* v : {&before, &after, &fBefore, &fAfter, &dense}) v->resize(n);
+      for (auto* v : {&before, &after, &fBefore, &fAfter, &dense})
+        v->resize(n);
       system.getState(before);
     }
     stepper.step(system, tBegin, tEnd - tBegin);
@@ -77,7 +79,8 @@ IntegrateResult integrateFixed(OdeSystem& system, Stepper& stepper, double t0, d
     }
     std::swap(before, after);
   }
-  result.stats.evaluations = stepper.evaluations() - evaluationsBefore + outputEvaluations;
+  result.stats.evaluations = stepper.evaluations() - evaluationsBefore;
+  result.stats.outputEvaluations = outputEvaluations;
   return result;
 }
 

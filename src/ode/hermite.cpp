@@ -3,8 +3,8 @@
 namespace phase {
 
 void hermiteInterpolate(double t0, std::span<const double> x0, std::span<const double> f0,
-                        double t1, std::span<const double> x1, std::span<const double> f1,
-                        double t, std::span<double> out) {
+                        double t1, std::span<const double> x1, std::span<const double> f1, double t,
+                        std::span<double> out) {
   const double h = t1 - t0;
   const double s = (t - t0) / h;
   const double s2 = s * s;

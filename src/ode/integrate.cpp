@@ -24,8 +24,7 @@ void validate(double t0, double t1, const IntegrateOptions& o) {
   double previous = t0;
   for (double t : o.outputTimes) {
     if (!(t >= previous) || t > t1) {
-      throw std::invalid_argument(
-          "integrate: output times must be ascending and inside [t0, t1]");
+      throw std::invalid_argument("integrate: output times must be ascending and inside [t0, t1]");
     }
     previous = t;
   }

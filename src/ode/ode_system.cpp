@@ -8,8 +8,7 @@ namespace phase {
 void requireSize(std::size_t size, std::size_t expected, const char* what) {
   if (size != expected) {
     throw std::invalid_argument(std::string(what) + ": span has " + std::to_string(size) +
-                                " elements, the system's dimension is " +
-                                std::to_string(expected));
+                                " elements, the system's dimension is " + std::to_string(expected));
   }
 }
 

@@ -8,8 +8,8 @@
 namespace phase {
 namespace {
 
-ButcherTableau make(std::string name, int order, std::vector<double> c,
-                    std::vector<double> a, std::vector<double> b) {
+ButcherTableau make(std::string name, int order, std::vector<double> c, std::vector<double> a,
+                    std::vector<double> b) {
   ButcherTableau t;
   t.name = std::move(name);
   t.order = order;
@@ -56,9 +56,9 @@ std::vector<ButcherTableau> builtins() {
                      {1.0 / 6.0, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0}));
   // Kutta's 3/8 rule.
   all.push_back(make("rk38", 4, {0, 1.0 / 3.0, 2.0 / 3.0, 1},
-                     {0, 0, 0, 0,                  //
-                      1.0 / 3.0, 0, 0, 0,          //
-                      -1.0 / 3.0, 1, 0, 0,         //
+                     {0, 0, 0, 0,           //
+                      1.0 / 3.0, 0, 0, 0,   //
+                      -1.0 / 3.0, 1, 0, 0,  //
                       1, -1, 1, 0},
                      {1.0 / 8.0, 3.0 / 8.0, 3.0 / 8.0, 1.0 / 8.0}));
   return all;
@@ -83,14 +83,16 @@ double consistencyDefect(const ButcherTableau& t) {
   double bSum = 0;
   for (int i = 0; i < t.stages; ++i) {
     double rowSum = 0;
-    for (int j = 0; j < t.stages; ++j) rowSum += t.aAt(i, j);
+    for (int j = 0; j < t.stages; ++j)
+      rowSum += t.aAt(i, j);
     defect = std::max(defect, std::abs(rowSum - t.c[static_cast<std::size_t>(i)]));
     bSum += t.b[static_cast<std::size_t>(i)];
   }
   defect = std::max(defect, std::abs(bSum - 1));
   if (!t.bEmbedded.empty()) {
     double eSum = 0;
-    for (double w : t.bEmbedded) eSum += w;
+    for (double w : t.bEmbedded)
+      eSum += w;
     defect = std::max(defect, std::abs(eSum - 1));
   }
   return defect;

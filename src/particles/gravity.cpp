@@ -3,7 +3,8 @@
 namespace phase {
 
 void Gravity::accumulate(const ParticleState& state, double, ForceAccumulator& forces) const {
-  for (std::size_t i = 0; i < state.size(); ++i) forces.add(i, state.mass(i) * g_);
+  for (std::size_t i = 0; i < state.size(); ++i)
+    forces.add(i, state.mass(i) * g_);
 }
 
 double Gravity::potentialEnergy(const ParticleState& state) const {

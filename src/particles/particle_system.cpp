@@ -69,7 +69,8 @@ void ParticleSystem::evaluateDerivatives(std::span<const double> X, double t,
   // Stage 2: every force adds its share for this X.
   const ParticleState state(X, mass_);
   ForceAccumulator accumulator(dXdt);
-  for (const auto& force : forces_) force->accumulate(state, t, accumulator);
+  for (const auto& force : forces_)
+    force->accumulate(state, t, accumulator);
   // Stage 3: dv/dt = F / m; a pinned particle neither moves nor accelerates.
   for (std::size_t i = 0; i < n; ++i) {
     double* d = dXdt.data() + kParticleStride * i;
@@ -88,7 +89,8 @@ Energy ParticleSystem::energy(std::span<const double> X) const {
   for (std::size_t i = 0; i < particleCount(); ++i) {
     e.kinetic += 0.5 * mass_[i] * state.velocity(i).squaredNorm();
   }
-  for (const auto& force : forces_) e.potential += force->potentialEnergy(state);
+  for (const auto& force : forces_)
+    e.potential += force->potentialEnergy(state);
   return e;
 }
 

@@ -28,8 +28,8 @@ void Springs::accumulate(const ParticleState& state, double, ForceAccumulator& f
 double Springs::potentialEnergy(const ParticleState& state) const {
   double energy = 0;
   for (const Spring& s : springs_) {
-    energy += detail::springEnergy(state.position(s.i) - state.position(s.j), s.stiffness,
-                                   s.restLength);
+    energy +=
+        detail::springEnergy(state.position(s.i) - state.position(s.j), s.stiffness, s.restLength);
   }
   return energy;
 }

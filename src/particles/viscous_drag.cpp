@@ -14,7 +14,8 @@ ViscousDrag::ViscousDrag(double coefficient) : kd_(coefficient) {
 }
 
 void ViscousDrag::accumulate(const ParticleState& state, double, ForceAccumulator& forces) const {
-  for (std::size_t i = 0; i < state.size(); ++i) forces.add(i, -kd_ * state.velocity(i));
+  for (std::size_t i = 0; i < state.size(); ++i)
+    forces.add(i, -kd_ * state.velocity(i));
 }
 
 }  // namespace phase

@@ -17,8 +17,12 @@ void* operator new(std::size_t size) {
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
   throw std::bad_alloc();
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
 
 namespace phase {
 namespace {
@@ -31,7 +35,11 @@ long allocationsDuring(const std::function<void()>& work) {
 
 TEST(NoAllocation, CounterSeesAnAllocation) {
   // The counter itself works: a vector allocates.
-  EXPECT_GE(allocationsDuring([] { std::vector<double> v(10); (void)v; }), 1);
+  EXPECT_GE(allocationsDuring([] {
+              std::vector<double> v(10);
+              (void)v;
+            }),
+            1);
 }
 
 TEST(NoAllocation, EveryStepperOnTheStringAfterTheFirstStep) {
@@ -41,7 +49,8 @@ TEST(NoAllocation, EveryStepperOnTheStringAfterTheFirstStep) {
     auto stepper = makeStepper(name);
     stepper->step(*system, 0.0, 1e-3);
     EXPECT_EQ(allocationsDuring([&] {
-                for (int k = 1; k <= 50; ++k) stepper->step(*system, k * 1e-3, 1e-3);
+                for (int k = 1; k <= 50; ++k)
+                  stepper->step(*system, k * 1e-3, 1e-3);
               }),
               0);
   }
@@ -59,7 +68,8 @@ TEST(NoAllocation, CallableSystemAfterTheFirstStep) {
     auto stepper = makeStepper(name);
     stepper->step(system, 0.0, 0.01);
     EXPECT_EQ(allocationsDuring([&] {
-                for (int k = 1; k <= 50; ++k) stepper->step(system, k * 0.01, 0.01);
+                for (int k = 1; k <= 50; ++k)
+                  stepper->step(system, k * 0.01, 0.01);
               }),
               0);
   }

@@ -37,8 +37,8 @@ class Cli : public ::testing::Test {
 
   Outcome run(const std::string& args) {
     const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string command = std::string(PHASE_CLI) + " " + args + " >" + out.string() +
-                                " 2>" + err.string();
+    const std::string command =
+        std::string(PHASE_CLI) + " " + args + " >" + out.string() + " 2>" + err.string();
     const int status = std::system(command.c_str());
     return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
   }

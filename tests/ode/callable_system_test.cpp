@@ -12,18 +12,17 @@ namespace {
 // y' = t^3 - t y, y(0) = 0, with y(1) = 0.2130613194252668472 (Apache Commons Math / SciPy
 // test problem, ../shared/reference/README.md): a non-particle ODE through the adapter.
 auto cubicProblem() {
-  return makeOdeSystem(
-      [](std::span<const double> y, double t, std::span<double> dy) {
-        dy[0] = t * t * t - t * y[0];
-      },
-      {0.0});
+  return makeOdeSystem([](std::span<const double> y, double t,
+                          std::span<double> dy) { dy[0] = t * t * t - t * y[0]; },
+                       {0.0});
 }
 
 TEST(CallableSystem, Rk4ReachesThePublishedValue) {
   auto system = cubicProblem();
   auto stepper = makeStepper("rk4");
   const int steps = 1000;
-  for (int k = 0; k < steps; ++k) stepper->step(system, k * 1e-3, 1e-3);
+  for (int k = 0; k < steps; ++k)
+    stepper->step(system, k * 1e-3, 1e-3);
   EXPECT_NEAR(system.state()[0], 0.2130613194252668472, 1e-12);
   EXPECT_EQ(stepper->evaluations(), 4u * steps);
 }

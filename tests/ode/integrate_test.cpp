@@ -32,7 +32,8 @@ TEST(Integrate, ObserverAtOutputTimesOffTheStepGrid) {
   auto system = oscillator();
   IntegrateOptions options;
   options.dt = 0.01;
-  for (int k = 0; k <= 30; ++k) options.outputTimes.push_back(k / 30.0 * 2.0);  // 1/15 s frames
+  for (int k = 0; k <= 30; ++k)
+    options.outputTimes.push_back(k / 30.0 * 2.0);  // 1/15 s frames
   std::vector<double> seen;
   double worst = 0;
   options.observer = [&](double t, std::span<const double> X) {

@@ -25,7 +25,8 @@ TEST(Stepper, NamesAreTheDocumentedOnes) {
   for (const auto& name : expected) {
     EXPECT_NE(std::find(names.begin(), names.end(), name), names.end()) << name;
   }
-  for (const auto& name : names) EXPECT_EQ(makeStepper(name)->name(), name);
+  for (const auto& name : names)
+    EXPECT_EQ(makeStepper(name)->name(), name);
 }
 
 TEST(Stepper, UnknownNameThrowsAndListsTheValidOnes) {
@@ -35,7 +36,8 @@ TEST(Stepper, UnknownNameThrowsAndListsTheValidOnes) {
   } catch (const std::invalid_argument& e) {
     const std::string message = e.what();
     EXPECT_NE(message.find("rk5000"), std::string::npos);
-    for (const auto& name : stepperNames()) EXPECT_NE(message.find(name), std::string::npos);
+    for (const auto& name : stepperNames())
+      EXPECT_NE(message.find(name), std::string::npos);
   }
 }
 
@@ -67,7 +69,8 @@ TEST(Stepper, CountsEvaluations) {
   for (const auto& name : stepperNames()) {
     auto system = circle();
     auto stepper = makeStepper(name);
-    for (int k = 0; k < 10; ++k) stepper->step(system, 0.0, 0.01);
+    for (int k = 0; k < 10; ++k)
+      stepper->step(system, 0.0, 0.01);
     const std::uint64_t perStep = stepper->evaluations() / 10;
     EXPECT_EQ(stepper->evaluations(), 10 * perStep) << name;
     EXPECT_GE(perStep, static_cast<std::uint64_t>(std::max(1, stepper->order() - 0))) << name;
@@ -87,7 +90,8 @@ TEST(Stepper, RejectsBadStepSizes) {
 TEST(Stepper, FollowsADimensionChangeBetweenSteps) {
   std::vector<double> init3{1.0, 2.0, 3.0};
   auto decay = [](std::span<const double> y, double, std::span<double> dy) {
-    for (std::size_t i = 0; i < y.size(); ++i) dy[i] = -y[i];
+    for (std::size_t i = 0; i < y.size(); ++i)
+      dy[i] = -y[i];
   };
   auto small = makeOdeSystem(decay, {1.0});
   auto large = makeOdeSystem(decay, init3);
@@ -97,7 +101,8 @@ TEST(Stepper, FollowsADimensionChangeBetweenSteps) {
   stepper->step(small, 0.1, 0.1);
   const double factor = 1 - 0.1 + 0.005 - 0.1 * 0.1 * 0.1 / 6 + 1e-4 / 24;  // rk4 on y' = -y
   EXPECT_NEAR(small.state()[0], factor * factor, 1e-15);
-  for (int i = 0; i < 3; ++i) EXPECT_NEAR(large.state()[i], factor * init3[i], 1e-15);
+  for (int i = 0; i < 3; ++i)
+    EXPECT_NEAR(large.state()[i], factor * init3[i], 1e-15);
 }
 
 }  // namespace

@@ -17,7 +17,8 @@ std::vector<double> randomState(std::size_t n, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-1, 1);
   std::vector<double> X(n);
-  for (double& x : X) x = u(rng);
+  for (double& x : X)
+    x = u(rng);
   return X;
 }
 
@@ -28,7 +29,8 @@ TEST(ParticleSystem, LayoutIsPositionThenVelocityPerParticle) {
   ASSERT_EQ(system.dimension(), 12u);
   std::vector<double> X(12);
   system.getState(X);
-  for (int i = 0; i < 12; ++i) EXPECT_EQ(X[i], i + 1);
+  for (int i = 0; i < 12; ++i)
+    EXPECT_EQ(X[i], i + 1);
   // No force: f = [v1, 0, v2, 0].
   std::vector<double> dX(12);
   system.evaluateDerivatives(X, 0.0, dX);
@@ -78,7 +80,8 @@ TEST(ParticleSystem, WrongSizedSpansThrow) {
 TEST(ParticleSystem, RejectsBadParticlesAndForces) {
   ParticleSystem system;
   EXPECT_THROW(system.addParticle({Vec3::Zero(), Vec3::Zero(), 0.0, false}), std::invalid_argument);
-  EXPECT_THROW(system.addParticle({Vec3::Zero(), Vec3::Zero(), -1.0, false}), std::invalid_argument);
+  EXPECT_THROW(system.addParticle({Vec3::Zero(), Vec3::Zero(), -1.0, false}),
+               std::invalid_argument);
   EXPECT_THROW(system.addParticle({Vec3(NAN, 0, 0), Vec3::Zero(), 1.0, false}),
                std::invalid_argument);
   system.addParticle({});

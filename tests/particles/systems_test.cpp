@@ -13,7 +13,8 @@ namespace {
 
 TEST(Systems, BuiltinNamesAndParameters) {
   std::vector<std::string> names;
-  for (const auto& s : builtinSystems()) names.push_back(s.name);
+  for (const auto& s : builtinSystems())
+    names.push_back(s.name);
   EXPECT_EQ(names, (std::vector<std::string>{"circle", "pendulum", "string"}));
   auto string = makeBuiltinSystem("string", {{"particles", 20}, {"stiffness", 500}});
   EXPECT_EQ(string->dimension(), 120u);
@@ -32,13 +33,21 @@ TEST(Systems, BadNamesAndValuesThrowWithAMessage) {
   };
   EXPECT_NE(message([] { makeBuiltinSystem("rope"); }).find("valid systems: circle"),
             std::string::npos);
-  EXPECT_NE(message([] { makeBuiltinSystem("string", {{"stifness", 1}}); }).find("stiffness"),
+  EXPECT_NE(message([] {
+              makeBuiltinSystem("string", {{"stifness", 1}});
+            }).find("stiffness"),
             std::string::npos);
-  EXPECT_NE(message([] { makeBuiltinSystem("string", {{"mass", -1}}); }).find("mass"),
+  EXPECT_NE(message([] {
+              makeBuiltinSystem("string", {{"mass", -1}});
+            }).find("mass"),
             std::string::npos);
-  EXPECT_NE(message([] { makeBuiltinSystem("string", {{"particles", 2.5}}); }).find("particles"),
+  EXPECT_NE(message([] {
+              makeBuiltinSystem("string", {{"particles", 2.5}});
+            }).find("particles"),
             std::string::npos);
-  EXPECT_NE(message([] { makeBuiltinSystem("pendulum", {{"length", 0}}); }).find("length"),
+  EXPECT_NE(message([] {
+              makeBuiltinSystem("pendulum", {{"length", 0}});
+            }).find("length"),
             std::string::npos);
 }
 

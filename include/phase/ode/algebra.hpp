@@ -17,8 +17,7 @@ struct Term {
 /// out[i] = base[i] + sum_j terms[j].coeff * terms[j].vec[i] for i < n, in one pass over memory
 /// (the cost of a stage is memory traffic, so terms are fused rather than added one by one).
 /// `out` may be the same array as `base`; it must not overlap any term's vector.
-void linearCombination(double* out, const double* base, std::span<const Term> terms,
-                       std::size_t n);
+void linearCombination(double* out, const double* base, std::span<const Term> terms, std::size_t n);
 
 /// True when every one of the n values is finite (no NaN, no infinity).
 bool allFinite(std::span<const double> values);

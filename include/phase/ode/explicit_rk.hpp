@@ -45,10 +45,10 @@ class ExplicitRungeKutta final : public Stepper {
   std::vector<std::vector<Coefficient>> stageCoefficients_;  // nonzero a_ij of each row i
   std::vector<Coefficient> weights_;                         // nonzero b_i
   std::size_t n_ = 0;
-  std::vector<double> x_;       // the state read from the system
-  std::vector<double> y_;       // the argument of the current stage
-  std::vector<double> k_;       // stages * n derivatives, stage after stage
-  std::vector<Term> terms_;     // scratch, capacity = stages, never reallocates
+  std::vector<double> x_;    // the state read from the system
+  std::vector<double> y_;    // the argument of the current stage
+  std::vector<double> k_;    // stages * n derivatives, stage after stage
+  std::vector<Term> terms_;  // scratch, capacity = stages, never reallocates
 };
 
 }  // namespace phase

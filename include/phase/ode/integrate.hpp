@@ -44,7 +44,10 @@ enum class IntegrateStatus {
 struct IntegrateStats {
   std::uint64_t steps = 0;        ///< accepted steps
   std::uint64_t rejected = 0;     ///< rejected steps (adaptive methods)
-  std::uint64_t evaluations = 0;  ///< evaluations of f, interpolation included
+  std::uint64_t evaluations = 0;  ///< evaluations of f made by the method
+  /// Extra evaluations of f made only to interpolate output between steps (the cubic Hermite
+  /// interpolant of methods without a continuous extension of their own needs f at both ends).
+  std::uint64_t outputEvaluations = 0;
 };
 
 struct IntegrateResult {
@@ -60,7 +63,6 @@ struct IntegrateResult {
 /// output times out of order or outside [t0, t1]) throw std::invalid_argument. A state that
 /// becomes non-finite ends the run with status failed and the message
 /// "diverged at t = ..., step ...: try a smaller step or another integrator".
-IntegrateResult integrate(OdeSystem& system, double t0, double t1,
-                          const IntegrateOptions& options);
+IntegrateResult integrate(OdeSystem& system, double t0, double t1, const IntegrateOptions& options);
 
 }  // namespace phase

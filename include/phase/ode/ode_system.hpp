@@ -49,12 +49,14 @@ class CallableSystem final : public OdeSystem {
 
   void getState(std::span<double> X) const override {
     requireSize(X.size(), state_.size(), "getState");
-    for (std::size_t i = 0; i < state_.size(); ++i) X[i] = state_[i];
+    for (std::size_t i = 0; i < state_.size(); ++i)
+      X[i] = state_[i];
   }
 
   void setState(std::span<const double> X) override {
     requireSize(X.size(), state_.size(), "setState");
-    for (std::size_t i = 0; i < state_.size(); ++i) state_[i] = X[i];
+    for (std::size_t i = 0; i < state_.size(); ++i)
+      state_[i] = X[i];
   }
 
   void evaluateDerivatives(std::span<const double> X, double t,

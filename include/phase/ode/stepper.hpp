@@ -45,6 +45,8 @@ struct StepperInfo {
   std::string name;
   int order = 0;
   std::string description;
+  /// Has an embedded error estimate, so integrate() can control its step size.
+  bool adaptive = false;
 };
 
 /// The stepper called `name` (see stepperNames()). Throws std::invalid_argument whose message

@@ -14,13 +14,13 @@ namespace phase {
 ///   k_i = f(X + h * sum_{j<i} a_ij k_j,  t + c_i h),   X_next = X + h * sum_i b_i k_i.
 struct ButcherTableau {
   std::string name;
-  int order = 0;                ///< order of the solution weights b
-  int stages = 0;               ///< s
-  std::vector<double> a;        ///< s*s, row-major, strictly lower triangular
-  std::vector<double> b;        ///< s weights of the solution
-  std::vector<double> c;        ///< s nodes
+  int order = 0;                  ///< order of the solution weights b
+  int stages = 0;                 ///< s
+  std::vector<double> a;          ///< s*s, row-major, strictly lower triangular
+  std::vector<double> b;          ///< s weights of the solution
+  std::vector<double> c;          ///< s nodes
   std::vector<double> bEmbedded;  ///< s weights of the embedded (error) solution; empty if none
-  int embeddedOrder = 0;        ///< order of bEmbedded; 0 if none
+  int embeddedOrder = 0;          ///< order of bEmbedded; 0 if none
   /// First Same As Last: the last stage is evaluated at the new state, so it is the next
   /// step's first stage and one evaluation per step is saved.
   bool fsal = false;

@@ -17,8 +17,7 @@ std::unique_ptr<ParticleSystem> makeString(const StringOptions& o) {
                                 std::to_string(o.particles));
   }
   if (!(o.length > 0) || !std::isfinite(o.length)) {
-    throw std::invalid_argument("string: length must be positive, got " +
-                                std::to_string(o.length));
+    throw std::invalid_argument("string: length must be positive, got " + std::to_string(o.length));
   }
   if (!std::isfinite(o.angle)) throw std::invalid_argument("string: angle must be finite");
   const double segment = o.length / (o.particles - 1);

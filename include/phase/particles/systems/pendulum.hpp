@@ -10,12 +10,12 @@
 namespace phase {
 
 struct PendulumOptions {
-  double mass = 1;          ///< kg
-  double stiffness = 1e4;   ///< N/m of the spring to the pivot
-  double damping = 0;       ///< N s/m along the spring
-  double drag = 0;          ///< kg/s, viscous drag
-  double length = 1;        ///< m, rest length of the spring
-  double angle = 10;        ///< degrees from the downward vertical at the start
+  double mass = 1;         ///< kg
+  double stiffness = 1e4;  ///< N/m of the spring to the pivot
+  double damping = 0;      ///< N s/m along the spring
+  double drag = 0;         ///< kg/s, viscous drag
+  double length = 1;       ///< m, rest length of the spring
+  double angle = 10;       ///< degrees from the downward vertical at the start
 };
 
 /// The bob starts at rest at distance `length` from the pivot. Throws std::invalid_argument

@@ -10,13 +10,13 @@
 namespace phase {
 
 struct StringOptions {
-  int particles = 10;        ///< masses in the chain, the pinned top one included (>= 2)
-  double mass = 0.1;         ///< kg per particle
-  double stiffness = 500;    ///< N/m per spring
-  double damping = 0.05;     ///< N s/m per spring, along the spring
-  double drag = 0.01;        ///< kg/s, viscous drag on every particle
-  double length = 2;         ///< m, total rest length of the chain
-  double angle = 90;         ///< degrees from the downward vertical at the start (90: horizontal)
+  int particles = 10;      ///< masses in the chain, the pinned top one included (>= 2)
+  double mass = 0.1;       ///< kg per particle
+  double stiffness = 500;  ///< N/m per spring
+  double damping = 0.05;   ///< N s/m per spring, along the spring
+  double drag = 0.01;      ///< kg/s, viscous drag on every particle
+  double length = 2;       ///< m, total rest length of the chain
+  double angle = 90;       ///< degrees from the downward vertical at the start (90: horizontal)
 };
 
 /// Particle 0 is the pinned top end at the origin; the chain starts straight, at rest length,

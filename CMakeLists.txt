@@ -5,6 +5,7 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+include(GNUInstallDirs)
 
 option(PHASE_BUILD_APPS "Build the phase command line" ON)
 option(PHASE_BUILD_TESTS "Build the tests" ON)
@@ -35,7 +36,6 @@ target_compile_features(phase PUBLIC cxx_std_20)
 target_link_libraries(phase PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:phase_options>)
 set_target_properties(phase PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(TARGETS phase EXPORT phaseTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -30,7 +30,13 @@ endif()
 
 # Installs the library into a scratch prefix and builds an outside project against it with
 # find_package(phase CONFIG REQUIRED).
+# A sanitized library needs the sanitizer runtime in the consumer too.
+set(CONSUMER_FLAGS "")
+if(PHASE_SANITIZE)
+  set(CONSUMER_FLAGS "-fsanitize=address,undefined")
+endif()
 add_test(NAME install_consumer
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check.sh ${PROJECT_BINARY_DIR}
-                 ${CMAKE_CURRENT_SOURCE_DIR}/consumer ${CMAKE_CURRENT_BINARY_DIR}/consumer-work)
+                 ${CMAKE_CURRENT_SOURCE_DIR}/consumer ${CMAKE_CURRENT_BINARY_DIR}/consumer-work
+                 "${CONSUMER_FLAGS}")
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)

@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
-# check.sh BUILD_DIR CONSUMER_SOURCE WORK_DIR: install BUILD_DIR into WORK_DIR/prefix, then
+# check.sh BUILD_DIR CONSUMER_SOURCE WORK_DIR [CXX_FLAGS]: install BUILD_DIR into WORK_DIR/prefix, then
 # configure, build and run the consumer project against that prefix alone.
 set -euo pipefail
-build=$1 source=$2 work=$3
+build=$1 source=$2 work=$3 flags=${4:-}
 rm -rf "$work"
 cmake --install "$build" --prefix "$work/prefix" >/dev/null
 cmake -S "$source" -B "$work/build" -DCMAKE_PREFIX_PATH="$work/prefix" \
-  -DCMAKE_BUILD_TYPE=Release >/dev/null
+  -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags" >/dev/null
 cmake --build "$work/build" >/dev/null
 "$work/build/consumer"

@@ -31,7 +31,8 @@ void BM_phase_rk4(benchmark::State& state) {
   const auto particles = state.range(0);
   auto system = makeBenchString(particles);
   auto stepper = phase::makeStepper("rk4");
-  double t = 0;
+  stepper->step(*system, 0.0, kStep);  // sizes the work vectors, outside the timing
+  double t = kStep;
   for (auto _ : state) {
     stepper->step(*system, t, kStep);
     t += kStep;
@@ -49,7 +50,8 @@ void BM_odeint_rk4(benchmark::State& state) {
     system->evaluateDerivatives(X, t, dXdt);
   };
   boost::numeric::odeint::runge_kutta4<std::vector<double>> stepper;
-  double t = 0;
+  stepper.do_step(f, x, 0.0, kStep);  // sizes the work vectors, outside the timing
+  double t = kStep;
   for (auto _ : state) {
     stepper.do_step(f, x, t, kStep);
     t += kStep;

@@ -25,15 +25,18 @@ if(PHASE_SANITIZE)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(tomlplusplus 3 REQUIRED)
 
-# The library: the solver side (src/ode) and the particle side (src/particles).
+# The library: the solver side (src/ode), the particle side (src/particles) and scenes
+# (src/scene, the only part that reads files).
 file(GLOB_RECURSE PHASE_SOURCES CONFIGURE_DEPENDS src/*.cpp)
 add_library(phase ${PHASE_SOURCES})
 add_library(phase::phase ALIAS phase)
 target_include_directories(phase PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(phase PUBLIC cxx_std_20)
-target_link_libraries(phase PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:phase_options>)
+target_link_libraries(phase PUBLIC Eigen3::Eigen PRIVATE tomlplusplus::tomlplusplus
+                                   $<BUILD_INTERFACE:phase_options>)
 set_target_properties(phase PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 include(CMakePackageConfigHelpers)

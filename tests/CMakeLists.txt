@@ -17,6 +17,12 @@ phase_test_program(phase_ode_tests ${ODE_TESTS})
 file(GLOB PARTICLE_TESTS CONFIGURE_DEPENDS particles/*_test.cpp)
 phase_test_program(phase_particle_tests ${PARTICLE_TESTS})
 
+file(GLOB SCENE_TESTS CONFIGURE_DEPENDS scene/*_test.cpp)
+phase_test_program(phase_scene_tests ${SCENE_TESTS})
+target_compile_definitions(phase_scene_tests PRIVATE
+  PHASE_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes"
+  PHASE_SCENE_ERRORS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scene/errors")
+
 # Replaces the global operator new to count allocations, so it is a program of its own.
 phase_test_program(phase_allocation_tests allocation/no_allocation_test.cpp)
 

@@ -32,6 +32,10 @@ void AtomicFile::write(std::string_view text) {
   if (std::fwrite(text.data(), 1, text.size(), file_) != text.size()) failed_ = true;
 }
 
+void AtomicFile::flush() {
+  if (std::fflush(file_) != 0) failed_ = true;
+}
+
 void AtomicFile::commit() {
   const bool closeFailed = std::fclose(file_) != 0;
   file_ = nullptr;

@@ -19,6 +19,9 @@ class AtomicFile {
   /// Flushes, closes and renames onto the final path; throws RunFailure on an I/O error.
   void commit();
   const std::filesystem::path& path() const { return path_; }
+  /// Pushes what was written so far to the temporary file, which can then be read back.
+  void flush();
+  const std::filesystem::path& temporaryPath() const { return temporary_; }
 
  private:
   std::filesystem::path path_;

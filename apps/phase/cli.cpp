@@ -2,6 +2,8 @@
 #include <CLI/CLI.hpp>
 
 #include <exception>
+#include <utility>
+#include <vector>
 
 #include "commands.hpp"
 #include "errors.hpp"
@@ -9,18 +11,45 @@
 namespace phase::cli {
 namespace {
 
-void addSimulationOptions(CLI::App& command, SimulationSettings& s) {
-  command.add_option("system", s.system, "built-in system (see 'phase systems')")
-      ->capture_default_str();
-  command.add_option("--integrator,-i", s.integrator, "integration method")->capture_default_str();
-  command.add_option("--dt", s.dt, "step size in seconds (> 0)")->capture_default_str();
-  command.add_option("--duration,-T", s.duration, "simulated time in seconds (>= 0)")
-      ->capture_default_str();
-  command.add_option("--fps", s.fps, "output frames per simulated second (> 0)")
-      ->capture_default_str();
-  command.add_option("--set", s.assignments, "system parameter, name=value (repeatable)")
-      ->allow_extra_args(false);
-}
+/// The options of run and compare, and which of them the user gave.
+class SimulationOptions {
+ public:
+  SimulationOptions(CLI::App& command, SimulationSettings& s) : settings_(s) {
+    command.add_option("system", s.system, "built-in system (see 'phase systems') or scene file")
+        ->capture_default_str();
+    track("integrator", command.add_option("--integrator,-i", s.values.integrator,
+                                           "integration method (see 'phase systems')"));
+    track("dt", command.add_option("--dt", s.values.dt, "step size in seconds (> 0)"));
+    track("rtol", command.add_option("--rtol", s.values.rtol, "relative tolerance (> 0)"));
+    track("atol", command.add_option("--atol", s.values.atol, "absolute tolerance (> 0)"));
+    track("duration", command.add_option("--duration,-T", s.values.duration,
+                                         "simulated time in seconds (>= 0)"));
+    track("fps",
+          command.add_option("--fps", s.values.fps, "output frames per simulated second (> 0)"));
+    command.add_option("--set", s.assignments, "system parameter, name=value (repeatable)")
+        ->allow_extra_args(false);
+  }
+
+  void addOutput(CLI::App& command) {
+    track("output", command.add_option("--out,-o", settings_.values.output,
+                                       "output folder (default: the scene's, else 'out')"));
+  }
+
+  /// After parsing: records which options were given on the command line.
+  void collect() {
+    for (const auto& [key, option] : options_) {
+      if (option->count() > 0) settings_.given.insert(key);
+    }
+  }
+
+ private:
+  void track(const char* key, CLI::Option* option) {
+    option->capture_default_str();
+    options_.emplace_back(key, option);
+  }
+  SimulationSettings& settings_;
+  std::vector<std::pair<const char*, CLI::Option*>> options_;
+};
 
 }  // namespace
 
@@ -30,17 +59,18 @@ int runCli(int argc, const char* const* argv, std::ostream& out, std::ostream& e
   app.require_subcommand(0, 1);
 
   SimulationSettings runSettings;
-  std::string outDir = "out";
-  CLI::App* run = app.add_subcommand("run", "simulate a system, write states.csv and energy.csv");
-  addSimulationOptions(*run, runSettings);
-  run->add_option("--out,-o", outDir, "output folder")->capture_default_str();
+  CLI::App* run =
+      app.add_subcommand("run", "simulate a system or scene file, write states.csv and energy.csv");
+  SimulationOptions runOptions(*run, runSettings);
+  runOptions.addOutput(*run);
 
+  // compare's defaults for built-in systems: a step and a span that show the lesson quickly.
   SimulationSettings compareSettings;
-  compareSettings.dt = 0.01;
-  compareSettings.duration = 3;
+  compareSettings.values.dt = 0.01;
+  compareSettings.values.duration = 3;
   CLI::App* compare =
       app.add_subcommand("compare", "run every integrator on one system and step, side by side");
-  addSimulationOptions(*compare, compareSettings);
+  SimulationOptions compareOptions(*compare, compareSettings);
 
   CLI::App* systems = app.add_subcommand("systems", "list systems, parameters and integrators");
 
@@ -51,9 +81,11 @@ int runCli(int argc, const char* const* argv, std::ostream& out, std::ostream& e
     err << "phase: error: " << e.what() << " (see 'phase --help')\n";
     return kExitUsage;
   }
+  runOptions.collect();
+  compareOptions.collect();
 
   try {
-    if (run->parsed()) return runCommand(runSettings, outDir, out);
+    if (run->parsed()) return runCommand(runSettings, out);
     if (compare->parsed()) return compareCommand(compareSettings, out);
     if (systems->parsed()) return systemsCommand(out);
     out << app.help();

@@ -8,7 +8,10 @@
 
 namespace phase::cli {
 
-int runCommand(const SimulationSettings& settings, const std::string& outDir, std::ostream& out);
+/// The output folder when neither --out nor the scene names one.
+inline constexpr const char* kDefaultOutput = "out";
+
+int runCommand(const SimulationSettings& settings, std::ostream& out);
 int compareCommand(const SimulationSettings& settings, std::ostream& out);
 int systemsCommand(std::ostream& out);
 

@@ -9,8 +9,8 @@
 
 #include "commands.hpp"
 #include "errors.hpp"
-#include "phase/ode/integrate.hpp"
 #include "phase/ode/stepper.hpp"
+#include "phase/scene/run_scene.hpp"
 
 namespace phase::cli {
 namespace {
@@ -19,46 +19,41 @@ namespace {
 struct Trajectory {
   std::vector<std::vector<double>> states;
   std::vector<double> energy;
-  IntegrateResult result;
+  SceneRunResult result;
   double wall = 0;
 };
 
-Trajectory simulate(const SimulationSettings& settings, const std::string& method, double dt,
-                    const std::vector<double>& times) {
-  auto system = buildSystem(settings);
+Trajectory simulate(const SimulationSettings& settings, const std::string& method, double dt) {
+  Scene scene = loadSimulation(settings);
+  scene.settings.integrator = method;
+  scene.settings.dt = dt;
   Trajectory trajectory;
-  IntegrateOptions options;
-  options.method = method;
-  options.dt = dt;
-  options.outputTimes = times;
-  options.observer = [&](double, std::span<const double> X) {
-    trajectory.states.emplace_back(X.begin(), X.end());
-    trajectory.energy.push_back(system->energy(X).total());
-  };
   const auto start = std::chrono::steady_clock::now();
-  trajectory.result = integrate(*system, 0.0, settings.duration, options);
+  trajectory.result = runScene(scene, [&](double, std::span<const double> X) {
+    trajectory.states.emplace_back(X.begin(), X.end());
+    trajectory.energy.push_back(scene.system->energy(X).total());
+  });
   trajectory.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return trajectory;
 }
 
 /// The reference states at the frame times: the exact solution where the system has one,
 /// otherwise rk4 at a 32 times smaller step (its error is about 10^6 times smaller).
-Trajectory reference(const SimulationSettings& settings, const std::vector<double>& times,
-                     std::string& label) {
-  auto system = buildSystem(settings);
-  std::vector<double> X(system->dimension());
-  if (system->exactState(0, X)) {
+Trajectory reference(const SimulationSettings& settings, std::string& label) {
+  Scene scene = loadSimulation(settings);
+  std::vector<double> X(scene.system->dimension());
+  if (!scene.actsBetweenSteps() && scene.system->exactState(0, X)) {
     label = "exact solution";
     Trajectory exact;
-    for (double t : times) {
-      system->exactState(t, X);
+    for (double t : frameTimes(scene.settings.duration, scene.settings.fps)) {
+      scene.system->exactState(t, X);
       exact.states.push_back(X);
-      exact.energy.push_back(system->energy(X).total());
+      exact.energy.push_back(scene.system->energy(X).total());
     }
     return exact;
   }
-  label = fmt::format("rk4 at dt/32 = {:.3g} s", settings.dt / 32);
-  return simulate(settings, "rk4", settings.dt / 32, times);
+  label = fmt::format("rk4 at dt/32 = {:.3g} s", scene.settings.dt / 32);
+  return simulate(settings, "rk4", scene.settings.dt / 32);
 }
 
 double energyDrift(const Trajectory& t) {
@@ -79,6 +74,7 @@ double energyScale(const Trajectory& t) {
 double maxError(const Trajectory& t, const Trajectory& ref) {
   double error = 0;
   for (std::size_t f = 0; f < t.states.size() && f < ref.states.size(); ++f) {
+    if (t.states[f].size() != ref.states[f].size()) continue;
     for (std::size_t i = 0; i < t.states[f].size(); ++i) {
       error = std::max(error, std::abs(t.states[f][i] - ref.states[f][i]));
     }
@@ -89,21 +85,19 @@ double maxError(const Trajectory& t, const Trajectory& ref) {
 }  // namespace
 
 int compareCommand(const SimulationSettings& settings, std::ostream& out) {
-  validate(settings);
-  (void)buildSystem(settings);  // report a bad system or parameter before any work
-  const std::vector<double> times = frameTimes(settings.duration, settings.fps);
+  const Scene scene = loadSimulation(settings);  // report a bad input before any work
 
   std::string referenceLabel;
-  const Trajectory ref = reference(settings, times, referenceLabel);
+  const Trajectory ref = reference(settings, referenceLabel);
   if (!ref.result.ok()) throw RunFailure("reference run failed: " + ref.result.message);
 
   fmt::print(out, "phase compare: {}, dt = {} s, duration {} s; error against the {}\n",
-             settings.system, settings.dt, settings.duration, referenceLabel);
+             scene.source, scene.settings.dt, scene.settings.duration, referenceLabel);
   fmt::print(out, "{:<12} {:>5} {:>12} {:>14} {:>12} {:>10}  {}\n", "integrator", "order",
              "f evals", "energy drift", "max error", "wall s", "status");
   const double scale = energyScale(ref) + energyDrift(ref);
   for (const StepperInfo& info : stepperInfos()) {
-    const Trajectory run = simulate(settings, info.name, settings.dt, times);
+    const Trajectory run = simulate(settings, info.name, scene.settings.dt);
     const bool ok = run.result.ok();
     const double drift = ok ? energyDrift(run) : NAN;
     // Still finite at the end is not the same as stable: an energy ten times the system's

@@ -1,71 +1,105 @@
-// `phase run`: simulate one system and write DIR/states.csv and DIR/energy.csv.
+// `phase run`: simulate a built-in system or a scene file and write DIR/states.csv and
+// DIR/energy.csv.
 #include <fmt/format.h>
 #include <fmt/ostream.h>
 
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 
 #include "atomic_file.hpp"
 #include "commands.hpp"
 #include "csv_writer.hpp"
 #include "errors.hpp"
-#include "phase/ode/integrate.hpp"
+#include "phase/scene/run_scene.hpp"
 
 namespace phase::cli {
+namespace {
 
-int runCommand(const SimulationSettings& settings, const std::string& outDir, std::ostream& out) {
-  validate(settings);
-  auto system = buildSystem(settings);
+std::string stateHeader(std::size_t dimension) {
+  std::string header = "t";
+  for (std::size_t i = 0; i < dimension; ++i)
+    header += fmt::format(",X{}", i);
+  return header;
+}
+
+/// states.csv from the rows written to `body`: the header names as many columns as the
+/// largest state had, and shorter rows (fewer particles alive then) end in empty fields.
+void assembleStates(AtomicFile& states, const std::filesystem::path& body, std::size_t columns) {
+  states.write(stateHeader(columns));
+  states.write("\n");
+  std::ifstream in(body);
+  std::string line;
+  std::string padded;
+  while (std::getline(in, line)) {
+    const auto fields = static_cast<std::size_t>(std::count(line.begin(), line.end(), ','));
+    padded = line;
+    padded.append(columns - fields, ',');
+    padded.push_back('\n');
+    states.write(padded);
+  }
+}
+
+}  // namespace
+
+int runCommand(const SimulationSettings& settings, std::ostream& out) {
+  Scene scene = loadSimulation(settings);
+  const std::string outDir =
+      !scene.settings.output.empty() ? scene.settings.output : std::string(kDefaultOutput);
 
   // Every input is checked before the first byte is written.
   const std::filesystem::path folder(outDir);
   prepareOutputFolder(folder);
-  AtomicFile statesFile(folder / "states.csv");
+  AtomicFile rowsFile(folder / "states.rows");  // never committed: read back, then removed
   AtomicFile energyFile(folder / "energy.csv");
-  CsvWriter states(statesFile);
+  CsvWriter rows(rowsFile);
   CsvWriter energy(energyFile);
-
-  std::string header = "t";
-  for (std::size_t i = 0; i < system->dimension(); ++i)
-    header += fmt::format(",X{}", i);
-  states.header(header);
   energy.header("t,kinetic,potential,total");
 
-  IntegrateOptions options;
-  options.method = settings.integrator;
-  options.dt = settings.dt;
-  options.outputTimes = frameTimes(settings.duration, settings.fps);
+  const std::size_t initialDimension = scene.system->dimension();
+  std::size_t widest = initialDimension;
+  bool varied = false;
   Energy first{}, last{};
   std::size_t frames = 0;
-  options.observer = [&](double t, std::span<const double> X) {
-    const Energy e = system->energy(X);
+  const auto start = std::chrono::steady_clock::now();
+  const SceneRunResult result = runScene(scene, [&](double t, std::span<const double> X) {
+    const Energy e = scene.system->energy(X);
     if (frames == 0) first = e;
     last = e;
     ++frames;
-    states.row(t, X);
+    widest = std::max(widest, X.size());
+    varied = varied || X.size() != initialDimension;
+    rows.row(t, X);
     const double values[] = {e.kinetic, e.potential, e.total()};
     energy.row(t, values);
-  };
-
-  const auto start = std::chrono::steady_clock::now();
-  const IntegrateResult result = integrate(*system, 0.0, settings.duration, options);
+  });
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!result.ok()) throw RunFailure(result.message);
 
-  states.flush();
+  rows.flush();
   energy.flush();
+  rowsFile.flush();
+  AtomicFile statesFile(folder / "states.csv");
+  assembleStates(statesFile, rowsFile.temporaryPath(), widest);
   statesFile.commit();
   energyFile.commit();
 
-  fmt::print(out, "phase run: {} (dimension {}), {}, dt = {} s, duration {} s\n", settings.system,
-             system->dimension(), settings.integrator, settings.dt, settings.duration);
+  const SceneSettings& s = scene.settings;
+  fmt::print(out, "phase run: {} (dimension {}{}), {}, dt = {} s, duration {} s\n", scene.source,
+             initialDimension, varied ? fmt::format(", up to {}", widest) : "", s.integrator, s.dt,
+             s.duration);
   fmt::print(out, "  steps {}, f evaluations {}, frames {}, wall {:.3g} s ({:.3g}x real time)\n",
              result.stats.steps, result.stats.evaluations, frames, wall,
-             wall > 0 ? settings.duration / wall : 0.0);
+             wall > 0 ? s.duration / wall : 0.0);
+  if (result.scene.contacts + result.scene.born + result.scene.expired > 0) {
+    fmt::print(out, "  contacts {}, particles born {}, expired {}\n", result.scene.contacts,
+               result.scene.born, result.scene.expired);
+  }
   fmt::print(out, "  energy {:.9g} J at the start, {:.9g} J at the end (change {:.3g} J)\n",
              first.total(), last.total(), last.total() - first.total());
-  fmt::print(out, "  wrote {} and {}\n", statesFile.path().string(), energyFile.path().string());
+  fmt::print(out, "  wrote {} and {}\n", (folder / "states.csv").string(),
+             energyFile.path().string());
   return 0;
 }
 

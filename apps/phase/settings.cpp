@@ -1,12 +1,43 @@
 #include "settings.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <stdexcept>
 
 #include "errors.hpp"
 #include "phase/ode/stepper.hpp"
+#include "phase/scene/load_scene.hpp"
 
 namespace phase::cli {
+namespace {
+
+void requirePositive(double value, const char* flag, const char* what) {
+  if (!std::isfinite(value) || value <= 0) {
+    throw UsageError(std::string(flag) + " must be " + what + ", got " + std::to_string(value));
+  }
+}
+
+void check(const SceneSettings& s) {
+  requirePositive(s.dt, "--dt", "a positive finite step in seconds");
+  if (!std::isfinite(s.duration) || s.duration < 0) {
+    throw UsageError("--duration must be finite and not negative, got " +
+                     std::to_string(s.duration));
+  }
+  requirePositive(s.fps, "--fps", "positive and finite");
+  requirePositive(s.rtol, "--rtol", "a positive finite tolerance");
+  requirePositive(s.atol, "--atol", "a positive finite tolerance");
+  try {
+    (void)makeStepper(s.integrator);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+}
+
+}  // namespace
+
+bool isSceneFile(const std::string& system) {
+  return system.ends_with(".toml") || system.find('/') != std::string::npos;
+}
 
 Parameters parseAssignments(const std::vector<std::string>& assignments) {
   Parameters parameters;
@@ -32,41 +63,45 @@ Parameters parseAssignments(const std::vector<std::string>& assignments) {
   return parameters;
 }
 
-void validate(const SimulationSettings& s) {
-  if (!std::isfinite(s.dt) || s.dt <= 0) {
-    throw UsageError("--dt must be a positive finite step in seconds, got " + std::to_string(s.dt));
+Scene loadSimulation(const SimulationSettings& settings) {
+  // Numbers given on the command line are checked first, whatever the scene says.
+  check(settings.values);
+  Scene scene;
+  if (isSceneFile(settings.system)) {
+    if (!settings.assignments.empty()) {
+      throw UsageError("--set applies to built-in systems; edit the scene file '" +
+                       settings.system + "' instead");
+    }
+    try {
+      scene = loadScene(settings.system);
+    } catch (const SceneError& e) {
+      throw UsageError(e.what());
+    }
+  } else {
+    try {
+      scene = builtinScene(settings.system, parseAssignments(settings.assignments));
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(e.what());
+    }
+    // A built-in system takes every run setting from the command line, defaults included.
+    scene.settings = settings.values;
   }
-  if (!std::isfinite(s.duration) || s.duration < 0) {
-    throw UsageError("--duration must be finite and not negative, got " +
-                     std::to_string(s.duration));
-  }
-  if (!std::isfinite(s.fps) || s.fps <= 0) {
-    throw UsageError("--fps must be positive and finite, got " + std::to_string(s.fps));
-  }
+  SceneSettings& s = scene.settings;
+  const SceneSettings& v = settings.values;
+  auto given = [&](const char* key) { return settings.given.count(key) > 0; };
+  if (given("integrator")) s.integrator = v.integrator;
+  if (given("dt")) s.dt = v.dt;
+  if (given("rtol")) s.rtol = v.rtol;
+  if (given("atol")) s.atol = v.atol;
+  if (given("duration")) s.duration = v.duration;
+  if (given("fps")) s.fps = v.fps;
+  if (given("output")) s.output = v.output;
   try {
-    (void)makeStepper(s.integrator);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(e.what());
+    check(s);
+  } catch (const UsageError& e) {
+    throw UsageError(scene.source + ": " + e.what());
   }
-}
-
-std::unique_ptr<PhysicalSystem> buildSystem(const SimulationSettings& s) {
-  const Parameters parameters = parseAssignments(s.assignments);
-  try {
-    return makeBuiltinSystem(s.system, parameters);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(e.what());
-  }
-}
-
-std::vector<double> frameTimes(double duration, double fps) {
-  std::vector<double> times;
-  const auto frames = static_cast<std::size_t>(std::floor(duration * fps * (1 + 1e-12)));
-  for (std::size_t k = 0; k <= frames; ++k)
-    times.push_back(static_cast<double>(k) / fps);
-  if (times.back() > duration) times.back() = duration;
-  if (times.back() < duration * (1 - 1e-12)) times.push_back(duration);
-  return times;
+  return scene;
 }
 
 }  // namespace phase::cli

@@ -1,33 +1,31 @@
 #pragma once
-// What `phase run` and `phase compare` are asked to simulate, and its validation.
-#include <memory>
+// What `phase run` and `phase compare` are asked to simulate: a built-in system or a scene
+// file, with command-line values that override the scene's own.
+#include <set>
 #include <string>
 #include <vector>
 
-#include "phase/particles/physical_system.hpp"
-#include "phase/particles/systems.hpp"
+#include "phase/scene/builtin_scenes.hpp"
+#include "phase/scene/scene.hpp"
 
 namespace phase::cli {
 
 struct SimulationSettings {
-  std::string system{kDefaultSystem};
-  std::vector<std::string> assignments;  ///< --set name=value
-  std::string integrator = "rk4";
-  double dt = 1e-3;     ///< s
-  double duration = 5;  ///< s
-  double fps = 30;      ///< frames per simulated second
+  std::string system{kDefaultSystem};    ///< a built-in system's name or a scene file
+  std::vector<std::string> assignments;  ///< --set name=value (built-in systems)
+  SceneSettings values;                  ///< the command line's values...
+  std::set<std::string> given;           ///< ...of which these were given: "dt", "fps", ...
 };
+
+/// True when `system` names a scene file rather than a built-in system.
+bool isSceneFile(const std::string& system);
 
 /// "name=value" pairs to parameters; throws UsageError for a malformed one.
 Parameters parseAssignments(const std::vector<std::string>& assignments);
 
-/// Checks the numbers and the integrator name; throws UsageError naming the first problem.
-void validate(const SimulationSettings& settings);
-
-/// The built system; throws UsageError for an unknown system or parameter or a bad value.
-std::unique_ptr<PhysicalSystem> buildSystem(const SimulationSettings& settings);
-
-/// 0, 1/fps, 2/fps, ... up to the duration, the duration itself always included.
-std::vector<double> frameTimes(double duration, double fps);
+/// The scene (loaded from the file, or the built-in system), with the given command-line
+/// values applied over its own, checked. Throws UsageError naming the first problem: an unknown
+/// system or parameter, a scene file error (file:line:column), a bad number or integrator.
+Scene loadSimulation(const SimulationSettings& settings);
 
 }  // namespace phase::cli

@@ -14,11 +14,13 @@ AnchorSpring::AnchorSpring(std::size_t particle, const Vec3& anchor, double stif
 }
 
 void AnchorSpring::accumulate(const ParticleState& state, double, ForceAccumulator& forces) const {
+  if (!attached()) return;
   forces.add(particle_, detail::springForce(state.position(particle_) - anchor_,
                                             state.velocity(particle_), ks_, kd_, rest_));
 }
 
 double AnchorSpring::potentialEnergy(const ParticleState& state) const {
+  if (!attached()) return 0;
   return detail::springEnergy(state.position(particle_) - anchor_, ks_, rest_);
 }
 
@@ -28,6 +30,10 @@ void AnchorSpring::checkIndices(std::size_t particleCount) const {
                                 ", past the last (" + std::to_string(particleCount) +
                                 " particles)");
   }
+}
+
+void AnchorSpring::particlesRemoved(std::span<const std::size_t> newIndex) {
+  if (attached()) particle_ = newIndex[particle_];
 }
 
 }  // namespace phase

@@ -21,6 +21,7 @@ std::size_t ParticleSystem::addParticle(const Particle& p) {
   mass_.push_back(p.mass);
   inverseMass_.push_back(1.0 / p.mass);
   pinned_.push_back(p.pinned ? 1 : 0);
+  expiresAt_.push_back(p.expiresAt);
   return mass_.size() - 1;
 }
 
@@ -34,6 +35,76 @@ void ParticleSystem::setPinned(std::size_t i, bool pinned) {
   if (i >= particleCount()) throw std::out_of_range("particle index out of range");
   pinned_[i] = pinned ? 1 : 0;
   if (pinned) std::fill_n(state_.begin() + static_cast<std::ptrdiff_t>(6 * i + 3), 3, 0.0);
+}
+
+void ParticleSystem::setPosition(std::size_t i, const Vec3& position) {
+  if (i >= particleCount()) throw std::out_of_range("particle index out of range");
+  Eigen::Map<Vec3>(state_.data() + kParticleStride * i) = position;
+}
+
+void ParticleSystem::setVelocity(std::size_t i, const Vec3& velocity) {
+  if (i >= particleCount()) throw std::out_of_range("particle index out of range");
+  Eigen::Map<Vec3>(state_.data() + kParticleStride * i + 3) = pinned_[i] ? Vec3::Zero() : velocity;
+}
+
+std::size_t ParticleSystem::removeExpired(double t) {
+  std::vector<std::size_t> expired;
+  for (std::size_t i = 0; i < particleCount(); ++i) {
+    if (expiresAt_[i] <= t) expired.push_back(i);
+  }
+  if (!expired.empty()) removeParticles(expired);
+  return expired.size();
+}
+
+void ParticleSystem::removeParticles(std::vector<std::size_t> indices) {
+  const std::size_t n = particleCount();
+  std::vector<std::size_t> newIndex(n, 0);
+  for (std::size_t i : indices) {
+    if (i >= n) throw std::out_of_range("removeParticles: index out of range");
+    newIndex[i] = Force::kRemoved;
+  }
+  // Compact every per-particle array in place, keeping the order of the survivors.
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (newIndex[i] == Force::kRemoved) continue;
+    newIndex[i] = kept;
+    std::copy_n(state_.begin() + static_cast<std::ptrdiff_t>(kParticleStride * i), kParticleStride,
+                state_.begin() + static_cast<std::ptrdiff_t>(kParticleStride * kept));
+    mass_[kept] = mass_[i];
+    inverseMass_[kept] = inverseMass_[i];
+    pinned_[kept] = pinned_[i];
+    expiresAt_[kept] = expiresAt_[i];
+    ++kept;
+  }
+  state_.resize(kParticleStride * kept);
+  mass_.resize(kept);
+  inverseMass_.resize(kept);
+  pinned_.resize(kept);
+  expiresAt_.resize(kept);
+  std::erase_if(triangles_, [&](const Triangle& tri) {
+    return newIndex[tri[0]] == Force::kRemoved || newIndex[tri[1]] == Force::kRemoved ||
+           newIndex[tri[2]] == Force::kRemoved;
+  });
+  for (Triangle& tri : triangles_) {
+    for (auto& v : tri)
+      v = static_cast<std::uint32_t>(newIndex[v]);
+  }
+  for (auto& force : forces_)
+    force->particlesRemoved(newIndex);
+}
+
+void ParticleSystem::addTriangle(const Triangle& triangle) {
+  for (auto v : triangle) {
+    if (v >= particleCount()) {
+      throw std::invalid_argument("triangle names particle " + std::to_string(v) +
+                                  ", past the last (" + std::to_string(particleCount()) +
+                                  " particles)");
+    }
+  }
+  if (triangle[0] == triangle[1] || triangle[1] == triangle[2] || triangle[0] == triangle[2]) {
+    throw std::invalid_argument("triangle has a repeated corner");
+  }
+  triangles_.push_back(triangle);
 }
 
 void ParticleSystem::addForceImpl(std::unique_ptr<Force> force) {

@@ -44,4 +44,14 @@ void Springs::checkIndices(std::size_t particleCount) const {
   }
 }
 
+void Springs::particlesRemoved(std::span<const std::size_t> newIndex) {
+  std::erase_if(springs_, [&](const Spring& s) {
+    return newIndex[s.i] == kRemoved || newIndex[s.j] == kRemoved;
+  });
+  for (Spring& s : springs_) {
+    s.i = static_cast<std::uint32_t>(newIndex[s.i]);
+    s.j = static_cast<std::uint32_t>(newIndex[s.j]);
+  }
+}
+
 }  // namespace phase

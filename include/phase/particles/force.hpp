@@ -5,6 +5,7 @@
 /// system sums them. One force per header under forces/.
 
 #include <cstddef>
+#include <span>
 #include <string_view>
 
 #include "phase/particles/particle_state.hpp"
@@ -26,6 +27,11 @@ class Force {
 
   /// Throws std::invalid_argument if the force names a particle index >= particleCount.
   virtual void checkIndices(std::size_t particleCount) const { (void)particleCount; }
+
+  /// Particles were removed: newIndex[i] is particle i's new index, or kRemoved. A force that
+  /// names particles drops the parts that refer to removed ones and renumbers the rest.
+  virtual void particlesRemoved(std::span<const std::size_t> newIndex) { (void)newIndex; }
+  static constexpr std::size_t kRemoved = static_cast<std::size_t>(-1);
 
   virtual std::string_view name() const = 0;
 };

@@ -4,6 +4,7 @@
 /// each: particle i's position is X[6i .. 6i+2], its velocity X[6i+3 .. 6i+5].
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstddef>
 #include <span>
 

@@ -5,7 +5,9 @@
 /// State layout: [x1, v1, x2, v2, ...], 6N contiguous doubles. f(X, t) = [v1, F1/m1, ...],
 /// where F_i sums every force's share; a pinned particle has zero derivative.
 
+#include <array>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -20,7 +22,12 @@ struct Particle {
   Vec3 velocity = Vec3::Zero();  ///< m/s
   double mass = 1;               ///< kg, > 0
   bool pinned = false;           ///< a pinned particle never moves
+  /// Simulated time (s) at which the particle is removed by removeExpired(); never by default.
+  double expiresAt = std::numeric_limits<double>::infinity();
 };
+
+/// Three particle indices of a surface triangle (cloth), counter-clockwise seen from its front.
+using Triangle = std::array<std::uint32_t, 3>;
 
 class ParticleSystem : public PhysicalSystem {
  public:
@@ -48,6 +55,21 @@ class ParticleSystem : public PhysicalSystem {
   /// The current state, for reading without a copy.
   std::span<const double> state() const { return state_; }
 
+  /// Moves particle i in the current state (collision response, dragging with the mouse).
+  void setPosition(std::size_t i, const Vec3& position);
+  void setVelocity(std::size_t i, const Vec3& velocity);
+
+  /// Removes the particles whose expiresAt <= t and returns how many. The dimension shrinks;
+  /// forces drop or renumber what referred to them (Force::particlesRemoved).
+  std::size_t removeExpired(double t);
+
+  /// Removes the particles with the given indices (any order, no duplicates).
+  void removeParticles(std::vector<std::size_t> indices);
+
+  /// The surface mesh, for drawing and for aerodynamic forces. Indices must exist.
+  void addTriangle(const Triangle& triangle);
+  const std::vector<Triangle>& triangles() const { return triangles_; }
+
   std::size_t dimension() const override { return state_.size(); }
   void getState(std::span<double> X) const override;
   void setState(std::span<const double> X) override;
@@ -62,6 +84,8 @@ class ParticleSystem : public PhysicalSystem {
   std::vector<double> mass_;
   std::vector<double> inverseMass_;
   std::vector<std::uint8_t> pinned_;
+  std::vector<double> expiresAt_;
+  std::vector<Triangle> triangles_;
   std::vector<std::unique_ptr<Force>> forces_;
 };
 

@@ -10,21 +10,25 @@
 
 namespace phase {
 
-std::unique_ptr<ParticleSystem> makePendulum(const PendulumOptions& o) {
+std::size_t addPendulum(ParticleSystem& system, const PendulumOptions& o, const Vec3& pivot) {
   if (!(o.length > 0) || !std::isfinite(o.length)) {
     throw std::invalid_argument("pendulum: length must be positive");
   }
   if (!std::isfinite(o.angle)) throw std::invalid_argument("pendulum: angle must be finite");
   const double angle = o.angle * std::numbers::pi / 180;
-  auto system = std::make_unique<ParticleSystem>();
   Particle bob;
-  bob.position = o.length * Vec3(std::sin(angle), -std::cos(angle), 0);
+  bob.position = pivot + o.length * Vec3(std::sin(angle), -std::cos(angle), 0);
   bob.mass = o.mass;
-  system->addParticle(bob);
+  const std::size_t index = system.addParticle(bob);
+  system.addForce(std::make_unique<AnchorSpring>(index, pivot, o.stiffness, o.damping, o.length));
+  return index;
+}
+
+std::unique_ptr<ParticleSystem> makePendulum(const PendulumOptions& o) {
+  auto system = std::make_unique<ParticleSystem>();
+  addPendulum(*system, o);
   system->addForce(std::make_unique<Gravity>());
   system->addForce(std::make_unique<ViscousDrag>(o.drag));
-  system->addForce(
-      std::make_unique<AnchorSpring>(0, Vec3::Zero(), o.stiffness, o.damping, o.length));
   return system;
 }
 

@@ -15,7 +15,10 @@ class AnchorSpring final : public Force {
   void accumulate(const ParticleState& state, double t, ForceAccumulator& forces) const override;
   double potentialEnergy(const ParticleState& state) const override;
   void checkIndices(std::size_t particleCount) const override;
+  /// Follows its particle's new index; once the particle is removed the spring does nothing.
+  void particlesRemoved(std::span<const std::size_t> newIndex) override;
   std::string_view name() const override { return "anchor spring"; }
+  bool attached() const { return particle_ != kRemoved; }
 
   void setAnchor(const Vec3& anchor) { anchor_ = anchor; }
   const Vec3& anchor() const { return anchor_; }

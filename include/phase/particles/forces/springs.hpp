@@ -26,6 +26,8 @@ class Springs final : public Force {
   /// Sum of k_s (|l| - r)^2 / 2.
   double potentialEnergy(const ParticleState& state) const override;
   void checkIndices(std::size_t particleCount) const override;
+  /// Drops the springs with a removed end and renumbers the others.
+  void particlesRemoved(std::span<const std::size_t> newIndex) override;
   std::string_view name() const override { return "springs"; }
   const std::vector<Spring>& springs() const { return springs_; }
 

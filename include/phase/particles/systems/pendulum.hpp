@@ -18,8 +18,13 @@ struct PendulumOptions {
   double angle = 10;       ///< degrees from the downward vertical at the start
 };
 
-/// The bob starts at rest at distance `length` from the pivot. Throws std::invalid_argument
-/// for values out of range.
+/// Adds the bob and its spring to the pivot to `system`; returns the bob's index. The bob
+/// starts at rest at distance `length` from the pivot. `drag` is not used here (drag acts on
+/// the whole system). Throws std::invalid_argument for values out of range.
+std::size_t addPendulum(ParticleSystem& system, const PendulumOptions& options,
+                        const Vec3& pivot = Vec3::Zero());
+
+/// A pendulum as a system of its own: addPendulum, gravity and the options' drag.
 std::unique_ptr<ParticleSystem> makePendulum(const PendulumOptions& options = {});
 
 }  // namespace phase

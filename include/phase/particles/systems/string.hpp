@@ -19,9 +19,14 @@ struct StringOptions {
   double angle = 90;       ///< degrees from the downward vertical at the start (90: horizontal)
 };
 
-/// Particle 0 is the pinned top end at the origin; the chain starts straight, at rest length,
-/// at `angle` from the downward vertical, and at rest. Throws std::invalid_argument for values
-/// out of range.
+/// Adds the chain's particles and springs (one Springs force) to `system` and returns the index
+/// of its top particle, placed at `origin` and pinned when `pinTop`. The chain starts straight,
+/// at rest length, at `angle` from the downward vertical, and at rest. `drag` is not used here
+/// (drag acts on the whole system). Throws std::invalid_argument for values out of range.
+std::size_t addString(ParticleSystem& system, const StringOptions& options,
+                      const Vec3& origin = Vec3::Zero(), bool pinTop = true);
+
+/// The String demo as a system of its own: addString, gravity and the options' drag.
 std::unique_ptr<ParticleSystem> makeString(const StringOptions& options = {});
 
 }  // namespace phase

@@ -1,16 +1,17 @@
 #pragma once
 /// \file
 /// The built-in systems by name, with named numeric parameters: what `phase run circle` or
-/// `phase run string --set particles=20` builds.
+/// `phase run string --set particles=20` builds. Each is a scene description filled in from the
+/// parameters and built by the scene loader, so built-in systems and scene files share one
+/// code path.
 
-#include <functional>
 #include <map>
 #include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
 
-#include "phase/particles/physical_system.hpp"
+#include "phase/scene/scene.hpp"
 
 namespace phase {
 
@@ -35,9 +36,12 @@ const std::vector<SystemSpec>& builtinSystems();
 /// The default system: the String demo.
 inline constexpr std::string_view kDefaultSystem = "string";
 
-/// Builds the built-in system `name`. Throws std::invalid_argument for an unknown system
-/// (listing the valid ones), a parameter it does not have (listing its parameters) or a value
-/// out of range.
+/// The built-in system `name` as a scene. Throws std::invalid_argument for an unknown system
+/// (listing the valid ones), a parameter it does not have (listing its parameters), or a value
+/// out of range (naming the parameter).
+Scene builtinScene(std::string_view name, const Parameters& parameters = {});
+
+/// builtinScene(name, parameters).system: the system alone.
 std::unique_ptr<PhysicalSystem> makeBuiltinSystem(std::string_view name,
                                                   const Parameters& parameters = {});
 

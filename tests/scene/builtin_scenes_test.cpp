@@ -5,8 +5,8 @@
 
 #include "phase/ode/integrate.hpp"
 #include "phase/particles/particle_system.hpp"
-#include "phase/particles/systems.hpp"
 #include "phase/particles/systems/pendulum.hpp"
+#include "phase/scene/builtin_scenes.hpp"
 
 namespace phase {
 namespace {

@@ -1,0 +1,22 @@
+#pragma once
+#include "phase/particles/curl_noise.hpp"
+#include "phase/particles/force.hpp"
+
+namespace phase {
+
+/// Air that swirls: adds c u(x, t) to every particle, u a curl-noise velocity field. Together
+/// with ViscousDrag of the same coefficient c the drag becomes -c (v - u), drag against the
+/// moving air rather than still air.
+class Turbulence final : public Force {
+ public:
+  Turbulence(CurlNoise field, double coefficient);
+  void accumulate(const ParticleState& state, double t, ForceAccumulator& forces) const override;
+  std::string_view name() const override { return "turbulence"; }
+  const CurlNoise& field() const { return field_; }
+
+ private:
+  CurlNoise field_;
+  double c_;
+};
+
+}  // namespace phase

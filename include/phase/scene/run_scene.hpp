@@ -1,0 +1,41 @@
+#pragma once
+/// \file
+/// Running a scene from t = 0 to its duration, with a frame observer.
+///
+/// A scene where nothing acts between steps goes through phase::integrate (any method, frames
+/// interpolated). A scene with colliders or emitters runs step by step: after each step the
+/// colliders push particles back out and respond, emitters add particles and expired ones are
+/// removed; the step is rounded down so that a whole number of steps fills each frame, and the
+/// method runs at that fixed step (an adaptive method too).
+
+#include <functional>
+#include <span>
+#include <vector>
+
+#include "phase/ode/integrate.hpp"
+#include "phase/scene/scene.hpp"
+
+namespace phase {
+
+/// Called once per frame with its time and the state then (valid during the call only).
+using FrameObserver = std::function<void(double t, std::span<const double> X)>;
+
+struct SceneRunStats {
+  std::uint64_t contacts = 0;  ///< collider contacts resolved
+  std::uint64_t born = 0;      ///< particles emitted
+  std::uint64_t expired = 0;   ///< particles removed at the end of their lifetime
+};
+
+struct SceneRunResult : IntegrateResult {
+  SceneRunStats scene;
+};
+
+/// 0, 1/fps, 2/fps, ... up to the duration, the duration itself always the last.
+std::vector<double> frameTimes(double duration, double fps);
+
+/// Runs `scene` with its settings. Throws std::invalid_argument for bad settings (an unknown
+/// integrator, dt <= 0, ...). A run that diverges returns status failed with the message
+/// "diverged at t = ..., step ...: try a smaller step or another integrator".
+SceneRunResult runScene(Scene& scene, const FrameObserver& frame);
+
+}  // namespace phase

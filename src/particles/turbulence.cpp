@@ -1,0 +1,18 @@
+#include "phase/particles/forces/turbulence.hpp"
+
+#include <stdexcept>
+
+namespace phase {
+
+Turbulence::Turbulence(CurlNoise field, double coefficient)
+    : field_(std::move(field)), c_(coefficient) {
+  if (!(coefficient >= 0)) throw std::invalid_argument("turbulence: coefficient must be >= 0");
+}
+
+void Turbulence::accumulate(const ParticleState& state, double t, ForceAccumulator& forces) const {
+  for (std::size_t i = 0; i < state.size(); ++i) {
+    forces.add(i, c_ * field_.velocity(state.position(i), t));
+  }
+}
+
+}  // namespace phase

@@ -1,0 +1,376 @@
+// Scene files: TOML tables -> a Scene. Every table is read through a TableReader, so every
+// mistake is reported with its file, line and column, and an unknown key is an error.
+#include "phase/scene/load_scene.hpp"
+
+#include <numbers>
+#include <toml++/toml.h>
+
+#include "phase/particles/colliders/plane_collider.hpp"
+#include "phase/particles/colliders/sphere_collider.hpp"
+#include "phase/particles/forces/aerodynamics.hpp"
+#include "phase/particles/forces/anchor_spring.hpp"
+#include "phase/particles/forces/gravity.hpp"
+#include "phase/particles/forces/springs.hpp"
+#include "phase/particles/forces/turbulence.hpp"
+#include "phase/particles/forces/viscous_drag.hpp"
+#include "phase/particles/systems/circle.hpp"
+#include "phase/particles/systems/cloth.hpp"
+#include "phase/particles/systems/pendulum.hpp"
+#include "phase/particles/systems/string.hpp"
+#include "table_reader.hpp"
+
+namespace phase {
+namespace {
+
+using detail::Range;
+using detail::TableReader;
+
+constexpr double kDegrees = std::numbers::pi / 180;
+
+/// Calls `each` with a reader for every table of the array of tables `key` ([[key]]).
+template <class F>
+void forEachTable(TableReader& root, std::string_view key, F each) {
+  const toml::array* list = root.array(key);
+  if (!list) return;
+  int index = 0;
+  for (const toml::node& node : *list) {
+    const std::string context = "[[" + std::string(key) + "]] #" + std::to_string(++index);
+    if (!node.is_table()) root.fail(node, std::string(key) + ": expected [[" + std::string(key) + "]] tables");
+    TableReader reader(*node.as_table(), context, root.source());
+    each(reader);
+    reader.finish();
+  }
+}
+
+/// Runs `body` and turns the std::invalid_argument a builder throws into a located error.
+template <class F>
+void located(const TableReader& reader, F body) {
+  try {
+    body();
+  } catch (const std::invalid_argument& e) {
+    reader.failHere(std::string(": ") + e.what());
+  }
+}
+
+void readSimulation(TableReader& root, Scene& scene) {
+  const toml::table* t = root.table("simulation");
+  if (!t) return;
+  TableReader r(*t, "[simulation]", root.source());
+  SceneSettings& s = scene.settings;
+  s.integrator = r.text("integrator", s.integrator);
+  s.dt = r.number("dt", s.dt, Range::positive);
+  s.rtol = r.number("rtol", s.rtol, Range::positive);
+  s.atol = r.number("atol", s.atol, Range::positive);
+  s.duration = r.number("duration", s.duration, Range::nonNegative);
+  s.fps = r.number("fps", s.fps, Range::positive);
+  r.finish();
+}
+
+void readOutput(TableReader& root, Scene& scene) {
+  const toml::table* t = root.table("output");
+  if (!t) return;
+  TableReader r(*t, "[output]", root.source());
+  scene.settings.output = r.text("folder", scene.settings.output);
+  r.finish();
+}
+
+SpringFamily readFamily(TableReader& cloth, std::string_view key, SpringFamily family) {
+  const toml::table* t = cloth.table(key);
+  if (!t) return family;
+  TableReader r(*t, cloth.context() + "." + std::string(key), cloth.source());
+  family.stiffness = r.number("stiffness", family.stiffness, Range::positive);
+  family.damping = r.number("damping", family.damping, Range::nonNegative);
+  r.finish();
+  return family;
+}
+
+void readString(TableReader& r, ParticleSystem& system) {
+  StringOptions o;
+  o.particles = r.whole("particles", o.particles, 2);
+  o.mass = r.number("mass", o.mass, Range::positive);
+  o.stiffness = r.number("stiffness", o.stiffness, Range::positive);
+  o.damping = r.number("damping", o.damping, Range::nonNegative);
+  o.length = r.number("length", o.length, Range::positive);
+  o.angle = r.number("angle", o.angle);
+  const Vec3 origin = r.vector("origin", Vec3::Zero());
+  const bool pinTop = r.boolean("pin_top", true);
+  located(r, [&] { addString(system, o, origin, pinTop); });
+}
+
+void readPendulum(TableReader& r, ParticleSystem& system) {
+  PendulumOptions o;
+  o.mass = r.number("mass", o.mass, Range::positive);
+  o.stiffness = r.number("stiffness", o.stiffness, Range::positive);
+  o.damping = r.number("damping", o.damping, Range::nonNegative);
+  o.length = r.number("length", o.length, Range::positive);
+  o.angle = r.number("angle", o.angle);
+  const Vec3 pivot = r.vector("pivot", Vec3::Zero());
+  located(r, [&] { addPendulum(system, o, pivot); });
+}
+
+void readCloth(TableReader& r, ParticleSystem& system) {
+  ClothOptions o;
+  o.columns = r.whole("columns", o.columns, 2);
+  o.rows = r.whole("rows", o.rows, 2);
+  o.width = r.number("width", o.width, Range::positive);
+  o.height = r.number("height", o.height, Range::positive);
+  o.mass = r.number("mass", o.mass, Range::positive);
+  o.structural = readFamily(r, "structural", o.structural);
+  o.shear = readFamily(r, "shear", o.shear);
+  o.flex = readFamily(r, "flex", o.flex);
+  o.origin = r.vector("origin", o.origin);
+  o.orientation = r.text("orientation", o.orientation);
+  if (o.orientation != "vertical" && o.orientation != "horizontal") {
+    r.failHere("orientation: expected \"vertical\" or \"horizontal\", got \"" + o.orientation +
+               "\"");
+  }
+  o.pin = r.text("pin", o.pin);
+  if (const toml::array* pins = r.array("pinned")) {
+    const std::size_t count = static_cast<std::size_t>(o.rows * o.columns);
+    for (const toml::node& n : *pins) {
+      const auto i = n.value<std::int64_t>();
+      if (!n.is_integer() || !i || *i < 0 || static_cast<std::size_t>(*i) >= count) {
+        r.fail(n, "pinned: index past the last particle (the cloth has " +
+                      std::to_string(count) + " particles, indices 0.." +
+                      std::to_string(count - 1) + ")");
+      }
+      o.pinnedIndices.push_back(static_cast<std::size_t>(*i));
+    }
+  }
+  located(r, [&] { addCloth(system, o); });
+}
+
+void readPoints(TableReader& r, ParticleSystem& system) {
+  const toml::array* positions = r.array("positions");
+  if (!positions) r.failHere("is missing the required key 'positions'");
+  const double mass = r.number("mass", 1.0, Range::positive);
+  const std::size_t first = system.particleCount();
+  for (const toml::node& n : *positions) {
+    const toml::array* a = n.as_array();
+    if (!a || a->size() != 3) r.fail(n, "positions: expected [x, y, z] arrays");
+    Particle p;
+    for (int i = 0; i < 3; ++i) {
+      const auto x = a->get(static_cast<std::size_t>(i))->value<double>();
+      if (!x) r.fail(n, "positions: expected numbers");
+      p.position[i] = *x;
+    }
+    p.mass = mass;
+    system.addParticle(p);
+  }
+  if (const toml::array* velocities = r.array("velocities")) {
+    if (velocities->size() != positions->size()) {
+      r.fail(*velocities, "velocities: expected one per position (" +
+                              std::to_string(positions->size()) + ")");
+    }
+    for (std::size_t k = 0; k < velocities->size(); ++k) {
+      const toml::array* a = velocities->get(k)->as_array();
+      if (!a || a->size() != 3) r.fail(*velocities->get(k), "velocities: expected [x, y, z] arrays");
+      Vec3 v;
+      for (int i = 0; i < 3; ++i) v[i] = a->get(static_cast<std::size_t>(i))->value<double>().value_or(0);
+      system.setVelocity(first + k, v);
+    }
+  }
+  if (const toml::array* pins = r.array("pinned")) {
+    for (const toml::node& n : *pins) {
+      const auto i = n.value<std::int64_t>();
+      if (!n.is_integer() || !i || *i < 0 || static_cast<std::size_t>(*i) >= positions->size()) {
+        r.fail(n, "pinned: index past the last point (" + std::to_string(positions->size()) +
+                      " points)");
+      }
+      system.setPinned(first + static_cast<std::size_t>(*i), true);
+    }
+  }
+}
+
+void readEmitter(TableReader& r, Scene& scene, unsigned index) {
+  EmitterOptions o;
+  o.position = r.vector("position", o.position);
+  o.radius = r.number("radius", o.radius, Range::nonNegative);
+  o.rate = r.requiredNumber("rate", Range::nonNegative);
+  o.lifetime = r.requiredNumber("lifetime", Range::positive);
+  o.velocity = r.vector("velocity", o.velocity);
+  o.spread = r.number("spread", o.spread, Range::nonNegative);
+  o.mass = r.number("mass", o.mass, Range::positive);
+  o.seed = static_cast<unsigned>(r.whole("seed", static_cast<int>(index), 0));
+  located(r, [&] { scene.emitters.emplace_back(o); });
+}
+
+MotionPath readMotion(TableReader& sphere, const Vec3& center) {
+  const toml::table* t = sphere.table("motion");
+  if (!t) return MotionPath::fixed(center);
+  TableReader r(*t, sphere.context() + ".motion", sphere.source());
+  const std::string type = r.requiredText("type");
+  MotionPath path;
+  if (type == "fixed") {
+    path = MotionPath::fixed(center);
+  } else if (type == "oscillate") {
+    const Vec3 amplitude = r.requiredVector("amplitude");
+    const double period = r.requiredNumber("period", Range::positive);
+    const double phase = r.number("phase", 0);
+    path = MotionPath::oscillate(center, amplitude, period, phase);
+  } else if (type == "swing") {
+    const Vec3 pivot = r.requiredVector("pivot");
+    const double length = r.requiredNumber("length", Range::positive);
+    const double angle = r.requiredNumber("angle") * kDegrees;
+    const double period = r.requiredNumber("period", Range::positive);
+    path = MotionPath::swing(pivot, length, angle, period);
+  } else {
+    r.failHere("type: expected \"fixed\", \"oscillate\" or \"swing\", got \"" + type + "\"");
+  }
+  r.finish();
+  return path;
+}
+
+void readCollider(TableReader& r, Scene& scene) {
+  const std::string type = r.requiredText("type");
+  ContactMaterial m;
+  m.restitution = r.number("restitution", m.restitution, Range::unit);
+  m.friction = r.number("friction", m.friction, Range::nonNegative);
+  if (type == "plane") {
+    const Vec3 point = r.vector("point", Vec3::Zero());
+    const Vec3 normal = r.vector("normal", Vec3(0, 1, 0));
+    if (normal.norm() == 0) r.failHere("normal: must not be the zero vector");
+    scene.colliders.add(std::make_unique<PlaneCollider>(point, normal, m));
+  } else if (type == "sphere") {
+    const double radius = r.requiredNumber("radius", Range::positive);
+    const Vec3 center = r.vector("center", Vec3::Zero());
+    MotionPath path = readMotion(r, center);
+    scene.colliders.add(std::make_unique<SphereCollider>(std::move(path), radius, m));
+  } else {
+    r.failHere("type: expected \"plane\" or \"sphere\", got \"" + type + "\"");
+  }
+}
+
+void readForces(TableReader& root, ParticleSystem& system) {
+  Vec3 g(0, -9.81, 0);
+  bool gravity = true;
+  if (const toml::table* t = root.table("gravity")) {
+    TableReader r(*t, "[gravity]", root.source());
+    g = r.vector("acceleration", g);
+    gravity = r.boolean("enabled", true);
+    r.finish();
+  }
+  if (gravity) system.addForce(std::make_unique<Gravity>(g));
+  if (const toml::table* t = root.table("drag")) {
+    TableReader r(*t, "[drag]", root.source());
+    const double c = r.number("coefficient", 0, Range::nonNegative);
+    r.finish();
+    if (c > 0) system.addForce(std::make_unique<ViscousDrag>(c));
+  }
+  if (const toml::table* t = root.table("buoyancy")) {
+    TableReader r(*t, "[buoyancy]", root.source());
+    const Vec3 lift = r.requiredVector("acceleration");
+    r.finish();
+    system.addForce(std::make_unique<Gravity>(lift, "buoyancy"));
+  }
+  if (const toml::table* t = root.table("turbulence")) {
+    TableReader r(*t, "[turbulence]", root.source());
+    const double speed = r.requiredNumber("speed", Range::nonNegative);
+    const double scale = r.number("scale", 0.5, Range::positive);
+    const double coefficient = r.number("coefficient", 0.01, Range::nonNegative);
+    const int modes = r.whole("modes", 8, 1);
+    const double period = r.number("period", 2, Range::positive);
+    const int seed = r.whole("seed", 1, 0);
+    r.finish();
+    system.addForce(std::make_unique<Turbulence>(
+        CurlNoise(speed, scale, modes, period, static_cast<unsigned>(seed)), coefficient));
+  }
+  if (const toml::table* t = root.table("wind")) {
+    TableReader r(*t, "[wind]", root.source());
+    WindField wind;
+    wind.velocity = r.vector("velocity", wind.velocity);
+    wind.gustAmplitude = r.number("gust_amplitude", wind.gustAmplitude, Range::nonNegative);
+    wind.gustPeriod = r.number("gust_period", wind.gustPeriod, Range::positive);
+    wind.gustWavelength = r.number("gust_wavelength", wind.gustWavelength, Range::positive);
+    Aerodynamics::Coefficients c;
+    c.density = r.number("density", c.density, Range::positive);
+    c.drag = r.number("drag_coefficient", c.drag, Range::nonNegative);
+    c.lift = r.number("lift_coefficient", c.lift, Range::nonNegative);
+    r.finish();
+    if (system.triangles().empty()) {
+      r.failHere("acts on cloth triangles, but the scene has no [[cloth]]");
+    }
+    system.addForce(std::make_unique<Aerodynamics>(system.triangles(), wind, c));
+  }
+}
+
+Scene build(const toml::table& document, const std::string& source) {
+  Scene scene;
+  scene.source = source;
+  TableReader root(document, "the scene", source);
+  readSimulation(root, scene);
+  readOutput(root, scene);
+
+  if (const toml::table* t = root.table("circle")) {
+    TableReader r(*t, "[circle]", source);
+    const double radius = r.number("radius", 1, Range::positive);
+    r.finish();
+    for (const char* other : {"string", "pendulum", "cloth", "points", "emitter", "collider",
+                              "gravity", "drag", "wind", "buoyancy", "turbulence"}) {
+      if (root.has(other)) {
+        root.fail(*document.get(other),
+                  std::string("[circle] is not a particle system: it cannot have [") + other + "]");
+      }
+    }
+    scene.system = std::make_unique<CircleSystem>(radius);
+    root.finish();
+    return scene;
+  }
+
+  auto particles = std::make_unique<ParticleSystem>();
+  forEachTable(root, "string", [&](TableReader& r) { readString(r, *particles); });
+  forEachTable(root, "pendulum", [&](TableReader& r) { readPendulum(r, *particles); });
+  forEachTable(root, "cloth", [&](TableReader& r) { readCloth(r, *particles); });
+  forEachTable(root, "points", [&](TableReader& r) { readPoints(r, *particles); });
+  unsigned emitters = 0;
+  forEachTable(root, "emitter", [&](TableReader& r) { readEmitter(r, scene, ++emitters); });
+  forEachTable(root, "collider", [&](TableReader& r) { readCollider(r, scene); });
+  readForces(root, *particles);
+  root.finish();
+  if (particles->particleCount() == 0 && scene.emitters.empty()) {
+    throw SceneError(source, 0, 0,
+                     "the scene has no particles: add a [[string]], [[cloth]], [[pendulum]], "
+                     "[[points]] or [[emitter]], or a [circle]");
+  }
+  scene.particles = particles.get();
+  scene.system = std::move(particles);
+  return scene;
+}
+
+}  // namespace
+
+Scene parseScene(std::string_view text, std::string_view sourceName) {
+  toml::table document;
+  try {
+    document = toml::parse(text, sourceName);
+  } catch (const toml::parse_error& e) {
+    const auto& begin = e.source().begin;
+    throw SceneError(std::string(sourceName), begin.line, begin.column,
+                     std::string(e.description()));
+  }
+  return build(document, std::string(sourceName));
+}
+
+Scene loadScene(const std::filesystem::path& path) {
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error)) {
+    throw SceneError(path.string(), 0, 0, "cannot read the scene file: no such file");
+  }
+  toml::table document;
+  try {
+    document = toml::parse_file(path.string());
+  } catch (const toml::parse_error& e) {
+    const auto& begin = e.source().begin;
+    throw SceneError(path.string(), begin.line, begin.column, std::string(e.description()));
+  }
+  return build(document, path.string());
+}
+
+namespace detail {
+/// For builtin_scenes.cpp: build from a table made in code.
+Scene buildScene(const toml::table& document, const std::string& source) {
+  return build(document, source);
+}
+}  // namespace detail
+
+}  // namespace phase

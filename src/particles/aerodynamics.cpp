@@ -54,8 +54,8 @@ void Aerodynamics::checkIndices(std::size_t particleCount) const {
   for (const Triangle& tri : triangles_) {
     for (auto v : tri) {
       if (v >= particleCount) {
-        throw std::invalid_argument("aerodynamics: triangle names particle " +
-                                    std::to_string(v) + ", past the last");
+        throw std::invalid_argument("aerodynamics: triangle names particle " + std::to_string(v) +
+                                    ", past the last");
       }
     }
   }
@@ -67,7 +67,8 @@ void Aerodynamics::particlesRemoved(std::span<const std::size_t> newIndex) {
            newIndex[tri[2]] == kRemoved;
   });
   for (Triangle& tri : triangles_) {
-    for (auto& v : tri) v = static_cast<std::uint32_t>(newIndex[v]);
+    for (auto& v : tri)
+      v = static_cast<std::uint32_t>(newIndex[v]);
   }
 }
 

@@ -2,10 +2,10 @@
 // the scene loader, the same code path as a scene file.
 #include "phase/scene/builtin_scenes.hpp"
 
+#include <toml++/toml.h>
 #include <cmath>
 #include <functional>
 #include <stdexcept>
-#include <toml++/toml.h>
 
 #include "phase/particles/systems/pendulum.hpp"
 #include "phase/particles/systems/string.hpp"
@@ -54,25 +54,25 @@ const std::vector<Builtin>& builtins() {
                     [](const Parameters& v) {
                       return toml::table{{"circle", group(v, {"radius"})}};
                     }});
-    list.push_back(
-        {{"pendulum",
-          "one particle on a stiff spring to a fixed pivot, under gravity",
-          {{"mass", p.mass, "kg (> 0)"},
-           {"stiffness", p.stiffness, "N/m of the spring (> 0)"},
-           {"damping", p.damping, "N s/m along the spring (>= 0)"},
-           {"drag", p.drag, "kg/s viscous drag (>= 0)"},
-           {"length", p.length, "m, rest length of the spring (> 0)"},
-           {"angle", p.angle, "degrees from the vertical at the start"}}},
-         [](const Parameters& v) {
-           toml::table scene{{"pendulum", toml::array{group(
-                                              v, {"mass", "stiffness", "damping", "length",
-                                                  "angle"})}}};
-           return withDrag(std::move(scene), v.find("drag")->second);
-         }});
+    list.push_back({{"pendulum",
+                     "one particle on a stiff spring to a fixed pivot, under gravity",
+                     {{"mass", p.mass, "kg (> 0)"},
+                      {"stiffness", p.stiffness, "N/m of the spring (> 0)"},
+                      {"damping", p.damping, "N s/m along the spring (>= 0)"},
+                      {"drag", p.drag, "kg/s viscous drag (>= 0)"},
+                      {"length", p.length, "m, rest length of the spring (> 0)"},
+                      {"angle", p.angle, "degrees from the vertical at the start"}}},
+                    [](const Parameters& v) {
+                      toml::table scene{
+                          {"pendulum", toml::array{group(v, {"mass", "stiffness", "damping",
+                                                             "length", "angle"})}}};
+                      return withDrag(std::move(scene), v.find("drag")->second);
+                    }});
     list.push_back(
         {{"string",
           "the String demo: a chain of masses on springs, top end pinned, under gravity",
-          {{"particles", static_cast<double>(s.particles), "masses, the pinned top included (>= 2)"},
+          {{"particles", static_cast<double>(s.particles),
+            "masses, the pinned top included (>= 2)"},
            {"mass", s.mass, "kg per particle (> 0)"},
            {"stiffness", s.stiffness, "N/m per spring (> 0)"},
            {"damping", s.damping, "N s/m per spring (>= 0)"},
@@ -80,9 +80,8 @@ const std::vector<Builtin>& builtins() {
            {"length", s.length, "m, total rest length (> 0)"},
            {"angle", s.angle, "degrees from the vertical at the start (90: horizontal)"}}},
          [](const Parameters& v) {
-           toml::table scene{
-               {"string", toml::array{group(v, {"particles", "mass", "stiffness", "damping",
-                                                "length", "angle"})}}};
+           toml::table scene{{"string", toml::array{group(v, {"particles", "mass", "stiffness",
+                                                              "damping", "length", "angle"})}}};
            return withDrag(std::move(scene), v.find("drag")->second);
          }});
     return list;
@@ -95,7 +94,8 @@ const std::vector<Builtin>& builtins() {
 const std::vector<SystemSpec>& builtinSystems() {
   static const std::vector<SystemSpec> specs = [] {
     std::vector<SystemSpec> all;
-    for (const auto& b : builtins()) all.push_back(b.spec);
+    for (const auto& b : builtins())
+      all.push_back(b.spec);
     return all;
   }();
   return specs;
@@ -108,17 +108,20 @@ Scene builtinScene(std::string_view name, const Parameters& parameters) {
   }
   if (!builtin) {
     std::string valid;
-    for (const auto& b : builtins()) valid += (valid.empty() ? "" : ", ") + b.spec.name;
+    for (const auto& b : builtins())
+      valid += (valid.empty() ? "" : ", ") + b.spec.name;
     throw std::invalid_argument("unknown system '" + std::string(name) +
                                 "'; valid systems: " + valid);
   }
   const SystemSpec& spec = builtin->spec;
   Parameters values;
-  for (const auto& p : spec.parameters) values[p.name] = p.defaultValue;
+  for (const auto& p : spec.parameters)
+    values[p.name] = p.defaultValue;
   for (const auto& [key, value] : parameters) {
     if (!values.contains(key)) {
       std::string valid;
-      for (const auto& p : spec.parameters) valid += (valid.empty() ? "" : ", ") + p.name;
+      for (const auto& p : spec.parameters)
+        valid += (valid.empty() ? "" : ", ") + p.name;
       throw std::invalid_argument("system '" + spec.name + "' has no parameter '" + key +
                                   "'; its parameters: " + valid);
     }

@@ -2,8 +2,8 @@
 // mistake is reported with its file, line and column, and an unknown key is an error.
 #include "phase/scene/load_scene.hpp"
 
-#include <numbers>
 #include <toml++/toml.h>
+#include <numbers>
 
 #include "phase/particles/colliders/plane_collider.hpp"
 #include "phase/particles/colliders/sphere_collider.hpp"
@@ -35,7 +35,8 @@ void forEachTable(TableReader& root, std::string_view key, F each) {
   int index = 0;
   for (const toml::node& node : *list) {
     const std::string context = "[[" + std::string(key) + "]] #" + std::to_string(++index);
-    if (!node.is_table()) root.fail(node, std::string(key) + ": expected [[" + std::string(key) + "]] tables");
+    if (!node.is_table())
+      root.fail(node, std::string(key) + ": expected [[" + std::string(key) + "]] tables");
     TableReader reader(*node.as_table(), context, root.source());
     each(reader);
     reader.finish();
@@ -48,7 +49,7 @@ void located(const TableReader& reader, F body) {
   try {
     body();
   } catch (const std::invalid_argument& e) {
-    reader.failHere(std::string(": ") + e.what());
+    reader.failHere(std::string("is invalid: ") + e.what());
   }
 }
 
@@ -125,14 +126,20 @@ void readCloth(TableReader& r, ParticleSystem& system) {
                "\"");
   }
   o.pin = r.text("pin", o.pin);
+  if (o.pin != "none" && o.pin != "top-edge" && o.pin != "top-corners" && o.pin != "corners" &&
+      o.pin != "left-edge") {
+    r.fail(*r.node("pin"),
+           "pin: expected one of \"none\", \"top-edge\", \"top-corners\", "
+           "\"corners\", \"left-edge\", got \"" +
+               o.pin + "\"");
+  }
   if (const toml::array* pins = r.array("pinned")) {
     const std::size_t count = static_cast<std::size_t>(o.rows * o.columns);
     for (const toml::node& n : *pins) {
       const auto i = n.value<std::int64_t>();
       if (!n.is_integer() || !i || *i < 0 || static_cast<std::size_t>(*i) >= count) {
-        r.fail(n, "pinned: index past the last particle (the cloth has " +
-                      std::to_string(count) + " particles, indices 0.." +
-                      std::to_string(count - 1) + ")");
+        r.fail(n, "pinned: index past the last particle (the cloth has " + std::to_string(count) +
+                      " particles, indices 0.." + std::to_string(count - 1) + ")");
       }
       o.pinnedIndices.push_back(static_cast<std::size_t>(*i));
     }
@@ -159,14 +166,16 @@ void readPoints(TableReader& r, ParticleSystem& system) {
   }
   if (const toml::array* velocities = r.array("velocities")) {
     if (velocities->size() != positions->size()) {
-      r.fail(*velocities, "velocities: expected one per position (" +
-                              std::to_string(positions->size()) + ")");
+      r.fail(*velocities,
+             "velocities: expected one per position (" + std::to_string(positions->size()) + ")");
     }
     for (std::size_t k = 0; k < velocities->size(); ++k) {
       const toml::array* a = velocities->get(k)->as_array();
-      if (!a || a->size() != 3) r.fail(*velocities->get(k), "velocities: expected [x, y, z] arrays");
+      if (!a || a->size() != 3)
+        r.fail(*velocities->get(k), "velocities: expected [x, y, z] arrays");
       Vec3 v;
-      for (int i = 0; i < 3; ++i) v[i] = a->get(static_cast<std::size_t>(i))->value<double>().value_or(0);
+      for (int i = 0; i < 3; ++i)
+        v[i] = a->get(static_cast<std::size_t>(i))->value<double>().value_or(0);
       system.setVelocity(first + k, v);
     }
   }
@@ -213,7 +222,8 @@ MotionPath readMotion(TableReader& sphere, const Vec3& center) {
     const double length = r.requiredNumber("length", Range::positive);
     const double angle = r.requiredNumber("angle") * kDegrees;
     const double period = r.requiredNumber("period", Range::positive);
-    path = MotionPath::swing(pivot, length, angle, period);
+    const Vec3 direction = r.vector("direction", Vec3(1, 0, 0));
+    located(r, [&] { path = MotionPath::swing(pivot, length, angle, period, direction); });
   } else {
     r.failHere("type: expected \"fixed\", \"oscillate\" or \"swing\", got \"" + type + "\"");
   }

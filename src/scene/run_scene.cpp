@@ -59,7 +59,8 @@ SceneRunResult runStepByStep(Scene& scene, const std::vector<double>& frames,
       // outside invalidates what a method carries from step to step (a multistep history).
       const std::size_t contacts = scene.colliders.resolve(particles, t1);
       std::size_t born = 0;
-      for (Emitter& emitter : scene.emitters) born += emitter.emit(particles, t0, t1);
+      for (Emitter& emitter : scene.emitters)
+        born += emitter.emit(particles, t0, t1);
       const std::size_t expired = particles.removeExpired(t1);
       if (contacts + born + expired > 0) stepper->reset();
       result.scene.contacts += contacts;
@@ -77,7 +78,8 @@ SceneRunResult runStepByStep(Scene& scene, const std::vector<double>& frames,
 std::vector<double> frameTimes(double duration, double fps) {
   std::vector<double> times;
   const auto frames = static_cast<std::size_t>(std::floor(duration * fps * (1 + 1e-12)));
-  for (std::size_t k = 0; k <= frames; ++k) times.push_back(static_cast<double>(k) / fps);
+  for (std::size_t k = 0; k <= frames; ++k)
+    times.push_back(static_cast<double>(k) / fps);
   if (times.back() > duration) times.back() = duration;
   if (times.back() < duration * (1 - 1e-12)) times.push_back(duration);
   return times;

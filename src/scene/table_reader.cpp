@@ -2,16 +2,21 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace phase::detail {
 namespace {
 
 const char* describe(Range range) {
   switch (range) {
-    case Range::positive: return "a number > 0";
-    case Range::nonNegative: return "a number >= 0";
-    case Range::unit: return "a number in [0, 1]";
-    case Range::any: break;
+    case Range::positive:
+      return "a number > 0";
+    case Range::nonNegative:
+      return "a number >= 0";
+    case Range::unit:
+      return "a number in [0, 1]";
+    case Range::any:
+      break;
   }
   return "a finite number";
 }
@@ -19,19 +24,24 @@ const char* describe(Range range) {
 bool inRange(double v, Range range) {
   if (!std::isfinite(v)) return false;
   switch (range) {
-    case Range::positive: return v > 0;
-    case Range::nonNegative: return v >= 0;
-    case Range::unit: return v >= 0 && v <= 1;
-    case Range::any: break;
+    case Range::positive:
+      return v > 0;
+    case Range::nonNegative:
+      return v >= 0;
+    case Range::unit:
+      return v >= 0 && v <= 1;
+    case Range::any:
+      break;
   }
   return true;
 }
 
 std::string show(const toml::node& node) {
+  if (node.is_integer()) return std::to_string(*node.value<std::int64_t>());
   if (auto v = node.value<double>()) {
-    std::string s = std::to_string(*v);
-    if (node.is_integer()) s = std::to_string(*node.value<std::int64_t>());
-    return s;
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%.10g", *v);
+    return buffer;
   }
   if (node.is_string()) {
     std::string quoted(1, '"');  // built by append: GCC 12 warns falsely (-Wrestrict) on "+"
@@ -54,7 +64,9 @@ void TableReader::fail(const toml::node& at, const std::string& what) const {
   throw SceneError(source_, begin.line, begin.column, context_ + " " + what);
 }
 
-void TableReader::failHere(const std::string& what) const { fail(table_, what); }
+void TableReader::failHere(const std::string& what) const {
+  fail(table_, what);
+}
 
 const toml::node* TableReader::find(std::string_view key) {
   const toml::node* node = table_.get(key);
@@ -165,10 +177,12 @@ void TableReader::finish() const {
   for (auto&& [key, node] : table_) {
     if (read_.count(key.str()) == 0) {
       std::string known;
-      for (const auto& k : asked_) known += (known.empty() ? "" : ", ") + k;
+      for (const auto& k : asked_)
+        known += (known.empty() ? "" : ", ") + k;
       const auto& begin = key.source().begin;
       throw SceneError(source_, begin.line, begin.column,
-                       context_ + " has no key '" + std::string(key.str()) +
+                       context_ + " has no " + (context_ == "the scene" ? "table or key" : "key") +
+                           " '" + std::string(key.str()) +
                            "'; expected one of: " + (known.empty() ? "(none)" : known));
     }
   }

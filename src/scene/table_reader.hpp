@@ -1,11 +1,11 @@
 #pragma once
 // Private to src/scene: typed, range-checked reads from one TOML table, with every error
 // located, and a final check that no key was left unread (a typo is an error, not a default).
+#include <toml++/toml.h>
 #include <set>
-#include <vector>
 #include <string>
 #include <string_view>
-#include <toml++/toml.h>
+#include <vector>
 
 #include "phase/particles/particle_state.hpp"
 #include "phase/scene/scene_error.hpp"
@@ -32,6 +32,8 @@ class TableReader {
   /// An array, or nullptr when absent (an error when present but not an array).
   const toml::array* array(std::string_view key);
   bool has(std::string_view key) const { return table_.contains(key); }
+  /// The node under `key` (already read), or nullptr.
+  const toml::node* node(std::string_view key) const { return table_.get(key); }
 
   /// Throws SceneError for the first key that was never read.
   void finish() const;

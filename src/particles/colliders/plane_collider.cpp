@@ -4,8 +4,7 @@
 
 namespace phase {
 
-PlaneCollider::PlaneCollider(const Vec3& point, const Vec3& normal,
-                             const ContactMaterial& material)
+PlaneCollider::PlaneCollider(const Vec3& point, const Vec3& normal, const ContactMaterial& material)
     : Collider(material), point_(point), normal_(normal) {
   if (!(normal.norm() > 0) || !normal.allFinite() || !point.allFinite()) {
     throw std::invalid_argument("plane collider: normal must be finite and non-zero");

@@ -18,19 +18,26 @@ MotionPath MotionPath::oscillate(const Vec3& center, const Vec3& amplitude, doub
           [=](double t) -> Vec3 { return amplitude * (w * std::cos(w * t + phase)); }};
 }
 
-MotionPath MotionPath::swing(const Vec3& pivot, double length, double maxAngle, double period) {
+MotionPath MotionPath::swing(const Vec3& pivot, double length, double maxAngle, double period,
+                             const Vec3& direction) {
   if (!(period > 0) || !(length > 0)) {
     throw std::invalid_argument("swinging path: period and length must be positive");
   }
+  const Vec3 up(0, 1, 0);
+  const Vec3 across = direction - direction.dot(up) * up;  // keep only the horizontal part
+  if (!(across.norm() > 0)) {
+    throw std::invalid_argument("swinging path: direction must have a horizontal part");
+  }
+  const Vec3 d = across.normalized();
   const double w = 2 * std::numbers::pi / period;
   return {[=](double t) -> Vec3 {
-            const double a = maxAngle * std::sin(w * t);
-            return pivot + length * Vec3(std::sin(a), -std::cos(a), 0);
+            const double a = maxAngle * std::cos(w * t);
+            return pivot + length * (std::sin(a) * d - std::cos(a) * up);
           },
           [=](double t) -> Vec3 {
-            const double a = maxAngle * std::sin(w * t);
-            const double da = maxAngle * w * std::cos(w * t);
-            return length * da * Vec3(std::cos(a), std::sin(a), 0);
+            const double a = maxAngle * std::cos(w * t);
+            const double da = -maxAngle * w * std::sin(w * t);
+            return length * da * (std::cos(a) * d + std::sin(a) * up);
           }};
 }
 
@@ -48,6 +55,8 @@ double SphereCollider::distance(const Vec3& x, double t, Vec3& normal) const {
   return r - radius_;
 }
 
-Vec3 SphereCollider::velocity(const Vec3&, double t) const { return path_.velocity(t); }
+Vec3 SphereCollider::velocity(const Vec3&, double t) const {
+  return path_.velocity(t);
+}
 
 }  // namespace phase

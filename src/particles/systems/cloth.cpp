@@ -19,14 +19,16 @@ std::vector<std::size_t> clothPinSet(const ClothOptions& o) {
   std::vector<std::size_t> set;
   if (o.pin == "none") return set;
   if (o.pin == "top-edge") {
-    for (int c = 0; c < o.columns; ++c) set.push_back(clothIndex(o, 0, c));
+    for (int c = 0; c < o.columns; ++c)
+      set.push_back(clothIndex(o, 0, c));
   } else if (o.pin == "top-corners") {
     set = {clothIndex(o, 0, 0), clothIndex(o, 0, last)};
   } else if (o.pin == "corners") {
     set = {clothIndex(o, 0, 0), clothIndex(o, 0, last), clothIndex(o, bottom, 0),
            clothIndex(o, bottom, last)};
   } else if (o.pin == "left-edge") {
-    for (int r = 0; r < o.rows; ++r) set.push_back(clothIndex(o, r, 0));
+    for (int r = 0; r < o.rows; ++r)
+      set.push_back(clothIndex(o, r, 0));
   } else {
     throw std::invalid_argument("cloth: unknown pin set '" + o.pin +
                                 "'; valid: none, top-edge, top-corners, corners, left-edge");
@@ -43,7 +45,8 @@ std::size_t addCloth(ParticleSystem& system, const ClothOptions& o) {
         "orientation must be \"vertical\" or \"horizontal\", got \"" + o.orientation + "\"");
   const std::size_t count = static_cast<std::size_t>(o.rows * o.columns);
   std::vector<bool> pinned(count, false);
-  for (std::size_t i : clothPinSet(o)) pinned[i] = true;
+  for (std::size_t i : clothPinSet(o))
+    pinned[i] = true;
   for (std::size_t i : o.pinnedIndices) {
     check(i < count, "pinned index " + std::to_string(i) + " is past the last particle (" +
                          std::to_string(count) + " particles)");

@@ -15,9 +15,11 @@ struct MotionPath {
   /// center + amplitude * sin(2 pi t / period + phase): back and forth along a line.
   static MotionPath oscillate(const Vec3& center, const Vec3& amplitude, double period,
                               double phase = 0);
-  /// A pendulum-like swing in the x-y plane about `pivot`: angle(t) = maxAngle sin(2 pi t /
-  /// period) from the downward vertical, at distance `length` (the course's swinging ball).
-  static MotionPath swing(const Vec3& pivot, double length, double maxAngle, double period);
+  /// A pendulum-like swing about `pivot` at distance `length`, in the vertical plane that holds
+  /// the horizontal unit `direction`: angle(t) = maxAngle cos(2 pi t / period) from the downward
+  /// vertical, so it starts at the far end of its arc (the course's swinging ball). Radians.
+  static MotionPath swing(const Vec3& pivot, double length, double maxAngle, double period,
+                          const Vec3& direction = Vec3(1, 0, 0));
 };
 
 /// A solid ball of radius r whose centre follows a MotionPath.

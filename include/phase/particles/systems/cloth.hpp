@@ -18,11 +18,11 @@ struct SpringFamily {
 };
 
 struct ClothOptions {
-  int columns = 20;          ///< particles along the width (>= 2)
-  int rows = 20;             ///< particles along the height (>= 2)
-  double width = 1;          ///< m
-  double height = 1;         ///< m
-  double mass = 0.005;       ///< kg per particle
+  int columns = 20;     ///< particles along the width (>= 2)
+  int rows = 20;        ///< particles along the height (>= 2)
+  double width = 1;     ///< m
+  double height = 1;    ///< m
+  double mass = 0.005;  ///< kg per particle
   SpringFamily structural{400, 0.2};
   SpringFamily shear{100, 0.1};
   SpringFamily flex{20, 0.02};

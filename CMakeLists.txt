@@ -12,6 +12,7 @@ option(PHASE_BUILD_TESTS "Build the tests" ON)
 option(PHASE_BUILD_BENCH "Build the benchmarks (needs Google Benchmark, Boost)" ON)
 option(PHASE_WERROR "Treat warnings as errors" ON)
 option(PHASE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PHASE_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
 
 # Warnings and sanitizers apply to the project's own targets only (phase_options), never to
 # consumers of the installed library.
@@ -22,6 +23,13 @@ if(PHASE_SANITIZE)
   target_compile_options(phase_options INTERFACE -fsanitize=address,undefined
                          -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   target_link_options(phase_options INTERFACE -fsanitize=address,undefined)
+endif()
+if(PHASE_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "PHASE_BUILD_FUZZERS needs clang (libFuzzer); use the 'fuzz' preset")
+  endif()
+  # Coverage instrumentation for everything the fuzzers reach.
+  target_compile_options(phase_options INTERFACE -fsanitize=fuzzer-no-link)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -62,4 +70,9 @@ if(PHASE_BUILD_TESTS)
 endif()
 if(PHASE_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(PHASE_BUILD_FUZZERS)
+  add_executable(phase_scene_fuzzer tests/fuzz/scene_fuzzer.cpp)
+  target_link_libraries(phase_scene_fuzzer PRIVATE phase::phase phase_options)
+  target_link_options(phase_scene_fuzzer PRIVATE -fsanitize=fuzzer)
 endif()

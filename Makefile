@@ -3,7 +3,8 @@
 JOBS ?= $(shell nproc)
 PHASE := build/release/apps/phase/phase
 
-.PHONY: all deps build demo test test-release test-asan bench format format-check clean
+.PHONY: all deps build demo test test-release test-asan bench fuzz format format-check clean
+FUZZ_SECONDS ?= 60
 
 all: build
 
@@ -30,6 +31,16 @@ test-asan: deps
 
 bench: build
 	build/release/bench/phase_bench_string --benchmark_min_time=0.5
+
+# The scene parser under libFuzzer for FUZZ_SECONDS, seeded with the shipped scenes and the
+# malformed examples of the tests.
+fuzz: deps
+	cmake --preset fuzz >/dev/null
+	cmake --build --preset fuzz -j $(JOBS)
+	rm -rf build/fuzz/corpus && mkdir -p build/fuzz/corpus
+	cp scenes/*.toml tests/scene/errors/*.toml build/fuzz/corpus/
+	build/fuzz/phase_scene_fuzzer -max_total_time=$(FUZZ_SECONDS) -max_len=4096 \
+	  -rss_limit_mb=4096 -timeout=20 -print_final_stats=1 build/fuzz/corpus
 
 format:
 	git ls-files '*.cpp' '*.hpp' | xargs clang-format -i

@@ -4,7 +4,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake git pkg-config clang-format
+  build-essential cmake git pkg-config clang-format clang libclang-rt-14-dev
   libeigen3-dev libcli11-dev libfmt-dev libtomlplusplus-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libboost-dev libsundials-dev

@@ -32,7 +32,8 @@ if(PHASE_BUILD_APPS)
   phase_test_program(phase_app_tests ${APP_TESTS})
   target_link_libraries(phase_app_tests PRIVATE phase_cli_lib)
   add_dependencies(phase_app_tests phase_cli)
-  target_compile_definitions(phase_app_tests PRIVATE PHASE_CLI="$<TARGET_FILE:phase_cli>")
+  target_compile_definitions(phase_app_tests PRIVATE PHASE_CLI="$<TARGET_FILE:phase_cli>"
+                                                     PHASE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 
 # Installs the library into a scratch prefix and builds an outside project against it with

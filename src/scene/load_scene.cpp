@@ -111,8 +111,8 @@ void readPendulum(TableReader& r, ParticleSystem& system) {
 
 void readCloth(TableReader& r, ParticleSystem& system) {
   ClothOptions o;
-  o.columns = r.whole("columns", o.columns, 2);
-  o.rows = r.whole("rows", o.rows, 2);
+  o.columns = r.whole("columns", o.columns, 2, 1000);
+  o.rows = r.whole("rows", o.rows, 2, 1000);
   o.width = r.number("width", o.width, Range::positive);
   o.height = r.number("height", o.height, Range::positive);
   o.mass = r.number("mass", o.mass, Range::positive);
@@ -196,6 +196,7 @@ void readEmitter(TableReader& r, Scene& scene, unsigned index) {
   o.position = r.vector("position", o.position);
   o.radius = r.number("radius", o.radius, Range::nonNegative);
   o.rate = r.requiredNumber("rate", Range::nonNegative);
+  if (o.rate > 1e6) r.fail(*r.node("rate"), "rate: at most 10^6 particles per second");
   o.lifetime = r.requiredNumber("lifetime", Range::positive);
   o.velocity = r.vector("velocity", o.velocity);
   o.spread = r.number("spread", o.spread, Range::nonNegative);
@@ -278,7 +279,7 @@ void readForces(TableReader& root, ParticleSystem& system) {
     const double speed = r.requiredNumber("speed", Range::nonNegative);
     const double scale = r.number("scale", 0.5, Range::positive);
     const double coefficient = r.number("coefficient", 0.01, Range::nonNegative);
-    const int modes = r.whole("modes", 8, 1);
+    const int modes = r.whole("modes", 8, 1, 256);
     const double period = r.number("period", 2, Range::positive);
     const int seed = r.whole("seed", 1, 0);
     r.finish();

@@ -97,12 +97,13 @@ double TableReader::requiredNumber(std::string_view key, Range range) {
   return checked(*node, key, range);
 }
 
-int TableReader::whole(std::string_view key, int fallback, int least) {
+int TableReader::whole(std::string_view key, int fallback, int least, int most) {
   const toml::node* node = find(key);
   if (!node) return fallback;
   const auto value = node->value<std::int64_t>();
-  if (!node->is_integer() || !value || *value < least || *value > 100'000'000) {
+  if (!node->is_integer() || !value || *value < least || *value > most) {
     fail(*node, std::string(key) + ": expected a whole number >= " + std::to_string(least) +
+                    (most < 1'000'000 ? " and <= " + std::to_string(most) : std::string()) +
                     ", got " + show(*node));
   }
   return static_cast<int>(*value);

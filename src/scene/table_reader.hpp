@@ -21,7 +21,8 @@ class TableReader {
 
   double number(std::string_view key, double fallback, Range range = Range::any);
   double requiredNumber(std::string_view key, Range range = Range::any);
-  int whole(std::string_view key, int fallback, int least);
+  /// A whole number in [least, most].
+  int whole(std::string_view key, int fallback, int least, int most = 1'000'000);
   bool boolean(std::string_view key, bool fallback);
   std::string text(std::string_view key, std::string fallback);
   std::string requiredText(std::string_view key);

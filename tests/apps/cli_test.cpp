@@ -133,6 +133,37 @@ TEST_F(Cli, CompareShowsWhereExplicitMethodsDiverge) {
   EXPECT_NE(o.out.find("diverged at t = "), std::string::npos) << o.out;
 }
 
+TEST_F(Cli, RunsASceneFileWithCommandLineOverrides) {
+  const fs::path out = dir_ / "scene";
+  const Outcome o = run(std::string("run ") + PHASE_SOURCE_DIR +
+                        "/scenes/smoke.toml --duration 0.5 --fps 10 --out " + out.string());
+  ASSERT_EQ(o.code, 0) << o.err;
+  const std::string states = slurp(out / "states.csv");
+  EXPECT_EQ(std::count(states.begin(), states.end(), '\n'), 1 + 6);  // 0.5 s at 10 fps
+  // Particles are born as it runs: the header is as wide as the widest frame, and the first
+  // frame (no particle yet) is a time followed by empty fields.
+  const std::string header = states.substr(0, states.find('\n'));
+  const std::string firstRow =
+      states.substr(header.size() + 1, states.find('\n', header.size() + 1) - header.size() - 1);
+  EXPECT_EQ(std::count(header.begin(), header.end(), ','),
+            std::count(firstRow.begin(), firstRow.end(), ','));
+  EXPECT_EQ(firstRow.substr(0, 2), "0,");
+  EXPECT_NE(o.out.find("particles born"), std::string::npos);
+}
+
+TEST_F(Cli, ASceneErrorExitsTwoWithItsLocation) {
+  const fs::path out = dir_ / "result";
+  const std::string file = std::string(PHASE_SOURCE_DIR) + "/tests/scene/errors/unknown-key.toml";
+  const Outcome o = run("run " + file + " --out " + out.string());
+  EXPECT_EQ(o.code, 2);
+  EXPECT_NE(o.err.find(file + ":6:1: [[string]] #1 has no key 'stifness'"), std::string::npos)
+      << o.err;
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_EQ(run("run " + std::string(PHASE_SOURCE_DIR) + "/scenes/string.toml --set mass=1").code,
+            2);
+  EXPECT_EQ(run("run no/such/scene.toml").code, 2);
+}
+
 TEST_F(Cli, SystemsListsParametersAndDefaults) {
   const Outcome o = run("systems");
   ASSERT_EQ(o.code, 0);

@@ -61,7 +61,8 @@ TEST(SceneErrors, ErrorsFromTextNameTheSource) {
     (void)parseScene("[[string]]\nmass = true\n", "inline.toml");
     FAIL();
   } catch (const SceneError& e) {
-    EXPECT_EQ(std::string(e.what()), "inline.toml:2:8: [[string]] #1 mass: expected a number > 0, got true");
+    EXPECT_EQ(std::string(e.what()),
+              "inline.toml:2:8: [[string]] #1 mass: expected a number > 0, got true");
   }
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "embedded_tableaux.hpp"
 #include "phase/ode/tableau.hpp"
 
 namespace phase {
@@ -61,6 +62,7 @@ std::vector<ButcherTableau> builtins() {
                       -1.0 / 3.0, 1, 0, 0,  //
                       1, -1, 1, 0},
                      {1.0 / 8.0, 3.0 / 8.0, 3.0 / 8.0, 1.0 / 8.0}));
+  detail::appendEmbeddedTableaux(all);
   return all;
 }
 
@@ -80,20 +82,38 @@ const ButcherTableau* findTableau(std::string_view name) {
 
 double consistencyDefect(const ButcherTableau& t) {
   double defect = 0;
-  double bSum = 0;
+  const auto weightDefect = [&defect](const std::vector<double>& w) {
+    double sum = 0;
+    for (double x : w)
+      sum += x;
+    defect = std::max(defect, std::abs(sum - 1));
+  };
   for (int i = 0; i < t.stages; ++i) {
     double rowSum = 0;
     for (int j = 0; j < t.stages; ++j)
       rowSum += t.aAt(i, j);
     defect = std::max(defect, std::abs(rowSum - t.c[static_cast<std::size_t>(i)]));
-    bSum += t.b[static_cast<std::size_t>(i)];
   }
-  defect = std::max(defect, std::abs(bSum - 1));
-  if (!t.bEmbedded.empty()) {
-    double eSum = 0;
-    for (double w : t.bEmbedded)
-      eSum += w;
-    defect = std::max(defect, std::abs(eSum - 1));
+  weightDefect(t.b);
+  if (!t.bEmbedded.empty()) weightDefect(t.bEmbedded);
+  if (!t.bEmbedded2.empty()) weightDefect(t.bEmbedded2);
+  // Dense-only stages: row sums against their nodes.
+  const auto total = static_cast<std::size_t>(t.totalStages());
+  for (std::size_t m = 0; m < static_cast<std::size_t>(t.extraStages); ++m) {
+    double rowSum = 0;
+    for (std::size_t j = 0; j < total; ++j)
+      rowSum += t.aDense[m * total + j];
+    defect = std::max(defect, std::abs(rowSum - t.cDense[m]));
+  }
+  // The continuous extension at theta = 1 is the step itself: sum_p dense[p][i] = b_i.
+  if (!t.dense.empty()) {
+    for (std::size_t i = 0; i < total; ++i) {
+      double atOne = 0;
+      for (const auto& row : t.dense)
+        atOne += row[i];
+      const double bi = i < t.b.size() ? t.b[i] : 0.0;
+      defect = std::max(defect, std::abs(atOne - bi));
+    }
   }
   return defect;
 }

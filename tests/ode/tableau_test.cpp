@@ -1,5 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
 #include "phase/ode/tableau.hpp"
 
 namespace phase {
@@ -10,7 +14,15 @@ TEST(Tableau, EveryBuiltinTableauIsConsistent) {
   for (const auto& t : explicitTableaux()) {
     SCOPED_TRACE(t.name);
     EXPECT_EQ(t.a.size(), static_cast<std::size_t>(t.stages * t.stages));
-    EXPECT_LT(consistencyDefect(t), 1e-15);
+    // Rounding scales with the largest coefficient (dop853's dense output has some near 500).
+    double largest = 1;
+    for (const auto* v : {&t.a, &t.b, &t.aDense})
+      for (double x : *v)
+        largest = std::max(largest, std::abs(x));
+    for (const auto& row : t.dense)
+      for (double x : row)
+        largest = std::max(largest, std::abs(x));
+    EXPECT_LT(consistencyDefect(t), 8 * std::numeric_limits<double>::epsilon() * largest);
   }
 }
 

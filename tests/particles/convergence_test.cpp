@@ -45,16 +45,23 @@ double observedOrder(double (*error)(const std::string&, double), const std::str
   return std::log2(error(method, h) / error(method, h / 2));
 }
 
+/// The coarser of the two steps: `base` for methods up to order 4; higher orders need larger
+/// steps so that both errors stay well above rounding (1e-16 per step).
+double stepFor(int order, double base) {
+  if (order <= 4) return base;
+  return order <= 5 ? 5 * base : 40 * base;
+}
+
 TEST(Convergence, EveryStepperOnTheCircle) {
   for (const auto& info : stepperInfos()) {
-    const double p = observedOrder(circleError, info.name, 0.01);
+    const double p = observedOrder(circleError, info.name, stepFor(info.order, 0.01));
     EXPECT_NEAR(p, info.order, 0.15) << info.name;
   }
 }
 
 TEST(Convergence, EveryStepperOnAParticleOscillator) {
   for (const auto& info : stepperInfos()) {
-    const double p = observedOrder(oscillatorError, info.name, 0.005);
+    const double p = observedOrder(oscillatorError, info.name, stepFor(info.order, 0.005));
     EXPECT_NEAR(p, info.order, 0.15) << info.name;
   }
 }

@@ -5,6 +5,8 @@
 /// embedded Runge–Kutta pairs and Rosenbrock methods both provide it; the driver and the
 /// step-size controllers know only this interface.
 
+#include <cmath>
+#include <cstddef>
 #include <span>
 
 #include "phase/ode/stepper.hpp"
@@ -20,12 +22,32 @@ class ErrorControlledStepper : public Stepper {
   /// One trial step of size h from state x at time t: writes the candidate state at t + h to
   /// xNew and the local error estimate (solution minus embedded solution) to error. Only
   /// evaluates `system`; changes neither x nor the system. Nothing is kept until accept().
+  /// A method may reuse f(x, t) from the previous call when t is the same (a retry after a
+  /// rejection) or from accept() (FSAL) when t is the accepted step's end: call reset() when
+  /// x was changed in between.
   virtual void attempt(const OdeSystem& system, double t, std::span<const double> x, double h,
                        std::span<double> xNew, std::span<double> error) = 0;
+
+  /// The scalar the controller compares with 1 after attempt(): by default the weighted RMS
+  /// norm sqrt(mean((error_i / scale_i)^2)) with scale_i = atol_i + rtol max(|x_i|, |xNew_i|).
+  /// A method with a combined estimate (dop853) overrides it.
+  virtual double errorNorm(std::span<const double> error, std::span<const double> scale) const {
+    double sum = 0;
+    for (std::size_t i = 0; i < error.size(); ++i) {
+      const double r = error[i] / scale[i];
+      sum += r * r;
+    }
+    return error.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(error.size()));
+  }
 
   /// The last attempt is accepted: keep what the next step may reuse (an FSAL stage) and what
   /// interpolate() needs for the interval [t, t + h] of that attempt.
   virtual void accept(const OdeSystem& system) = 0;
+
+  /// Evaluates whatever the continuous extension of the last accepted step needs beyond the
+  /// step itself (dop853's three extra stages); the driver calls it once per step before the
+  /// first interpolate() of that step, and only when it needs output there. Default: nothing.
+  virtual void prepareInterpolation(const OdeSystem& system) { (void)system; }
 
   /// The state at time tau inside the last accepted step, from the method's own continuous
   /// extension (or a cubic Hermite one where the method has none).

@@ -25,7 +25,25 @@ struct ButcherTableau {
   /// step's first stage and one evaluation per step is saved.
   bool fsal = false;
 
+  /// A second embedded solution for a combined error estimate (dop853's third-order one, see
+  /// ExplicitRungeKutta::errorNorm); empty if none.
+  std::vector<double> bEmbedded2;
+
+  /// Stages evaluated only for dense output, after a step is accepted (dop853's three):
+  /// k_{s+m} = f(X + h * sum_j aDense[m][j] k_j, t + cDense[m] h) with j < s + m; aDense is
+  /// extraStages rows of (stages + extraStages) coefficients, row-major.
+  int extraStages = 0;
+  std::vector<double> aDense;
+  std::vector<double> cDense;
+
+  /// The continuous extension X(t + theta h) = X + h * sum_i b_i(theta) k_i over all
+  /// stages + extraStages stages, with b_i(theta) = sum_p dense[p][i] theta^(p+1). Empty: the
+  /// method has none. At theta = 1 it must reproduce b.
+  std::vector<std::vector<double>> dense;
+  int denseOrder = 0;  ///< order of accuracy of the continuous extension
+
   double aAt(int i, int j) const { return a[static_cast<std::size_t>(i * stages + j)]; }
+  int totalStages() const { return stages + extraStages; }
 };
 
 /// Every built-in explicit tableau, in the order `stepperNames()` lists them.

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <string>
 
+#include "phase/ode/error_controlled.hpp"
 #include "phase/ode/integrate.hpp"
 #include "phase/ode/stepper.hpp"
 
@@ -37,6 +38,10 @@ inline std::string divergenceMessage(double t, std::uint64_t step) {
                 static_cast<unsigned long long>(step));
   return buffer;
 }
+
+/// Error-controlled steps of `stepper` with options.rtol/atol, dense output and events.
+IntegrateResult integrateAdaptive(OdeSystem& system, ErrorControlledStepper& stepper, double t0,
+                                  double t1, const IntegrateOptions& options);
 
 /// Fixed steps of options.dt with `stepper`, the last one shortened to end on t1.
 IntegrateResult integrateFixed(OdeSystem& system, Stepper& stepper, double t0, double t1,

@@ -21,6 +21,15 @@ void validate(double t0, double t1, const IntegrateOptions& o) {
     throw std::invalid_argument("integrate: atol must be positive and finite");
   }
   if (!(o.hmax > 0)) throw std::invalid_argument("integrate: hmax must be positive");
+  for (double a : o.atolPerComponent) {
+    if (!(a > 0) || !std::isfinite(a)) {
+      throw std::invalid_argument("integrate: every atolPerComponent value must be positive");
+    }
+  }
+  for (const auto& e : o.events) {
+    if (!e.g) throw std::invalid_argument("integrate: an event has no function g");
+    if (!(e.tolerance > 0)) throw std::invalid_argument("integrate: event tolerance must be > 0");
+  }
   double previous = t0;
   for (double t : o.outputTimes) {
     if (!(t >= previous) || t > t1) {
@@ -36,6 +45,21 @@ IntegrateResult integrate(OdeSystem& system, double t0, double t1,
                           const IntegrateOptions& options) {
   validate(t0, t1, options);
   auto stepper = makeStepper(options.method);
+  bool adaptive = false;
+  for (const auto& info : stepperInfos()) {
+    if (info.name == options.method) adaptive = info.adaptive && options.adaptive;
+  }
+  auto* controlled = dynamic_cast<ErrorControlledStepper*>(stepper.get());
+  if (adaptive && controlled != nullptr) {
+    if (!(options.dt >= 0) || !std::isfinite(options.dt)) {
+      throw std::invalid_argument("integrate: dt must be 0 (automatic) or a positive first step");
+    }
+    return detail::integrateAdaptive(system, *controlled, t0, t1, options);
+  }
+  if (!options.events.empty()) {
+    throw std::invalid_argument("integrate: events need an adaptive method ('" + options.method +
+                                "' takes fixed steps)");
+  }
   if (!(options.dt > 0) || !std::isfinite(options.dt)) {
     throw std::invalid_argument("integrate: method '" + options.method +
                                 "' takes a fixed step: set dt > 0");

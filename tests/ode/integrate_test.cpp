@@ -20,6 +20,7 @@ auto oscillator() {  // x' = v, v' = -x: x = cos t, v = -sin t
 TEST(Integrate, EndsExactlyOnT1WithAShortenedLastStep) {
   auto system = oscillator();
   IntegrateOptions options;
+  options.method = "rk4";  // fixed steps of dt
   options.dt = 0.3;
   const auto r = integrate(system, 0.0, 1.0, options);  // steps 0.3, 0.3, 0.3, 0.1
   ASSERT_TRUE(r.ok());
@@ -31,6 +32,7 @@ TEST(Integrate, EndsExactlyOnT1WithAShortenedLastStep) {
 TEST(Integrate, ObserverAtOutputTimesOffTheStepGrid) {
   auto system = oscillator();
   IntegrateOptions options;
+  options.method = "rk4";  // fixed steps of dt
   options.dt = 0.01;
   for (int k = 0; k <= 30; ++k)
     options.outputTimes.push_back(k / 30.0 * 2.0);  // 1/15 s frames
@@ -51,6 +53,7 @@ TEST(Integrate, ObserverAtOutputTimesOffTheStepGrid) {
 TEST(Integrate, ObserverEveryStepWithoutOutputTimes) {
   auto system = oscillator();
   IntegrateOptions options;
+  options.method = "rk4";  // fixed steps of dt
   options.dt = 0.25;
   int calls = 0;
   options.observer = [&](double, std::span<const double>) { ++calls; };
@@ -76,6 +79,7 @@ TEST(Integrate, DivergenceIsReportedAndTheLastGoodStateKept) {
 TEST(Integrate, BadOptionsThrow) {
   auto system = oscillator();
   IntegrateOptions options;
+  options.method = "rk4";  // fixed steps of dt
   options.dt = 0.1;
   EXPECT_THROW(integrate(system, 1.0, 0.0, options), std::invalid_argument);
   options.dt = -0.1;

@@ -20,6 +20,7 @@ double circleError(const std::string& method, double h) {
   IntegrateOptions options;
   options.method = method;
   options.dt = h;
+  options.adaptive = false;  // the embedded pairs too take fixed steps here
   EXPECT_TRUE(integrate(circle, 0.0, kT, options).ok());
   std::vector<double> X(3), exact(3);
   circle.getState(X);
@@ -35,6 +36,7 @@ double oscillatorError(const std::string& method, double h) {
   IntegrateOptions options;
   options.method = method;
   options.dt = h;
+  options.adaptive = false;  // the embedded pairs too take fixed steps here
   EXPECT_TRUE(integrate(system, 0.0, kT, options).ok());
   const auto p = system.particle(0);
   return std::hypot(p.position.x() - std::cos(2 * kT), p.velocity.x() + 2 * std::sin(2 * kT));

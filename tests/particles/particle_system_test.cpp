@@ -100,6 +100,7 @@ TEST(ParticleSystem, PinnedParticlesStayPut) {
   const auto top = system->particle(0).position;
   const auto bottom = system->particle(9).position;
   IntegrateOptions options;
+  options.method = "rk4";  // fixed steps of dt
   options.dt = 1e-3;
   ASSERT_TRUE(integrate(*system, 0.0, 2.0, options).ok());
   EXPECT_EQ(system->particle(0).position, top);
@@ -121,6 +122,7 @@ TEST(ParticleSystem, HangingStringSettlesToTheStaticExtension) {
   o.angle = 0;  // hanging straight down, at rest length
   auto system = makeString(o);
   IntegrateOptions options;
+  options.method = "rk4";  // fixed steps of dt
   options.dt = 2e-3;
   ASSERT_TRUE(integrate(*system, 0.0, 60.0, options).ok());
   const double length = -system->particle(free).position.y();
@@ -134,6 +136,7 @@ TEST(ParticleSystem, UndampedStringConservesEnergy) {
   system->getState(X);
   const double before = system->energy(X).total();
   IntegrateOptions options;
+  options.method = "rk4";  // fixed steps of dt
   options.dt = 1e-4;
   ASSERT_TRUE(integrate(*system, 0.0, 1.0, options).ok());
   system->getState(X);

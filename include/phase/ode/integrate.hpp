@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "phase/ode/controller.hpp"
 #include "phase/ode/ode_system.hpp"
 
 namespace phase {
@@ -16,23 +17,64 @@ namespace phase {
 /// Called with a time and the state at that time; X is only valid during the call.
 using Observer = std::function<void(double t, std::span<const double> X)>;
 
+/// Which sign changes of an event function count.
+enum class EventDirection {
+  rising,   ///< g goes from negative to zero or positive
+  falling,  ///< g goes from positive to zero or negative
+  both,
+};
+
+/// A zero of g(t, X) that integrate() locates on the dense output of an adaptive method.
+struct Event {
+  /// The event function; its zero crossings are the events. Evaluated once per step and a
+  /// few times more (on the interpolant) inside a step where its sign changes.
+  std::function<double(double t, std::span<const double> X)> g;
+  EventDirection direction = EventDirection::both;
+  /// Stop the integration at the event (status event, r.t = its time).
+  bool terminal = false;
+  /// Optional: changes the state at the event (a bounce); the integration then restarts from
+  /// the changed state, with nothing carried over from before it.
+  std::function<void(double t, std::span<double> X)> action;
+  /// The event time is located to within this many seconds (times max(1, |t|)); > 0.
+  double tolerance = 1e-12;
+};
+
+/// An event that happened: which one (index into IntegrateOptions::events) and when.
+struct EventHit {
+  std::size_t index = 0;
+  double t = 0;
+};
+
 struct IntegrateOptions {
-  /// The method, by a name from stepperNames().
-  std::string method = "rk4";
-  /// Fixed step for a fixed-step method (required, > 0).
+  /// The method, by a name from stepperNames(). An adaptive one (StepperInfo::adaptive)
+  /// controls its step size unless `adaptive` is false.
+  std::string method = "dopri5";
+  /// Fixed-step methods (or adaptive ones with adaptive = false): the step, required, > 0.
+  /// Adaptive methods: the first step; 0 = chosen automatically (Hairer's algorithm).
   double dt = 0;
-  /// Relative and absolute tolerances of adaptive methods (> 0).
+  /// false: an adaptive method takes fixed steps of dt, as any other method.
+  bool adaptive = true;
+  /// Tolerances of adaptive methods (> 0): the weighted RMS norm of each step's error
+  /// estimate, with weights 1 / (atol_i + rtol max(|x_i|, |x_new_i|)), must stay <= 1.
   double rtol = 1e-6;
   double atol = 1e-9;
+  /// Per-component absolute tolerances (dimension() values, each > 0); empty = atol for all.
+  std::vector<double> atolPerComponent;
   /// Largest step an adaptive method may take (> 0; default: no limit).
   double hmax = std::numeric_limits<double>::infinity();
   /// The integration fails once this many steps were taken without reaching t1.
   std::uint64_t maxSteps = 100'000'000;
+  /// The step-size controller of adaptive methods: PI (Gustafsson, beta = 0.04) by default.
+  ControllerKind controller = ControllerKind::pi;
+  /// Its safety factor and bounds on the step ratio (Hairer's 0.9, 0.2, 10 by default).
+  ControllerLimits controllerLimits;
   /// Times at which `observer` is called, ascending, inside [t0, t1]. They need not fall on
   /// step boundaries: the state there is interpolated, so output never shortens a step.
   /// Empty: the observer is called at t0 and after every step.
   std::vector<double> outputTimes;
   Observer observer;
+  /// Event functions (adaptive methods only), see Event.
+  std::vector<Event> events;
 };
 
 enum class IntegrateStatus {
@@ -55,14 +97,17 @@ struct IntegrateResult {
   IntegrateStatus status = IntegrateStatus::finished;
   std::string message;  ///< why it failed; empty otherwise
   IntegrateStats stats;
+  std::vector<EventHit> events;  ///< every event that happened, in time order
   bool ok() const { return status != IntegrateStatus::failed; }
 };
 
 /// Advances `system` from t0 to t1 (t1 >= t0) with `options.method`. The final state is in the
-/// system. Bad options (unknown method, dt <= 0 for a fixed-step method, tolerances <= 0,
-/// output times out of order or outside [t0, t1]) throw std::invalid_argument. A state that
-/// becomes non-finite ends the run with status failed and the message
-/// "diverged at t = ..., step ...: try a smaller step or another integrator".
+/// system. Bad options (unknown method, dt <= 0 for a fixed-step method, tolerances <= 0 or
+/// NaN, output times out of order or outside [t0, t1], events with a fixed step) throw
+/// std::invalid_argument. A fixed-step state that becomes non-finite ends the run with status
+/// failed and the message "diverged at t = ..., step ...: try a smaller step or another
+/// integrator"; an adaptive run fails when its step falls below the resolution of t ("step
+/// size h = ... at t = ... is below the resolution of t: ...") or after maxSteps steps.
 IntegrateResult integrate(OdeSystem& system, double t0, double t1, const IntegrateOptions& options);
 
 }  // namespace phase

@@ -45,7 +45,7 @@ class AdaptiveRun {
  private:
   void resize(std::size_t n) {
     n_ = n;
-    for (auto* v : {&x_, &xNew_, &error_, &scale_, &dense_, &f0_, &f1_})
+    for (auto* v : {&x_, &xNew_, &error_, &scale_, &dense_, &xEvent_, &f0_, &f1_})
       v->assign(n, 0.0);
   }
   double atol(std::size_t i) const {
@@ -68,6 +68,7 @@ class AdaptiveRun {
   int q_;
   std::size_t n_ = 0;
   std::vector<double> x_, xNew_, error_, scale_, dense_, f0_, f1_;
+  std::vector<double> xEvent_;  // the state at the event that stopped the step
   std::vector<double> gOld_, gNew_, ignoreUntil_;
   IntegrateResult result_;
   bool denseReady_ = false;
@@ -99,8 +100,8 @@ double AdaptiveRun::initialStep(double t0, double t1) {
   }
   der2 = std::sqrt(der2) / h;
   const double der12 = std::max(der2, std::sqrt(dnf));
-  const double h1 = der12 <= 1e-15 ? std::max(1e-6, h * 1e-3)
-                                   : std::pow(0.01 / der12, 1.0 / stepper_.order());
+  const double h1 =
+      der12 <= 1e-15 ? std::max(1e-6, h * 1e-3) : std::pow(0.01 / der12, 1.0 / stepper_.order());
   result_.stats.evaluations += 2;
   return std::min({100 * h, h1, o_.hmax});
 }
@@ -177,10 +178,10 @@ bool AdaptiveRun::handleEvents(double t, double tNew) {
     result_.events.pop_back();
   tEvent_ = stopAt;
   terminal_ = o_.events[stopper].terminal;
-  stepper_.interpolate(stopAt, dense_);
-  emitUpTo(stopAt, dense_, true);  // the state just before any action
+  stepper_.interpolate(stopAt, xEvent_);
+  emitUpTo(stopAt, xEvent_, true);  // the state just before any action
   if (o_.events[stopper].action) {
-    o_.events[stopper].action(stopAt, dense_);
+    o_.events[stopper].action(stopAt, xEvent_);
     // A crossing that the action leaves in place must not fire again at once.
     ignoreUntil_[stopper] =
         stopAt + 4 * o_.events[stopper].tolerance * std::max(1.0, std::abs(stopAt));
@@ -239,8 +240,7 @@ IntegrateResult AdaptiveRun::run(double t0, double t1) {
     }
     if (!(err <= 1)) {  // rejected (a non-finite attempt too: shrink as far as allowed)
       ++result_.stats.rejected;
-      h *= std::isfinite(err) ? controller_->rejected(err, q_)
-                              : controller_->limits().minFactor;
+      h *= std::isfinite(err) ? controller_->rejected(err, q_) : controller_->limits().minFactor;
       continue;
     }
     stepper_.accept(system_);
@@ -250,12 +250,12 @@ IntegrateResult AdaptiveRun::run(double t0, double t1) {
     if (handleEvents(t, tNew)) {
       result_.t = tEvent_;
       if (terminal_) {
-        std::copy(dense_.begin(), dense_.end(), x_.begin());
+        std::copy(xEvent_.begin(), xEvent_.end(), x_.begin());
         result_.status = IntegrateStatus::event;
         break;
       }
       // Restart from the event's (changed) state: nothing carries over from before it.
-      std::copy(dense_.begin(), dense_.end(), x_.begin());
+      std::copy(xEvent_.begin(), xEvent_.end(), x_.begin());
       t = tEvent_;
       stepper_.reset();
       system_.setState(x_);

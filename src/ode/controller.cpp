@@ -43,8 +43,7 @@ double PIController::rawFactor(double err, double previous, double, int q) const
   return std::pow(err, -alpha) * std::pow(previous, beta_);
 }
 
-double PIDController::rawFactor(double err, double previous, double beforePrevious,
-                                int q) const {
+double PIDController::rawFactor(double err, double previous, double beforePrevious, int q) const {
   const double k = q + 1;
   return std::pow(err, -b1_ / k) * std::pow(previous, -b2_ / k) *
          std::pow(beforePrevious, -b3_ / k);

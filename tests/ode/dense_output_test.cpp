@@ -1,0 +1,73 @@
+// The continuous extensions, measured: over one step of size h from the exact state, the
+// interpolant's error at mid-step falls as h^(p+1) for a dense output of order p.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "phase/ode/error_controlled.hpp"
+#include "phase/ode/ode_system.hpp"
+#include "phase/ode/stepper.hpp"
+#include "phase/ode/tableau.hpp"
+
+namespace phase {
+namespace {
+
+auto rotation() {  // x' = -y, y' = x: (cos t, sin t); non-autonomous term to test the nodes
+  return makeOdeSystem(
+      [](std::span<const double> X, double t, std::span<double> dX) {
+        dX[0] = -X[1];
+        dX[1] = X[0];
+        dX[2] = std::cos(t);  // z = sin t
+      },
+      {1.0, 0.0, 0.0});
+}
+
+double midStepError(const std::string& method, double h, double theta) {
+  auto system = rotation();
+  auto stepper = makeStepper(method);
+  auto& controlled = dynamic_cast<ErrorControlledStepper&>(*stepper);
+  const double t0 = 0.3;
+  std::vector<double> x = {std::cos(t0), std::sin(t0), std::sin(t0)}, xNew(3), error(3), out(3);
+  controlled.attempt(system, t0, x, h, xNew, error);
+  controlled.accept(system);
+  controlled.prepareInterpolation(system);
+  const double t = t0 + theta * h;
+  controlled.interpolate(t, out);
+  return std::max({std::abs(out[0] - std::cos(t)), std::abs(out[1] - std::sin(t)),
+                   std::abs(out[2] - std::sin(t))});
+}
+
+TEST(DenseOutput, LocalOrderOfEachContinuousExtension) {
+  for (const char* method : {"bs3", "dopri5", "tsit5", "dop853", "vern7"}) {
+    SCOPED_TRACE(method);
+    const int p = findTableau(method)->denseOrder;
+    // Steps large enough that the error stays far above rounding.
+    const double h = p >= 7 ? 0.8 : 0.2;
+    const double rate = std::log2(midStepError(method, h, 0.4) / midStepError(method, h / 2, 0.4));
+    EXPECT_NEAR(rate, p + 1, 0.3) << "measured local order of the interpolant";
+  }
+}
+
+TEST(DenseOutput, EndsOfTheStepAreExact) {
+  for (const char* method : {"bs3", "dopri5", "tsit5", "dop853", "vern7"}) {
+    SCOPED_TRACE(method);
+    auto system = rotation();
+    auto stepper = makeStepper(method);
+    auto& controlled = dynamic_cast<ErrorControlledStepper&>(*stepper);
+    std::vector<double> x = {1, 0, 0}, xNew(3), error(3), out(3);
+    controlled.attempt(system, 0.0, x, 0.1, xNew, error);
+    controlled.accept(system);
+    controlled.prepareInterpolation(system);
+    controlled.interpolate(0.0, out);
+    for (int i = 0; i < 3; ++i)
+      EXPECT_NEAR(out[static_cast<std::size_t>(i)], x[static_cast<std::size_t>(i)], 1e-16);
+    // At the end, the weights b_i(1) = b_i hold to the rounding of the expanded polynomial
+    // (dop853's coefficients reach ~500, so about 1e-13 relative).
+    controlled.interpolate(0.1, out);
+    for (int i = 0; i < 3; ++i)
+      EXPECT_NEAR(out[static_cast<std::size_t>(i)], xNew[static_cast<std::size_t>(i)], 1e-13);
+  }
+}
+
+}  // namespace
+}  // namespace phase

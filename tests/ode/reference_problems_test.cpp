@@ -1,0 +1,135 @@
+// Adaptive methods on published problems (../shared/reference): Arenstorf, Kepler, Brusselator,
+// Pleiades, and tolerance proportionality.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "phase/ode/integrate.hpp"
+#include "phase/ode/ode_system.hpp"
+#include "reference.hpp"
+
+namespace phase {
+namespace {
+
+const char* const kAdaptive[] = {"bs3", "dopri5", "tsit5", "dop853", "vern7"};
+
+auto arenstorf() {
+  const double mu = reference::numbers({"arenstorf", "mu"}).at(0);
+  return makeOdeSystem(
+      [mu](std::span<const double> y, double, std::span<double> dy) {
+        const double mup = 1 - mu;
+        const double d1 = std::pow((y[0] + mu) * (y[0] + mu) + y[1] * y[1], 1.5);
+        const double d2 = std::pow((y[0] - mup) * (y[0] - mup) + y[1] * y[1], 1.5);
+        dy[0] = y[2];
+        dy[1] = y[3];
+        dy[2] = y[0] + 2 * y[3] - mup * (y[0] + mu) / d1 - mu * (y[0] - mup) / d2;
+        dy[3] = y[1] - 2 * y[2] - mup * y[1] / d1 - mu * y[1] / d2;
+      },
+      reference::numbers({"arenstorf", "y0"}));
+}
+
+double maxDifference(std::span<const double> a, std::span<const double> b) {
+  double d = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    d = std::max(d, std::abs(a[i] - b[i]));
+  return d;
+}
+
+double arenstorfError(const std::string& method, double tol) {
+  auto system = arenstorf();
+  IntegrateOptions o;
+  o.method = method;
+  o.rtol = o.atol = tol;
+  const double T = reference::numbers({"arenstorf", "t_end"}).at(0);
+  EXPECT_TRUE(integrate(system, 0.0, T, o).ok());
+  return maxDifference(system.state(), reference::numbers({"arenstorf", "y0"}));
+}
+
+TEST(ReferenceProblems, ArenstorfOrbitClosesAtItsPeriod) {
+  // The README: do not ask for better than ~1e-10 (the data's rounding moves y(T)).
+  // Fifth-order pairs reach ~3e-8 at tol 1e-12, the higher-order ones ~1e-9.
+  for (const char* method : {"dopri5", "tsit5"})
+    EXPECT_LT(arenstorfError(method, 1e-12), 1e-7) << method;
+  for (const char* method : {"dop853", "vern7"})
+    EXPECT_LT(arenstorfError(method, 1e-12), 1e-8) << method;
+  EXPECT_LT(arenstorfError("bs3", 1e-10), 1e-5);
+}
+
+TEST(ReferenceProblems, KeplerAgainstItsClosedFormAtT20) {
+  for (const char* e : {"0.1", "0.5", "0.9"}) {
+    const double ecc = std::atof(e);
+    const auto expected = reference::numbers({"kepler_t20", "values", e});
+    ASSERT_EQ(expected.size(), 4u);
+    for (const char* method : {"dopri5", "dop853", "vern7"}) {
+      auto system = makeOdeSystem(
+          [](std::span<const double> y, double, std::span<double> dy) {
+            const double r3 = std::pow(y[0] * y[0] + y[1] * y[1], 1.5);
+            dy[0] = y[2];
+            dy[1] = y[3];
+            dy[2] = -y[0] / r3;
+            dy[3] = -y[1] / r3;
+          },
+          {1 - ecc, 0, 0, std::sqrt((1 + ecc) / (1 - ecc))});
+      IntegrateOptions o;
+      o.method = method;
+      o.rtol = o.atol = 1e-11;
+      ASSERT_TRUE(integrate(system, 0.0, 20.0, o).ok());
+      // Global error grows with the eccentricity (the close passes); 1e-6 at e = 0.9.
+      EXPECT_LT(maxDifference(system.state(), expected), ecc > 0.8 ? 1e-6 : 1e-8)
+          << method << " e = " << e;
+    }
+  }
+}
+
+TEST(ReferenceProblems, BrusselatorAtT20) {
+  const auto expected = reference::numbers({"brusselator", "y_end"});
+  for (const char* method : kAdaptive) {
+    auto system = makeOdeSystem(
+        [](std::span<const double> y, double, std::span<double> dy) {
+          dy[0] = 1 + y[0] * y[0] * y[1] - 4 * y[0];
+          dy[1] = 3 * y[0] - y[0] * y[0] * y[1];
+        },
+        reference::numbers({"brusselator", "y0"}));
+    IntegrateOptions o;
+    o.method = method;
+    o.rtol = o.atol = 1e-10;
+    const auto r = integrate(system, 0.0, 20.0, o);
+    ASSERT_TRUE(r.ok()) << method;
+    EXPECT_LT(maxDifference(system.state(), expected), 1e-7) << method;
+    EXPECT_GT(r.stats.steps, 10u);
+  }
+}
+
+TEST(ReferenceProblems, AchievedErrorFallsWithTheTolerance) {
+  // Tolerance proportionality: over 1e-3 ... 1e-12 the error falls about as fast as the
+  // tolerance (at least 10^6 over the nine decades) and never rises by more than a little.
+  for (const char* method : {"dopri5", "tsit5", "dop853", "vern7"}) {
+    double previous = INFINITY;
+    double first = 0, last = 0;
+    for (int k = 3; k <= 12; ++k) {
+      const double error = arenstorfError(method, std::pow(10.0, -k));
+      if (k == 3) first = error;
+      last = error;
+      EXPECT_LT(error, 3 * previous) << method << " tol 1e-" << k;
+      previous = std::min(previous, error);
+    }
+    EXPECT_GT(first / last, 1e6) << method;
+  }
+}
+
+TEST(ReferenceProblems, FixedStepWithAnAdaptiveMethod) {
+  auto system = arenstorf();
+  IntegrateOptions o;
+  o.method = "dopri5";
+  o.adaptive = false;
+  o.dt = 5e-4;
+  const double T = reference::numbers({"arenstorf", "t_end"}).at(0);
+  const auto r = integrate(system, 0.0, T, o);
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(r.stats.rejected, 0u);
+  EXPECT_EQ(r.stats.steps, static_cast<std::uint64_t>(std::ceil(T / 5e-4)));
+  EXPECT_LT(maxDifference(system.state(), reference::numbers({"arenstorf", "y0"})), 1e-3);
+}
+
+}  // namespace
+}  // namespace phase

@@ -13,7 +13,12 @@ void addSimulationOptions(CLI::App& command, SimulationSettings& s) {
   command.add_option("system", s.system, "built-in system (see 'phase systems')")
       ->capture_default_str();
   command.add_option("--integrator,-i", s.integrator, "integration method")->capture_default_str();
-  command.add_option("--dt", s.dt, "step size in seconds (> 0)")->capture_default_str();
+  command.add_option("--dt", s.dt, "step size in seconds of fixed-step integrators (> 0)")
+      ->capture_default_str();
+  command.add_option("--rtol", s.rtol, "relative tolerance of adaptive integrators (> 0)")
+      ->capture_default_str();
+  command.add_option("--atol", s.atol, "absolute tolerance of adaptive integrators (> 0)")
+      ->capture_default_str();
   command.add_option("--duration,-T", s.duration, "simulated time in seconds (>= 0)")
       ->capture_default_str();
   command.add_option("--fps", s.fps, "output frames per simulated second (> 0)")

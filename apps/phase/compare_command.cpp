@@ -27,9 +27,8 @@ Trajectory simulate(const SimulationSettings& settings, const std::string& metho
                     const std::vector<double>& times) {
   auto system = buildSystem(settings);
   Trajectory trajectory;
-  IntegrateOptions options;
-  options.method = method;
-  options.dt = dt;
+  IntegrateOptions options = integrateOptions(settings, method);
+  if (!isAdaptive(method)) options.dt = dt;
   options.outputTimes = times;
   options.observer = [&](double, std::span<const double> X) {
     trajectory.states.emplace_back(X.begin(), X.end());
@@ -97,10 +96,14 @@ int compareCommand(const SimulationSettings& settings, std::ostream& out) {
   const Trajectory ref = reference(settings, times, referenceLabel);
   if (!ref.result.ok()) throw RunFailure("reference run failed: " + ref.result.message);
 
-  fmt::print(out, "phase compare: {}, dt = {} s, duration {} s; error against the {}\n",
-             settings.system, settings.dt, settings.duration, referenceLabel);
-  fmt::print(out, "{:<12} {:>5} {:>12} {:>14} {:>12} {:>10}  {}\n", "integrator", "order",
-             "f evals", "energy drift", "max error", "wall s", "status");
+  fmt::print(out,
+             "phase compare: {}, dt = {} s (adaptive: rtol = {}, atol = {}), duration {} s; error "
+             "against the {}\n",
+             settings.system, settings.dt, settings.rtol, settings.atol, settings.duration,
+             referenceLabel);
+  fmt::print(out, "{:<12} {:>5} {:>9} {:>8} {:>12} {:>14} {:>12} {:>10}  {}\n", "integrator",
+             "order", "steps", "rejected", "f evals", "energy drift", "max error", "wall s",
+             "status");
   const double scale = energyScale(ref) + energyDrift(ref);
   for (const StepperInfo& info : stepperInfos()) {
     const Trajectory run = simulate(settings, info.name, settings.dt, times);
@@ -111,12 +114,15 @@ int compareCommand(const SimulationSettings& settings, std::ostream& out) {
     const std::string status = !ok                  ? run.result.message
                                : drift > 10 * scale ? "unstable: energy is blowing up"
                                                     : "ok";
-    fmt::print(out, "{:<12} {:>5} {:>12} {:>14.4g} {:>12.4g} {:>10.4f}  {}\n", info.name,
-               info.order, run.result.stats.evaluations, drift, ok ? maxError(run, ref) : NAN,
-               run.wall, status);
+    const std::string rejected =
+        info.adaptive ? std::to_string(run.result.stats.rejected) : std::string("-");
+    fmt::print(out, "{:<12} {:>5} {:>9} {:>8} {:>12} {:>14.4g} {:>12.4g} {:>10.4f}  {}\n",
+               info.name, info.order, run.result.stats.steps, rejected,
+               run.result.stats.evaluations, drift, ok ? maxError(run, ref) : NAN, run.wall,
+               status);
   }
-  fmt::print(out, "{:<12} {:>5} {:>12} {:>14.4g} {:>12} {:>10}  {}\n", "reference", "", "",
-             energyDrift(ref), "0", "", "(physical energy loss shows here too)");
+  fmt::print(out, "{:<12} {:>5} {:>9} {:>8} {:>12} {:>14.4g} {:>12} {:>10}  {}\n", "reference", "",
+             "", "", "", energyDrift(ref), "0", "", "(physical energy loss shows here too)");
   return 0;
 }
 

@@ -31,9 +31,7 @@ int runCommand(const SimulationSettings& settings, const std::string& outDir, st
   states.header(header);
   energy.header("t,kinetic,potential,total");
 
-  IntegrateOptions options;
-  options.method = settings.integrator;
-  options.dt = settings.dt;
+  IntegrateOptions options = integrateOptions(settings, settings.integrator);
   options.outputTimes = frameTimes(settings.duration, settings.fps);
   Energy first{}, last{};
   std::size_t frames = 0;
@@ -58,10 +56,16 @@ int runCommand(const SimulationSettings& settings, const std::string& outDir, st
   statesFile.commit();
   energyFile.commit();
 
-  fmt::print(out, "phase run: {} (dimension {}), {}, dt = {} s, duration {} s\n", settings.system,
-             system->dimension(), settings.integrator, settings.dt, settings.duration);
-  fmt::print(out, "  steps {}, f evaluations {}, frames {}, wall {:.3g} s ({:.3g}x real time)\n",
-             result.stats.steps, result.stats.evaluations, frames, wall,
+  const std::string stepping =
+      isAdaptive(settings.integrator)
+          ? fmt::format("adaptive, rtol = {}, atol = {}", settings.rtol, settings.atol)
+          : fmt::format("dt = {} s", settings.dt);
+  fmt::print(out, "phase run: {} (dimension {}), {}, {}, duration {} s\n", settings.system,
+             system->dimension(), settings.integrator, stepping, settings.duration);
+  fmt::print(out,
+             "  steps {} ({} rejected), f evaluations {}, frames {}, wall {:.3g} s ({:.3g}x real "
+             "time)\n",
+             result.stats.steps, result.stats.rejected, result.stats.evaluations, frames, wall,
              wall > 0 ? settings.duration / wall : 0.0);
   fmt::print(out, "  energy {:.9g} J at the start, {:.9g} J at the end (change {:.3g} J)\n",
              first.total(), last.total(), last.total() - first.total());

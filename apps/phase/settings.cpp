@@ -43,11 +43,36 @@ void validate(const SimulationSettings& s) {
   if (!std::isfinite(s.fps) || s.fps <= 0) {
     throw UsageError("--fps must be positive and finite, got " + std::to_string(s.fps));
   }
+  for (const auto& [flag, value] : {std::pair{"--rtol", s.rtol}, std::pair{"--atol", s.atol}}) {
+    if (!std::isfinite(value) || value <= 0) {
+      throw UsageError(std::string(flag) + " must be a positive finite tolerance, got " +
+                       std::to_string(value));
+    }
+  }
   try {
     (void)makeStepper(s.integrator);
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
+}
+
+bool isAdaptive(const std::string& integrator) {
+  for (const auto& info : stepperInfos()) {
+    if (info.name == integrator) return info.adaptive;
+  }
+  return false;
+}
+
+IntegrateOptions integrateOptions(const SimulationSettings& s, const std::string& method) {
+  IntegrateOptions options;
+  options.method = method;
+  if (isAdaptive(method)) {
+    options.rtol = s.rtol;
+    options.atol = s.atol;
+  } else {
+    options.dt = s.dt;
+  }
+  return options;
 }
 
 std::unique_ptr<PhysicalSystem> buildSystem(const SimulationSettings& s) {

@@ -98,6 +98,11 @@ TEST_F(Cli, BadInputExitsTwoWithOneLine) {
   expectUsageError("run --duration -1", "--duration");
   expectUsageError("run --fps 0", "--fps");
   expectUsageError("run --bogus", "bogus");
+  expectUsageError("run --integrator dopri5 --rtol 0", "--rtol");
+  expectUsageError("run --rtol -1e-6", "--rtol");
+  expectUsageError("run --rtol nan", "--rtol");
+  expectUsageError("run --atol 0", "--atol");
+  expectUsageError("run --atol nan", "--atol");
 }
 
 TEST_F(Cli, UnwritableOutputFolderExitsTwo) {
@@ -121,7 +126,8 @@ TEST_F(Cli, DivergenceExitsNonZeroAndWritesNothing) {
 TEST_F(Cli, CompareListsEveryIntegrator) {
   const Outcome o = run("compare circle --dt 0.01 --duration 6.283185307179586");
   ASSERT_EQ(o.code, 0) << o.err;
-  for (const char* name : {"euler", "midpoint", "trapezoid", "ralston", "heun3", "rk4", "rk38"}) {
+  for (const char* name : {"euler", "midpoint", "trapezoid", "ralston", "heun3", "rk4", "rk38",
+                           "bs3", "dopri5", "tsit5", "dop853", "vern7", "rejected"}) {
     EXPECT_NE(o.out.find(name), std::string::npos) << name;
   }
   EXPECT_NE(o.out.find("exact solution"), std::string::npos);
@@ -140,6 +146,23 @@ TEST_F(Cli, SystemsListsParametersAndDefaults) {
                            "damping", "drag", "length", "rk4"}) {
     EXPECT_NE(o.out.find(word), std::string::npos) << word;
   }
+}
+
+}  // namespace
+
+namespace {
+
+TEST_F(Cli, RunAdaptiveReportsStepsAndRejections) {
+  const fs::path out = dir_ / "result";
+  const Outcome o =
+      run("run pendulum --integrator dopri5 --rtol 1e-6 --atol 1e-9 --duration 2 "
+          "--fps 10 --out " +
+          out.string());
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_NE(o.out.find("adaptive, rtol = 1e-06, atol = 1e-09"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("rejected"), std::string::npos) << o.out;
+  const std::string states = slurp(out / "states.csv");
+  EXPECT_EQ(std::count(states.begin(), states.end(), '\n'), 1 + 21);  // frames, not steps
 }
 
 }  // namespace

@@ -30,6 +30,9 @@ test-asan: deps
 
 bench: build
 	build/release/bench/phase_bench_string --benchmark_min_time=0.5
+	build/release/bench/phase_bench_work_precision out/bench/work_precision.dat
+	gnuplot -e "data='out/bench/work_precision.dat'; png='out/bench/work_precision.png'" bench/work_precision.gp
+	@echo "bench: work-precision plot in out/bench/work_precision.png"
 
 format:
 	git ls-files '*.cpp' '*.hpp' | xargs clang-format -i

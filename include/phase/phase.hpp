@@ -4,6 +4,8 @@
 
 // The solver side: knows only X, t and f.
 #include "phase/ode/algebra.hpp"
+#include "phase/ode/controller.hpp"
+#include "phase/ode/error_controlled.hpp"
 #include "phase/ode/explicit_rk.hpp"
 #include "phase/ode/hermite.hpp"
 #include "phase/ode/integrate.hpp"

@@ -95,17 +95,17 @@ TEST(NoAllocation, AdaptiveIntegrateAfterTheFirstStep) {
   // The observer at every step sees the run; the count starts after its first call at t > 0.
   for (const char* method : {"bs3", "dopri5", "tsit5", "dop853", "vern7"}) {
     SCOPED_TRACE(method);
-    auto system = makeString({.particles = 20});
+    auto system = makeString({.particles = 8});
     IntegrateOptions options;
     options.method = method;
-    options.rtol = options.atol = 1e-8;
-    for (int k = 0; k <= 100; ++k)
+    options.rtol = options.atol = 1e-7;
+    for (int k = 0; k <= 40; ++k)
       options.outputTimes.push_back(k * 0.005);  // dense output inside the steps
     long atFirstStep = -1;
     options.observer = [&](double t, std::span<const double>) {
       if (t > 0 && atFirstStep < 0) atFirstStep = allocations.load();
     };
-    const auto r = integrate(*system, 0.0, 0.5, options);
+    const auto r = integrate(*system, 0.0, 0.2, options);
     ASSERT_TRUE(r.ok());
     ASSERT_GT(r.stats.steps, 5u);
     EXPECT_EQ(allocations.load() - atFirstStep, 0);

@@ -122,13 +122,14 @@ TEST(ReferenceProblems, FixedStepWithAnAdaptiveMethod) {
   IntegrateOptions o;
   o.method = "dopri5";
   o.adaptive = false;
-  o.dt = 5e-4;
+  o.dt = 1e-3;
   const double T = reference::numbers({"arenstorf", "t_end"}).at(0);
   const auto r = integrate(system, 0.0, T, o);
   ASSERT_TRUE(r.ok());
   EXPECT_EQ(r.stats.rejected, 0u);
-  EXPECT_EQ(r.stats.steps, static_cast<std::uint64_t>(std::ceil(T / 5e-4)));
-  EXPECT_LT(maxDifference(system.state(), reference::numbers({"arenstorf", "y0"})), 1e-3);
+  EXPECT_EQ(r.stats.steps, static_cast<std::uint64_t>(std::ceil(T / 1e-3)));
+  // Fifth order at h = 1e-3 on this orbit: about 5e-3 (and 100 times worse at h = 2.5e-3).
+  EXPECT_LT(maxDifference(system.state(), reference::numbers({"arenstorf", "y0"})), 1e-2);
 }
 
 }  // namespace

@@ -23,10 +23,13 @@ struct Trajectory {
   double wall = 0;
 };
 
-Trajectory simulate(const SimulationSettings& settings, const std::string& method, double dt) {
+Trajectory simulate(const SimulationSettings& settings, const std::string& method, double dt,
+                    double rtol = 0, double atol = 0) {
   Scene scene = loadSimulation(settings);
   scene.settings.integrator = method;
   scene.settings.dt = dt;
+  if (rtol > 0) scene.settings.rtol = rtol;
+  if (atol > 0) scene.settings.atol = atol;
   Trajectory trajectory;
   const auto start = std::chrono::steady_clock::now();
   trajectory.result = runScene(scene, [&](double, std::span<const double> X) {
@@ -37,8 +40,10 @@ Trajectory simulate(const SimulationSettings& settings, const std::string& metho
   return trajectory;
 }
 
-/// The reference states at the frame times: the exact solution where the system has one,
-/// otherwise rk4 at a 32 times smaller step (its error is about 10^6 times smaller).
+/// The reference states at the frame times: the exact solution where the system has one;
+/// otherwise dop853 at rtol 1e-11 (far below any method's error at a usual step); and for
+/// scenes stepped at a fixed step (colliders, emitters) rk4 at a 32 times smaller step (its
+/// error about 10^6 times smaller than rk4's own).
 Trajectory reference(const SimulationSettings& settings, std::string& label) {
   Scene scene = loadSimulation(settings);
   std::vector<double> X(scene.system->dimension());
@@ -51,6 +56,10 @@ Trajectory reference(const SimulationSettings& settings, std::string& label) {
       exact.energy.push_back(scene.system->energy(X).total());
     }
     return exact;
+  }
+  if (!scene.actsBetweenSteps()) {
+    label = "dop853 at rtol = 1e-11, atol = 1e-12";
+    return simulate(settings, "dop853", scene.settings.dt, 1e-11, 1e-12);
   }
   label = fmt::format("rk4 at dt/32 = {:.3g} s", scene.settings.dt / 32);
   return simulate(settings, "rk4", scene.settings.dt / 32);
@@ -91,10 +100,14 @@ int compareCommand(const SimulationSettings& settings, std::ostream& out) {
   const Trajectory ref = reference(settings, referenceLabel);
   if (!ref.result.ok()) throw RunFailure("reference run failed: " + ref.result.message);
 
-  fmt::print(out, "phase compare: {}, dt = {} s, duration {} s; error against the {}\n",
-             scene.source, scene.settings.dt, scene.settings.duration, referenceLabel);
-  fmt::print(out, "{:<12} {:>5} {:>12} {:>14} {:>12} {:>10}  {}\n", "integrator", "order",
-             "f evals", "energy drift", "max error", "wall s", "status");
+  fmt::print(out,
+             "phase compare: {}, dt = {} s (adaptive: rtol = {}, atol = {}), duration {} s; "
+             "error against the {}\n",
+             scene.source, scene.settings.dt, scene.settings.rtol, scene.settings.atol,
+             scene.settings.duration, referenceLabel);
+  fmt::print(out, "{:<12} {:>5} {:>9} {:>8} {:>12} {:>14} {:>12} {:>10}  {}\n", "integrator",
+             "order", "steps", "rejected", "f evals", "energy drift", "max error", "wall s",
+             "status");
   const double scale = energyScale(ref) + energyDrift(ref);
   for (const StepperInfo& info : stepperInfos()) {
     const Trajectory run = simulate(settings, info.name, scene.settings.dt);
@@ -105,12 +118,16 @@ int compareCommand(const SimulationSettings& settings, std::ostream& out) {
     const std::string status = !ok                  ? run.result.message
                                : drift > 10 * scale ? "unstable: energy is blowing up"
                                                     : "ok";
-    fmt::print(out, "{:<12} {:>5} {:>12} {:>14.4g} {:>12.4g} {:>10.4f}  {}\n", info.name,
-               info.order, run.result.stats.evaluations, drift, ok ? maxError(run, ref) : NAN,
-               run.wall, status);
+    const bool controlled = info.adaptive && !scene.actsBetweenSteps();
+    const std::string rejected =
+        controlled ? std::to_string(run.result.stats.rejected) : std::string("-");
+    fmt::print(out, "{:<12} {:>5} {:>9} {:>8} {:>12} {:>14.4g} {:>12.4g} {:>10.4f}  {}\n",
+               info.name, info.order, run.result.stats.steps, rejected,
+               run.result.stats.evaluations, drift, ok ? maxError(run, ref) : NAN, run.wall,
+               status);
   }
-  fmt::print(out, "{:<12} {:>5} {:>12} {:>14.4g} {:>12} {:>10}  {}\n", "reference", "", "",
-             energyDrift(ref), "0", "", "(physical energy loss shows here too)");
+  fmt::print(out, "{:<12} {:>5} {:>9} {:>8} {:>12} {:>14.4g} {:>12} {:>10}  {}\n", "reference", "",
+             "", "", "", energyDrift(ref), "0", "", "(physical energy loss shows here too)");
   return 0;
 }
 

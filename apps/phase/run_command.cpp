@@ -86,11 +86,17 @@ int runCommand(const SimulationSettings& settings, std::ostream& out) {
   energyFile.commit();
 
   const SceneSettings& s = scene.settings;
-  fmt::print(out, "phase run: {} (dimension {}{}), {}, dt = {} s, duration {} s\n", scene.source,
-             initialDimension, varied ? fmt::format(", up to {}", widest) : "", s.integrator, s.dt,
-             s.duration);
-  fmt::print(out, "  steps {}, f evaluations {}, frames {}, wall {:.3g} s ({:.3g}x real time)\n",
-             result.stats.steps, result.stats.evaluations, frames, wall,
+  // Scenes with colliders or emitters run every method at a fixed step (run_scene.hpp).
+  const std::string stepping = isAdaptive(s.integrator) && !scene.actsBetweenSteps()
+                                   ? fmt::format("adaptive, rtol = {}, atol = {}", s.rtol, s.atol)
+                                   : fmt::format("dt = {} s", s.dt);
+  fmt::print(out, "phase run: {} (dimension {}{}), {}, {}, duration {} s\n", scene.source,
+             initialDimension, varied ? fmt::format(", up to {}", widest) : "", s.integrator,
+             stepping, s.duration);
+  fmt::print(out,
+             "  steps {} ({} rejected), f evaluations {}, frames {}, wall {:.3g} s ({:.3g}x "
+             "real time)\n",
+             result.stats.steps, result.stats.rejected, result.stats.evaluations, frames, wall,
              wall > 0 ? s.duration / wall : 0.0);
   if (result.scene.contacts + result.scene.born + result.scene.expired > 0) {
     fmt::print(out, "  contacts {}, particles born {}, expired {}\n", result.scene.contacts,

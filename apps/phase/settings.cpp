@@ -35,6 +35,13 @@ void check(const SceneSettings& s) {
 
 }  // namespace
 
+bool isAdaptive(const std::string& integrator) {
+  for (const auto& info : stepperInfos()) {
+    if (info.name == integrator) return info.adaptive;
+  }
+  return false;
+}
+
 bool isSceneFile(const std::string& system) {
   return system.ends_with(".toml") || system.find('/') != std::string::npos;
 }

@@ -17,6 +17,9 @@ struct SimulationSettings {
   std::set<std::string> given;           ///< ...of which these were given: "dt", "fps", ...
 };
 
+/// True when the integrator controls its step size (it then runs at rtol/atol, not dt).
+bool isAdaptive(const std::string& integrator);
+
 /// True when `system` names a scene file rather than a built-in system.
 bool isSceneFile(const std::string& system);
 

@@ -93,7 +93,12 @@ SceneRunResult runScene(Scene& scene, const FrameObserver& frame) {
 
   IntegrateOptions options;
   options.method = scene.settings.integrator;
-  options.dt = scene.settings.dt;
+  // An adaptive method picks its own first step from the tolerances; a fixed-step one takes dt.
+  bool adaptive = false;
+  for (const auto& info : stepperInfos()) {
+    if (info.name == options.method) adaptive = info.adaptive;
+  }
+  options.dt = adaptive ? 0.0 : scene.settings.dt;
   options.rtol = scene.settings.rtol;
   options.atol = scene.settings.atol;
   options.outputTimes = frames;

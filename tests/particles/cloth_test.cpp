@@ -59,14 +59,16 @@ TEST(Aerodynamics, FaceOnDragAndNoLift) {
   std::vector<double> dX(system.dimension());
   system.evaluateDerivatives(system.state(), 0.0, dX);
   Vec3 total = Vec3::Zero();
-  for (int i = 0; i < 3; ++i) total += Vec3(dX[6 * i + 3], dX[6 * i + 4], dX[6 * i + 5]);
+  for (int i = 0; i < 3; ++i)
+    total += Vec3(dX[6 * i + 3], dX[6 * i + 4], dX[6 * i + 5]);
   EXPECT_NEAR((total - Vec3(0, 0, -1.2)).norm(), 0, 1e-12);
 }
 
 TEST(Aerodynamics, WindOnAStillSheetPushesItAlongTheWindAndLiftsAcross) {
   // Wind at 45 degrees to a sheet: u = v - w = -w, cos a = sin a = 1/sqrt 2.
   ParticleSystem system;
-  for (const Vec3& p : {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)}) system.addParticle({p});
+  for (const Vec3& p : {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)})
+    system.addParticle({p});
   system.addTriangle({0, 1, 2});
   WindField wind;
   wind.velocity = Vec3(0, 3, 3);  // |w| = 3 sqrt 2
@@ -75,7 +77,8 @@ TEST(Aerodynamics, WindOnAStillSheetPushesItAlongTheWindAndLiftsAcross) {
   std::vector<double> dX(system.dimension());
   system.evaluateDerivatives(system.state(), 0.0, dX);
   Vec3 total = Vec3::Zero();
-  for (int i = 0; i < 3; ++i) total += Vec3(dX[6 * i + 3], dX[6 * i + 4], dX[6 * i + 5]);
+  for (int i = 0; i < 3; ++i)
+    total += Vec3(dX[6 * i + 3], dX[6 * i + 4], dX[6 * i + 5]);
   const double q = 0.5 * 1.0 * 18 * 0.5;  // 1/2 rho |u|^2 A
   const double s = std::sqrt(0.5);
   // drag q cos a along w; lift q cos a sin a along -(n - cos a u_hat), n = -z facing u
@@ -86,9 +89,9 @@ TEST(Aerodynamics, WindOnAStillSheetPushesItAlongTheWindAndLiftsAcross) {
 
 TEST(Aerodynamics, GustsVaryInTimeAndSpace) {
   WindField wind{Vec3(4, 0, 0), 0.5, 2.0, 8.0};
-  EXPECT_NEAR((wind.at(Vec3::Zero(), 0.5) - Vec3(6, 0, 0)).norm(), 0, 1e-12);  // a peak
+  EXPECT_NEAR((wind.at(Vec3::Zero(), 0.5) - Vec3(6, 0, 0)).norm(), 0, 1e-12);   // a peak
   EXPECT_NEAR((wind.at(Vec3(4, 0, 0), 0.5) - Vec3(2, 0, 0)).norm(), 0, 1e-12);  // half a wave on
-  EXPECT_NEAR((wind.at(Vec3::Zero(), 1.5) - Vec3(2, 0, 0)).norm(), 0, 1e-12);  // a lull
+  EXPECT_NEAR((wind.at(Vec3::Zero(), 1.5) - Vec3(2, 0, 0)).norm(), 0, 1e-12);   // a lull
 }
 
 }  // namespace

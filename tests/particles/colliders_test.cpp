@@ -46,8 +46,8 @@ ParticleSystem ball(double height, double vy = 0) {
 TEST(Colliders, RestitutionOneBouncesBackToTheDropHeight) {
   auto system = ball(1.0);
   Colliders ground;
-  ground.add(std::make_unique<PlaneCollider>(Vec3::Zero(), Vec3(0, 1, 0),
-                                             ContactMaterial{1.0, 0.0}));
+  ground.add(
+      std::make_unique<PlaneCollider>(Vec3::Zero(), Vec3(0, 1, 0), ContactMaterial{1.0, 0.0}));
   double apex = 0;
   bool bounced = false;
   simulate(system, ground, 1e-4, 9500, [&](double) {  // down and up: 0.90 s
@@ -64,8 +64,8 @@ TEST(Colliders, RestitutionOneBouncesBackToTheDropHeight) {
 TEST(Colliders, RestitutionZeroStopsTheNormalMotion) {
   auto system = ball(0.5);
   Colliders ground;
-  ground.add(std::make_unique<PlaneCollider>(Vec3::Zero(), Vec3(0, 1, 0),
-                                             ContactMaterial{0.0, 0.0}));
+  ground.add(
+      std::make_unique<PlaneCollider>(Vec3::Zero(), Vec3(0, 1, 0), ContactMaterial{0.0, 0.0}));
   simulate(system, ground, 1e-3, 1000, [](double) {});
   const auto p = system.particle(0);
   EXPECT_NEAR(p.position.y(), 0.0, 1e-12);
@@ -78,8 +78,8 @@ TEST(Colliders, FrictionTakesTangentialSpeedInProportion) {
   ParticleSystem system;
   system.addParticle({Vec3(0, -0.01, 0), Vec3(2, -1, 0), 1.0, false});
   Colliders ground;
-  ground.add(std::make_unique<PlaneCollider>(Vec3::Zero(), Vec3(0, 1, 0),
-                                             ContactMaterial{0.0, 0.5}));
+  ground.add(
+      std::make_unique<PlaneCollider>(Vec3::Zero(), Vec3(0, 1, 0), ContactMaterial{0.0, 0.5}));
   EXPECT_EQ(ground.resolve(system, 0.0), 1u);
   EXPECT_NEAR((system.particle(0).velocity - Vec3(1.5, 0, 0)).norm(), 0, 1e-15);
   EXPECT_NEAR(system.particle(0).position.y(), 0, 1e-15);

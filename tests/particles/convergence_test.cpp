@@ -20,6 +20,7 @@ double circleError(const std::string& method, double h) {
   IntegrateOptions options;
   options.method = method;
   options.dt = h;
+  options.adaptive = false;  // the embedded pairs too take fixed steps here
   EXPECT_TRUE(integrate(circle, 0.0, kT, options).ok());
   std::vector<double> X(3), exact(3);
   circle.getState(X);
@@ -35,6 +36,7 @@ double oscillatorError(const std::string& method, double h) {
   IntegrateOptions options;
   options.method = method;
   options.dt = h;
+  options.adaptive = false;  // the embedded pairs too take fixed steps here
   EXPECT_TRUE(integrate(system, 0.0, kT, options).ok());
   const auto p = system.particle(0);
   return std::hypot(p.position.x() - std::cos(2 * kT), p.velocity.x() + 2 * std::sin(2 * kT));
@@ -45,16 +47,23 @@ double observedOrder(double (*error)(const std::string&, double), const std::str
   return std::log2(error(method, h) / error(method, h / 2));
 }
 
+/// The coarser of the two steps: `base` for methods up to order 4; higher orders need larger
+/// steps so that both errors stay well above rounding (1e-16 per step).
+double stepFor(int order, double base) {
+  if (order <= 4) return base;
+  return order <= 5 ? 5 * base : 40 * base;
+}
+
 TEST(Convergence, EveryStepperOnTheCircle) {
   for (const auto& info : stepperInfos()) {
-    const double p = observedOrder(circleError, info.name, 0.01);
+    const double p = observedOrder(circleError, info.name, stepFor(info.order, 0.01));
     EXPECT_NEAR(p, info.order, 0.15) << info.name;
   }
 }
 
 TEST(Convergence, EveryStepperOnAParticleOscillator) {
   for (const auto& info : stepperInfos()) {
-    const double p = observedOrder(oscillatorError, info.name, 0.005);
+    const double p = observedOrder(oscillatorError, info.name, stepFor(info.order, 0.005));
     EXPECT_NEAR(p, info.order, 0.15) << info.name;
   }
 }

@@ -27,13 +27,15 @@ TEST(Smoke, LiveCountSettlesAtRateTimesLifetime) {
     system.removeExpired(t1);
     if (t1 > 1.0) counts.push_back(system.particleCount());
   }
-  for (std::size_t n : counts) EXPECT_NEAR(static_cast<double>(n), 200 * 0.5, 2.0);
+  for (std::size_t n : counts)
+    EXPECT_NEAR(static_cast<double>(n), 200 * 0.5, 2.0);
 }
 
 TEST(Smoke, EmitterKeepsTheLongRunRate) {
   ParticleSystem system;
   Emitter emitter({.rate = 37.5, .lifetime = 100});
-  for (int k = 0; k < 1000; ++k) emitter.emit(system, k * 0.013, (k + 1) * 0.013);
+  for (int k = 0; k < 1000; ++k)
+    emitter.emit(system, k * 0.013, (k + 1) * 0.013);
   EXPECT_NEAR(static_cast<double>(system.particleCount()), 37.5 * 13.0, 1.0);
 }
 
@@ -44,7 +46,8 @@ TEST(Smoke, BuoyantParticleReachesBuoyancyOverDragTerminalVelocity) {
   system.addForce(std::make_unique<Gravity>(Vec3(0, 3, 0), "buoyancy"));
   system.addForce(std::make_unique<ViscousDrag>(0.004));
   auto stepper = makeStepper("rk4");
-  for (int k = 0; k < 2000; ++k) stepper->step(system, k * 0.01, 0.01);  // 40 time constants
+  for (int k = 0; k < 2000; ++k)
+    stepper->step(system, k * 0.01, 0.01);  // 40 time constants
   EXPECT_NEAR(system.particle(0).velocity.y(), 1.5, 1e-9);
   EXPECT_EQ(system.forces()[0]->name(), "buoyancy");
 }
@@ -71,14 +74,15 @@ TEST(Smoke, CurlNoiseIsDivergenceFree) {
 
 TEST(Smoke, RemovingParticlesRenumbersSprings) {
   ParticleSystem system;
-  for (int i = 0; i < 4; ++i) system.addParticle({Vec3(i, 0, 0), Vec3::Zero(), 1.0 + i, false});
+  for (int i = 0; i < 4; ++i)
+    system.addParticle({Vec3(i, 0, 0), Vec3::Zero(), 1.0 + i, false});
   auto& springs = system.addForce(std::make_unique<Springs>());
   springs.add({0, 1, 1, 0, 1});
   springs.add({2, 3, 5, 0, 1});
   springs.add({1, 3, 7, 0, 2});
   system.removeParticles({1});
   ASSERT_EQ(system.particleCount(), 3u);
-  EXPECT_EQ(system.mass(1), 3.0);  // the old particle 2
+  EXPECT_EQ(system.mass(1), 3.0);           // the old particle 2
   ASSERT_EQ(springs.springs().size(), 1u);  // the two springs on particle 1 went with it
   EXPECT_EQ(springs.springs()[0].i, 1u);
   EXPECT_EQ(springs.springs()[0].j, 2u);

@@ -58,6 +58,7 @@ TEST(Systems, SmallAnglePendulumPeriodWithRk4) {
   std::vector<double> crossings;
   double previousT = 0, previousX = 0;
   IntegrateOptions options;
+  options.method = "rk4";
   options.dt = 1e-3;
   options.observer = [&](double t, std::span<const double> X) {
     if (t > 0 && previousX < 0 && X[0] >= 0) {

@@ -3,10 +3,11 @@
 /// Running a scene from t = 0 to its duration, with a frame observer.
 ///
 /// A scene where nothing acts between steps goes through phase::integrate (any method, frames
-/// interpolated). A scene with colliders or emitters runs step by step: after each step the
-/// colliders push particles back out and respond, emitters add particles and expired ones are
-/// removed; the step is rounded down so that a whole number of steps fills each frame, and the
-/// method runs at that fixed step (an adaptive method too).
+/// interpolated; an adaptive method runs at the scene's rtol/atol and ignores dt). A scene with
+/// colliders or emitters runs step by step: after each step the colliders push particles back out
+/// and respond, emitters add particles and expired ones are removed; the step is rounded down so
+/// that a whole number of steps fills each frame, and the method runs at that fixed step (an
+/// adaptive method too).
 
 #include <functional>
 #include <span>

@@ -33,6 +33,7 @@ bench: build
 	build/release/bench/phase_bench_string --benchmark_min_time=0.5
 	build/release/bench/phase_bench_work_precision out/bench/work_precision.dat
 	gnuplot -e "data='out/bench/work_precision.dat'; png='out/bench/work_precision.png'" bench/work_precision.gp
+	build/release/bench/phase_bench_cloth
 	@echo "bench: work-precision plot in out/bench/work_precision.png"
 
 # The scene parser under libFuzzer for FUZZ_SECONDS, seeded with the shipped scenes and the

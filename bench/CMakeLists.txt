@@ -12,3 +12,7 @@ target_link_libraries(phase_bench_work_precision PRIVATE phase::phase Boost::hea
                                                          phase_options)
 target_compile_definitions(phase_bench_work_precision PRIVATE
   PHASE_REFERENCE_DIR="${PROJECT_SOURCE_DIR}/../shared/reference")
+
+# Cloth n x n on a sphere: cost per evaluation, rk4 at its largest stable step, baraff_witkin.
+add_executable(phase_bench_cloth cloth_bench.cpp)
+target_link_libraries(phase_bench_cloth PRIVATE phase::phase fmt::fmt phase_options)

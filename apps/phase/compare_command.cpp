@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 
 #include "commands.hpp"
 #include "errors.hpp"
@@ -103,7 +104,16 @@ int compareCommand(const SimulationSettings& settings, std::ostream& out) {
              "f evals", "energy drift", "max error", "wall s", "status");
   const double scale = energyScale(ref) + energyDrift(ref);
   for (const StepperInfo& info : stepperInfos()) {
-    const Trajectory run = simulate(settings, info.name, settings.dt, times);
+    Trajectory run;
+    try {
+      run = simulate(settings, info.name, settings.dt, times);
+    } catch (const std::invalid_argument& e) {
+      // A method this system cannot run (a symplectic method on a first-order system):
+      // skipped with the reason, so one unsuitable method does not end the table.
+      fmt::print(out, "{:<12} {:>5} {:>12} {:>14} {:>12} {:>10}  skipped: {}\n", info.name,
+                 info.order, "-", "-", "-", "-", e.what());
+      continue;
+    }
     const bool ok = run.result.ok();
     const double drift = ok ? energyDrift(run) : NAN;
     // Still finite at the end is not the same as stable: an energy ten times the system's

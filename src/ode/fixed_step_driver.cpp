@@ -4,6 +4,7 @@
 #include "drivers.hpp"
 #include "phase/ode/algebra.hpp"
 #include "phase/ode/hermite.hpp"
+#include "phase/ode/implicit.hpp"
 
 namespace phase::detail {
 
@@ -43,7 +44,13 @@ IntegrateResult integrateFixed(OdeSystem& system, Stepper& stepper, double t0, d
         v->resize(n);
       system.getState(before);
     }
-    stepper.step(system, tBegin, tEnd - tBegin);
+    try {
+      stepper.step(system, tBegin, tEnd - tBegin);
+    } catch (const NewtonFailure& e) {  // the stepper left the state as it was
+      result.status = IntegrateStatus::failed;
+      result.message = e.what();
+      break;
+    }
     system.getState(after);
     if (!allFinite(after)) {
       system.setState(before);  // leave the user the last good state

@@ -13,6 +13,8 @@ const std::vector<detail::StepperEntry>& registry() {
   static const std::vector<detail::StepperEntry> entries = [] {
     std::vector<detail::StepperEntry> all;
     detail::addExplicitSteppers(all);
+    detail::addSymplecticSteppers(all);
+    detail::addImplicitSteppers(all);
     return all;
   }();
   return entries;

@@ -18,6 +18,14 @@ void AnchorSpring::accumulate(const ParticleState& state, double, ForceAccumulat
                                             state.velocity(particle_), ks_, kd_, rest_));
 }
 
+void AnchorSpring::addJacobian(const ParticleState& state, double, ForceJacobian& jacobian) const {
+  Mat3 dFdl, dFdw;
+  detail::springJacobian(state.position(particle_) - anchor_, state.velocity(particle_), ks_, kd_,
+                         rest_, jacobian.mode() == ForceJacobianMode::definite, dFdl, dFdw);
+  jacobian.addPosition(particle_, particle_, dFdl);
+  jacobian.addVelocity(particle_, particle_, dFdw);
+}
+
 double AnchorSpring::potentialEnergy(const ParticleState& state) const {
   return detail::springEnergy(state.position(particle_) - anchor_, ks_, rest_);
 }

@@ -7,6 +7,8 @@ void Gravity::accumulate(const ParticleState& state, double, ForceAccumulator& f
     forces.add(i, state.mass(i) * g_);
 }
 
+void Gravity::addJacobian(const ParticleState&, double, ForceJacobian&) const {}
+
 double Gravity::potentialEnergy(const ParticleState& state) const {
   double energy = 0;
   for (std::size_t i = 0; i < state.size(); ++i) {

@@ -94,4 +94,61 @@ Energy ParticleSystem::energy(std::span<const double> X) const {
   return e;
 }
 
+void ParticleSystem::massDiagonal(std::span<double> m) const {
+  requireSize(m.size(), 3 * particleCount(), "ParticleSystem::massDiagonal");
+  for (std::size_t i = 0; i < particleCount(); ++i)
+    m[3 * i] = m[3 * i + 1] = m[3 * i + 2] = mass_[i];
+}
+
+void ParticleSystem::constraintFilter(std::span<double> s) const {
+  requireSize(s.size(), 3 * particleCount(), "ParticleSystem::constraintFilter");
+  for (std::size_t i = 0; i < particleCount(); ++i)
+    s[3 * i] = s[3 * i + 1] = s[3 * i + 2] = pinned_[i] ? 0.0 : 1.0;
+}
+
+bool ParticleSystem::hasForceJacobians() const {
+  return std::all_of(forces_.begin(), forces_.end(),
+                     [](const auto& force) { return force->hasJacobian(); });
+}
+
+Eigen::SparseMatrix<double> ParticleSystem::forceJacobianPattern() const {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+  for (std::uint32_t i = 0; i < particleCount(); ++i)
+    pairs.emplace_back(i, i);
+  for (const auto& force : forces_)
+    force->addJacobianCouplings(pairs);
+  std::vector<Eigen::Triplet<double>> triplets;
+  triplets.reserve(pairs.size() * 18);
+  for (const auto& [i, j] : pairs) {
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) {
+        triplets.emplace_back(static_cast<int>(3 * i) + r, static_cast<int>(3 * j) + c, 0.0);
+        triplets.emplace_back(static_cast<int>(3 * j) + r, static_cast<int>(3 * i) + c, 0.0);
+      }
+    }
+  }
+  const auto n = static_cast<Eigen::Index>(3 * particleCount());
+  Eigen::SparseMatrix<double> pattern(n, n);
+  pattern.setFromTriplets(triplets.begin(), triplets.end());  // duplicates merge
+  pattern.makeCompressed();
+  return pattern;
+}
+
+void ParticleSystem::forceJacobians(std::span<const double> X, double t,
+                                    Eigen::SparseMatrix<double>& dFdx,
+                                    Eigen::SparseMatrix<double>& dFdv,
+                                    ForceJacobianMode mode) const {
+  requireSize(X.size(), state_.size(), "ParticleSystem::forceJacobians (X)");
+  std::fill_n(dFdx.valuePtr(), dFdx.nonZeros(), 0.0);
+  std::fill_n(dFdv.valuePtr(), dFdv.nonZeros(), 0.0);
+  const ParticleState state(X, mass_);
+  ForceJacobian jacobian(dFdx, dFdv, mode);
+  for (const auto& force : forces_) {
+    if (!force->hasJacobian()) {
+      throw std::logic_error("force '" + std::string(force->name()) + "' has no Jacobian");
+    }
+    force->addJacobian(state, t, jacobian);
+  }
+}
+
 }  // namespace phase

@@ -18,4 +18,10 @@ void ViscousDrag::accumulate(const ParticleState& state, double, ForceAccumulato
     forces.add(i, -kd_ * state.velocity(i));
 }
 
+void ViscousDrag::addJacobian(const ParticleState& state, double, ForceJacobian& jacobian) const {
+  const Mat3 block = -kd_ * Mat3::Identity();
+  for (std::size_t i = 0; i < state.size(); ++i)
+    jacobian.addVelocity(i, i, block);
+}
+
 }  // namespace phase

@@ -63,7 +63,10 @@ TEST(NoAllocation, CallableSystemAfterTheFirstStep) {
         dy[1] = -y[0];
       },
       {1.0, 0.0});
-  for (const auto& name : stepperNames()) {
+  for (const auto& info : stepperInfos()) {
+    // Methods that need a second-order or mechanical system refuse a CallableSystem.
+    if (!info.needs.empty()) continue;
+    const std::string& name = info.name;
     SCOPED_TRACE(name);
     auto stepper = makeStepper(name);
     stepper->step(system, 0.0, 0.01);

@@ -28,7 +28,9 @@ TEST(CallableSystem, Rk4ReachesThePublishedValue) {
 }
 
 TEST(CallableSystem, EveryStepperConvergesOnIt) {
-  for (const auto& name : stepperNames()) {
+  for (const auto& info : stepperInfos()) {
+    if (!info.needs.empty()) continue;  // a first-order system: see SymplecticFirstOrder tests
+    const std::string& name = info.name;
     SCOPED_TRACE(name);
     auto system = cubicProblem();
     IntegrateOptions options;

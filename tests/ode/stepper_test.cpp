@@ -66,7 +66,9 @@ TEST(Stepper, MidpointMatchesTheLecturesTwoStageFormula) {
 }
 
 TEST(Stepper, CountsEvaluations) {
-  for (const auto& name : stepperNames()) {
+  for (const auto& info : stepperInfos()) {
+    if (!info.needs.empty()) continue;  // the circle is first-order only
+    const std::string& name = info.name;
     auto system = circle();
     auto stepper = makeStepper(name);
     for (int k = 0; k < 10; ++k)

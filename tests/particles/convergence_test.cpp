@@ -47,6 +47,7 @@ double observedOrder(double (*error)(const std::string&, double), const std::str
 
 TEST(Convergence, EveryStepperOnTheCircle) {
   for (const auto& info : stepperInfos()) {
+    if (!info.needs.empty()) continue;  // the circle is first-order only
     const double p = observedOrder(circleError, info.name, 0.01);
     EXPECT_NEAR(p, info.order, 0.15) << info.name;
   }

@@ -47,6 +47,10 @@ struct StepperInfo {
   std::string description;
   /// Has an embedded error estimate, so integrate() can control its step size.
   bool adaptive = false;
+  /// What the system must offer beyond OdeSystem: "" (nothing), "second-order system" or
+  /// "mechanical system" (see second_order_system.hpp). step() on a system without it throws
+  /// std::invalid_argument.
+  std::string needs;
 };
 
 /// The stepper called `name` (see stepperNames()). Throws std::invalid_argument whose message

@@ -5,8 +5,12 @@
 /// system sums them. One force per header under forces/.
 
 #include <cstddef>
+#include <cstdint>
 #include <string_view>
+#include <utility>
+#include <vector>
 
+#include "phase/particles/force_jacobian.hpp"
 #include "phase/particles/particle_state.hpp"
 
 namespace phase {
@@ -28,6 +32,26 @@ class Force {
   virtual void checkIndices(std::size_t particleCount) const { (void)particleCount; }
 
   virtual std::string_view name() const = 0;
+
+  /// True when the force implements addJacobian (and addJacobianCouplings); implicit methods
+  /// then use the analytic Jacobian, otherwise finite differences (and baraff_witkin refuses).
+  virtual bool hasJacobian() const { return false; }
+
+  /// Adds this force's blocks dF_i/dx_j and dF_i/dv_j at state X. Blocks on the diagonal
+  /// (i == j) are always in the structure; others only for the pairs given by
+  /// addJacobianCouplings.
+  virtual void addJacobian(const ParticleState& state, double t, ForceJacobian& jacobian) const {
+    (void)state;
+    (void)t;
+    (void)jacobian;
+  }
+
+  /// Appends the pairs (i, j), i != j, of particles whose blocks addJacobian may add (each
+  /// pair once, in either order: the structure is made symmetric).
+  virtual void addJacobianCouplings(
+      std::vector<std::pair<std::uint32_t, std::uint32_t>>& pairs) const {
+    (void)pairs;
+  }
 };
 
 }  // namespace phase

@@ -4,11 +4,16 @@
 ///
 /// State layout: [x1, v1, x2, v2, ...], 6N contiguous doubles. f(X, t) = [v1, F1/m1, ...],
 /// where F_i sums every force's share; a pinned particle has zero derivative.
+///
+/// It is also a MechanicalSystem (blocks of width 3, one per particle; pinned particles are the
+/// fixed degrees of freedom), so symplectic, implicit and Baraff–Witkin methods can use its
+/// masses and its forces' analytic Jacobians without knowing it is made of particles.
 
 #include <cstdint>
 #include <memory>
 #include <vector>
 
+#include "phase/ode/second_order_system.hpp"
 #include "phase/particles/force.hpp"
 #include "phase/particles/particle_state.hpp"
 #include "phase/particles/physical_system.hpp"
@@ -22,7 +27,7 @@ struct Particle {
   bool pinned = false;           ///< a pinned particle never moves
 };
 
-class ParticleSystem : public PhysicalSystem {
+class ParticleSystem : public PhysicalSystem, public MechanicalSystem {
  public:
   /// Adds a particle and returns its index. Throws std::invalid_argument for a mass that is
   /// not positive and finite or a non-finite position or velocity.
@@ -54,6 +59,17 @@ class ParticleSystem : public PhysicalSystem {
   void evaluateDerivatives(std::span<const double> X, double t,
                            std::span<double> dXdt) const override;
   Energy energy(std::span<const double> X) const override;
+
+  // MechanicalSystem
+  std::size_t blockWidth() const override { return 3; }
+  void massDiagonal(std::span<double> m) const override;
+  void constraintFilter(std::span<double> s) const override;
+  /// True when every force has an analytic Jacobian (Force::hasJacobian).
+  bool hasForceJacobians() const override;
+  /// 3x3 blocks on the diagonal and for every pair the forces couple.
+  Eigen::SparseMatrix<double> forceJacobianPattern() const override;
+  void forceJacobians(std::span<const double> X, double t, Eigen::SparseMatrix<double>& dFdx,
+                      Eigen::SparseMatrix<double>& dFdv, ForceJacobianMode mode) const override;
 
  private:
   void addForceImpl(std::unique_ptr<Force> force);

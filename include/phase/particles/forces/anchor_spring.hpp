@@ -16,6 +16,8 @@ class AnchorSpring final : public Force {
   double potentialEnergy(const ParticleState& state) const override;
   void checkIndices(std::size_t particleCount) const override;
   std::string_view name() const override { return "anchor spring"; }
+  bool hasJacobian() const override { return true; }
+  void addJacobian(const ParticleState& state, double t, ForceJacobian& jacobian) const override;
 
   void setAnchor(const Vec3& anchor) { anchor_ = anchor; }
   const Vec3& anchor() const { return anchor_; }

@@ -11,6 +11,9 @@ class Gravity final : public Force {
   /// -m g . x, zero at the origin.
   double potentialEnergy(const ParticleState& state) const override;
   std::string_view name() const override { return "gravity"; }
+  /// Uniform gravity does not depend on the state: its Jacobian is zero.
+  bool hasJacobian() const override { return true; }
+  void addJacobian(const ParticleState& state, double t, ForceJacobian& jacobian) const override;
   const Vec3& acceleration() const { return g_; }
 
  private:

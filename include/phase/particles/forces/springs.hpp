@@ -27,6 +27,10 @@ class Springs final : public Force {
   double potentialEnergy(const ParticleState& state) const override;
   void checkIndices(std::size_t particleCount) const override;
   std::string_view name() const override { return "springs"; }
+  bool hasJacobian() const override { return true; }
+  void addJacobian(const ParticleState& state, double t, ForceJacobian& jacobian) const override;
+  void addJacobianCouplings(
+      std::vector<std::pair<std::uint32_t, std::uint32_t>>& pairs) const override;
   const std::vector<Spring>& springs() const { return springs_; }
 
  private:

@@ -9,6 +9,9 @@ class ViscousDrag final : public Force {
   explicit ViscousDrag(double coefficient);
   void accumulate(const ParticleState& state, double t, ForceAccumulator& forces) const override;
   std::string_view name() const override { return "drag"; }
+  /// dF_i/dv_i = -k_d I.
+  bool hasJacobian() const override { return true; }
+  void addJacobian(const ParticleState& state, double t, ForceJacobian& jacobian) const override;
   double coefficient() const { return kd_; }
 
  private:

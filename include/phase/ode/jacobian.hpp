@@ -1,0 +1,83 @@
+#pragma once
+/// \file
+/// The Jacobian J = df/dX of an OdeSystem, as an Eigen::SparseMatrix. A system may offer it
+/// analytically (JacobianProvider, or MechanicalSystem's force Jacobians) or only its
+/// sparsity pattern; otherwise it is approximated by finite differences. JacobianEvaluator
+/// picks the best source and is what implicit and Rosenbrock methods use.
+
+#include <Eigen/SparseCore>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "phase/ode/ode_system.hpp"
+
+namespace phase {
+
+/// Optional refinement of an OdeSystem: its Jacobian, or at least where it can be non-zero.
+class JacobianProvider {
+ public:
+  virtual ~JacobianProvider() = default;
+
+  /// An n x n matrix whose structural non-zeros cover every entry of df/dX that can be
+  /// non-zero (values ignored). Called again only when the dimension changes.
+  virtual Eigen::SparseMatrix<double> jacobianPattern() const = 0;
+
+  /// False when the system offers only its pattern (finite differences with column colouring
+  /// then need about as many evaluations of f as the densest row has non-zeros).
+  virtual bool hasJacobian() const { return true; }
+
+  /// Writes df/dX at (X, t) into J, which has the structure of jacobianPattern() in compressed
+  /// form; only values change. Called only when hasJacobian().
+  virtual void jacobian(std::span<const double> X, double t, Eigen::SparseMatrix<double>& J) const {
+    (void)X;
+    (void)t;
+    (void)J;
+  }
+
+  /// True when f does not depend on t explicitly (Rosenbrock methods then skip df/dt).
+  virtual bool autonomous() const { return false; }
+};
+
+/// Where a Jacobian comes from.
+enum class JacobianSource {
+  automatic,       ///< analytic if offered, else coloured differences if a pattern is, else dense
+  analytic,        ///< JacobianProvider::jacobian or MechanicalSystem force Jacobians (else throws)
+  colouredDifferences,  ///< forward differences, columns grouped by Curtis–Powell–Reid colouring
+  denseDifferences,     ///< forward differences, one evaluation of f per column
+};
+
+std::string_view toString(JacobianSource source);
+
+/// Evaluates df/dX of one system. The result always includes the diagonal in its structure
+/// (so that I - c J has the structure of J). Allocates only when the dimension changes.
+class JacobianEvaluator {
+ public:
+  explicit JacobianEvaluator(JacobianSource requested = JacobianSource::automatic);
+  ~JacobianEvaluator();
+  JacobianEvaluator(JacobianEvaluator&&) noexcept;
+  JacobianEvaluator& operator=(JacobianEvaluator&&) noexcept;
+
+  /// Computes J at (X, t); f0 must be f(X, t) (finite differences start from it). Returns
+  /// the matrix, valid until the next call. Throws std::invalid_argument when `analytic` was
+  /// requested and the system offers no analytic Jacobian.
+  const Eigen::SparseMatrix<double>& evaluate(const OdeSystem& system, std::span<const double> X,
+                                              double t, std::span<const double> f0);
+
+  /// The source used by the last evaluate().
+  JacobianSource source() const;
+  /// Evaluations of f made by finite differences since construction.
+  std::uint64_t evaluations() const;
+  /// Number of evaluate() calls.
+  std::uint64_t count() const;
+  /// Colours (f evaluations per Jacobian) of the coloured-difference scheme; 0 if unused.
+  std::size_t colours() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace phase

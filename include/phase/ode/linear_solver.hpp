@@ -1,0 +1,57 @@
+#pragma once
+/// \file
+/// The linear systems A x = b of implicit methods, behind one small interface: dense LU for
+/// small systems, sparse LU for large ones, and preconditioned conjugate gradients for the
+/// symmetric positive definite systems of mechanical problems.
+
+#include <Eigen/SparseCore>
+#include <cstddef>
+#include <memory>
+#include <span>
+#include <string_view>
+
+namespace phase {
+
+enum class LinearSolverKind {
+  automatic,  ///< denseLU up to LinearSolverOptions::denseLimit unknowns, sparseLU above
+  denseLU,    ///< Eigen::PartialPivLU on a dense copy; allocates only when the size changes
+  sparseLU,   ///< Eigen::SparseLU (COLAMD); the structure is analysed once, then refactored
+  conjugateGradientDiagonal,  ///< PCG, Jacobi preconditioner; A must be symmetric positive definite
+  conjugateGradientIncompleteCholesky,  ///< PCG, Eigen::IncompleteCholesky preconditioner; A SPD
+};
+
+std::string_view toString(LinearSolverKind kind);
+
+struct LinearSolverOptions {
+  LinearSolverKind kind = LinearSolverKind::automatic;
+  /// automatic picks denseLU for at most this many unknowns.
+  std::size_t denseLimit = 200;
+  /// CG stops when ||r|| <= tolerance ||b|| (2-norms).
+  double cgTolerance = 1e-10;
+  /// CG gives up (solve() returns false) after this many iterations; 0: the dimension.
+  int cgMaxIterations = 0;
+};
+
+class LinearSolver {
+ public:
+  virtual ~LinearSolver() = default;
+  virtual std::string_view name() const = 0;
+
+  /// Prepares solves with A (square, compressed column-major). A structure seen before is not
+  /// analysed again. Iterative solvers keep a reference: A must stay unchanged and alive
+  /// until the last solve() before the next factorize(). Returns false when A is singular
+  /// (a zero pivot) or, for incomplete Cholesky, not positive definite.
+  virtual bool factorize(const Eigen::SparseMatrix<double>& A) = 0;
+
+  /// x = A^-1 b (x and b must not overlap). Returns false when an iterative solver did not
+  /// reach its tolerance; x then holds its last iterate.
+  virtual bool solve(std::span<const double> b, std::span<double> x) = 0;
+
+  /// Iterations of the last solve() (1 for a direct solver).
+  virtual int iterations() const { return 1; }
+};
+
+/// A solver for n unknowns (`automatic` is resolved with n).
+std::unique_ptr<LinearSolver> makeLinearSolver(const LinearSolverOptions& options, std::size_t n);
+
+}  // namespace phase

@@ -1,0 +1,303 @@
+#include "phase/ode/jacobian.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "phase/ode/second_order_system.hpp"
+#include "sparse_util.hpp"
+
+namespace phase {
+
+std::string_view toString(JacobianSource source) {
+  switch (source) {
+    case JacobianSource::automatic: return "automatic";
+    case JacobianSource::analytic: return "analytic";
+    case JacobianSource::colouredDifferences: return "coloured differences";
+    case JacobianSource::denseDifferences: return "dense differences";
+  }
+  return "?";
+}
+
+using Sparse = Eigen::SparseMatrix<double>;
+using detail::entryIndex;
+
+struct JacobianEvaluator::Impl {
+  JacobianSource requested;
+  JacobianSource used = JacobianSource::automatic;
+  const OdeSystem* system = nullptr;
+  std::size_t n = std::numeric_limits<std::size_t>::max();
+  Sparse J;  // the result: the source's structure plus the diagonal
+  std::uint64_t evaluations = 0;
+  std::uint64_t count = 0;
+
+  // Analytic, from a JacobianProvider: its own matrix and where each entry goes in J.
+  const JacobianProvider* provider = nullptr;
+  bool fromProvider = false;  // analytic values come from provider->jacobian
+  Sparse Jsystem;
+  std::vector<Eigen::Index> systemToJ;
+
+  // Analytic, from a MechanicalSystem: J = [[0, S], [S M^-1 dF/dq, S M^-1 dF/dv]] by blocks.
+  const MechanicalSystem* mechanical = nullptr;
+  Sparse dFdq, dFdv;
+  std::vector<Eigen::Index> kRow, toQ, toV, identity;
+  std::vector<double> mass, filter;
+
+  // Finite differences: columns grouped by colour.
+  std::vector<std::size_t> groupStart, groupColumns;
+  std::vector<double> xp, fp, delta;
+
+  void setUp(const OdeSystem& sys);
+  void setUpMechanical();
+  void setUpColouring();
+  void evaluateDifferences(const OdeSystem& sys, std::span<const double> X, double t,
+                           std::span<const double> f0);
+};
+
+namespace {
+
+Sparse withDiagonal(const Sparse& pattern) {
+  Sparse identity(pattern.rows(), pattern.cols());
+  identity.setIdentity();
+  Sparse sum = pattern.cwiseAbs() + identity;  // structure of both (values irrelevant)
+  sum.makeCompressed();
+  return sum;
+}
+
+}  // namespace
+
+void JacobianEvaluator::Impl::setUp(const OdeSystem& sys) {
+  system = &sys;
+  n = sys.dimension();
+  provider = dynamic_cast<const JacobianProvider*>(&sys);
+  mechanical = dynamic_cast<const MechanicalSystem*>(&sys);
+  fromProvider = false;
+  const bool providerAnalytic = provider != nullptr && provider->hasJacobian();
+  const bool mechanicalAnalytic = mechanical != nullptr && mechanical->hasForceJacobians();
+  used = requested;
+  if (requested == JacobianSource::automatic) {
+    used = (providerAnalytic || mechanicalAnalytic) ? JacobianSource::analytic
+           : provider != nullptr                    ? JacobianSource::colouredDifferences
+                                                    : JacobianSource::denseDifferences;
+  }
+  if (used == JacobianSource::analytic && !providerAnalytic && !mechanicalAnalytic) {
+    throw std::invalid_argument(
+        "analytic Jacobian requested, but the system offers none (implement JacobianProvider "
+        "or MechanicalSystem force Jacobians, or use finite differences)");
+  }
+  if (used == JacobianSource::colouredDifferences && provider == nullptr && !mechanicalAnalytic) {
+    throw std::invalid_argument(
+        "coloured finite-difference Jacobian requested, but the system offers no sparsity "
+        "pattern (implement JacobianProvider::jacobianPattern, or use dense differences)");
+  }
+  groupStart.clear();
+  groupColumns.clear();
+  const auto N = static_cast<Eigen::Index>(n);
+  if (used == JacobianSource::analytic && providerAnalytic) {
+    mechanical = nullptr;
+    Jsystem = provider->jacobianPattern();
+    if (Jsystem.rows() != N || Jsystem.cols() != N) {
+      throw std::invalid_argument("jacobianPattern() must be dimension() x dimension()");
+    }
+    Jsystem.makeCompressed();
+    J = withDiagonal(Jsystem);
+    systemToJ.resize(static_cast<std::size_t>(Jsystem.nonZeros()));
+    std::size_t k = 0;
+    for (Eigen::Index c = 0; c < N; ++c) {
+      for (Sparse::InnerIterator it(Jsystem, c); it; ++it)
+        systemToJ[k++] = entryIndex(J, it.row(), c);
+    }
+    fromProvider = true;
+    return;
+  }
+  if (mechanicalAnalytic && used != JacobianSource::denseDifferences &&
+      (used == JacobianSource::analytic || provider == nullptr)) {
+    setUpMechanical();  // the structure of J (and, for differences, the pattern to colour)
+    if (used == JacobianSource::colouredDifferences) {
+      mechanical = nullptr;
+      setUpColouring();
+    }
+    return;
+  }
+  mechanical = nullptr;
+  if (used == JacobianSource::colouredDifferences) {
+    Sparse pattern = provider->jacobianPattern();
+    if (pattern.rows() != N || pattern.cols() != N) {
+      throw std::invalid_argument("jacobianPattern() must be dimension() x dimension()");
+    }
+    J = withDiagonal(pattern);
+  } else {
+    Eigen::MatrixXd ones = Eigen::MatrixXd::Ones(N, N);
+    J = ones.sparseView();
+    J.makeCompressed();
+  }
+  setUpColouring();
+}
+
+void JacobianEvaluator::Impl::setUpMechanical() {
+  const std::size_t w = mechanical->blockWidth();
+  if (w == 0 || n % (2 * w) != 0) {
+    throw std::invalid_argument("mechanical system: dimension is not a multiple of 2 w");
+  }
+  const std::size_t dofs = n / 2;
+  auto q = [w](Eigen::Index d) { return (d / static_cast<Eigen::Index>(w)) * 2 * static_cast<Eigen::Index>(w) + d % static_cast<Eigen::Index>(w); };
+  auto v = [w, q](Eigen::Index d) { return q(d) + static_cast<Eigen::Index>(w); };
+  dFdq = mechanical->forceJacobianPattern();
+  dFdq.makeCompressed();
+  if (dFdq.rows() != static_cast<Eigen::Index>(dofs) || dFdq.cols() != dFdq.rows()) {
+    throw std::invalid_argument("forceJacobianPattern() must be (dimension()/2) squared");
+  }
+  dFdv = dFdq;
+  std::vector<Eigen::Triplet<double>> triplets;
+  triplets.reserve(2 * static_cast<std::size_t>(dFdq.nonZeros()) + 2 * dofs + n);
+  for (Eigen::Index d = 0; d < static_cast<Eigen::Index>(dofs); ++d)
+    triplets.emplace_back(q(d), v(d), 1.0);
+  for (Eigen::Index c = 0; c < dFdq.cols(); ++c) {
+    for (Sparse::InnerIterator it(dFdq, c); it; ++it) {
+      triplets.emplace_back(v(it.row()), q(c), 1.0);
+      triplets.emplace_back(v(it.row()), v(c), 1.0);
+    }
+  }
+  for (Eigen::Index i = 0; i < static_cast<Eigen::Index>(n); ++i)
+    triplets.emplace_back(i, i, 1.0);
+  J.resize(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+  J.setFromTriplets(triplets.begin(), triplets.end());
+  J.makeCompressed();
+  const auto nnz = static_cast<std::size_t>(dFdq.nonZeros());
+  kRow.resize(nnz);
+  toQ.resize(nnz);
+  toV.resize(nnz);
+  std::size_t k = 0;
+  for (Eigen::Index c = 0; c < dFdq.cols(); ++c) {
+    for (Sparse::InnerIterator it(dFdq, c); it; ++it, ++k) {
+      kRow[k] = it.row();
+      toQ[k] = entryIndex(J, v(it.row()), q(c));
+      toV[k] = entryIndex(J, v(it.row()), v(c));
+    }
+  }
+  identity.resize(dofs);
+  for (Eigen::Index d = 0; d < static_cast<Eigen::Index>(dofs); ++d)
+    identity[static_cast<std::size_t>(d)] = entryIndex(J, q(d), v(d));
+  mass.resize(dofs);
+  filter.resize(dofs);
+}
+
+void JacobianEvaluator::Impl::setUpColouring() {
+  // Curtis, Powell & Reid (1974): columns that share no row can be perturbed together. Greedy
+  // colouring in column order, using the row structure to find each column's neighbours.
+  const Eigen::SparseMatrix<double, Eigen::RowMajor> rows = J;
+  std::vector<int> colour(n, -1);
+  std::vector<std::size_t> stamp;
+  int colours = 0;
+  for (Eigen::Index c = 0; c < static_cast<Eigen::Index>(n); ++c) {
+    stamp.assign(static_cast<std::size_t>(colours) + 1, 0);
+    for (Sparse::InnerIterator it(J, c); it; ++it) {
+      for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator r(rows, it.row()); r; ++r) {
+        const int g = colour[static_cast<std::size_t>(r.col())];
+        if (g >= 0) stamp[static_cast<std::size_t>(g)] = 1;
+      }
+    }
+    int g = 0;
+    while (stamp[static_cast<std::size_t>(g)] != 0)
+      ++g;
+    colour[static_cast<std::size_t>(c)] = g;
+    colours = std::max(colours, g + 1);
+  }
+  groupStart.assign(static_cast<std::size_t>(colours) + 1, 0);
+  for (int g : colour)
+    ++groupStart[static_cast<std::size_t>(g) + 1];
+  for (std::size_t g = 0; g < static_cast<std::size_t>(colours); ++g)
+    groupStart[g + 1] += groupStart[g];
+  groupColumns.resize(n);
+  std::vector<std::size_t> fill(groupStart.begin(), groupStart.end() - 1);
+  for (std::size_t c = 0; c < n; ++c)
+    groupColumns[fill[static_cast<std::size_t>(colour[c])]++] = c;
+  xp.resize(n);
+  fp.resize(n);
+  delta.resize(n);
+}
+
+void JacobianEvaluator::Impl::evaluateDifferences(const OdeSystem& sys, std::span<const double> X,
+                                                  double t, std::span<const double> f0) {
+  // Forward differences with steps sqrt(eps) max(|X_j|, 1), rounded so that X_j + delta_j is
+  // exact; the error is O(sqrt(eps)) relative for a smooth f.
+  const double root = std::sqrt(std::numeric_limits<double>::epsilon());
+  std::copy(X.begin(), X.end(), xp.begin());
+  double* values = J.valuePtr();
+  const auto* outer = J.outerIndexPtr();
+  const auto* inner = J.innerIndexPtr();
+  for (std::size_t g = 0; g + 1 < groupStart.size(); ++g) {
+    for (std::size_t k = groupStart[g]; k < groupStart[g + 1]; ++k) {
+      const std::size_t c = groupColumns[k];
+      const double step = root * std::max(std::abs(X[c]), 1.0);
+      xp[c] = X[c] + step;
+      delta[c] = xp[c] - X[c];
+    }
+    sys.evaluateDerivatives(xp, t, fp);
+    ++evaluations;
+    for (std::size_t k = groupStart[g]; k < groupStart[g + 1]; ++k) {
+      const std::size_t c = groupColumns[k];
+      for (auto e = outer[c]; e < outer[c + 1]; ++e) {
+        const auto r = static_cast<std::size_t>(inner[e]);
+        values[e] = (fp[r] - f0[r]) / delta[c];
+      }
+      xp[c] = X[c];
+    }
+  }
+}
+
+JacobianEvaluator::JacobianEvaluator(JacobianSource requested)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->requested = requested;
+}
+JacobianEvaluator::~JacobianEvaluator() = default;
+JacobianEvaluator::JacobianEvaluator(JacobianEvaluator&&) noexcept = default;
+JacobianEvaluator& JacobianEvaluator::operator=(JacobianEvaluator&&) noexcept = default;
+
+const Eigen::SparseMatrix<double>& JacobianEvaluator::evaluate(const OdeSystem& system,
+                                                                std::span<const double> X,
+                                                                double t,
+                                                                std::span<const double> f0) {
+  Impl& m = *impl_;
+  if (m.system != &system || m.n != system.dimension()) m.setUp(system);
+  requireSize(X.size(), m.n, "JacobianEvaluator::evaluate (X)");
+  requireSize(f0.size(), m.n, "JacobianEvaluator::evaluate (f0)");
+  ++m.count;
+  double* values = m.J.valuePtr();
+  if (m.fromProvider) {
+    m.provider->jacobian(X, t, m.Jsystem);
+    std::fill_n(values, m.J.nonZeros(), 0.0);
+    const double* source = m.Jsystem.valuePtr();
+    for (std::size_t k = 0; k < m.systemToJ.size(); ++k)
+      values[m.systemToJ[k]] = source[k];
+  } else if (m.used == JacobianSource::analytic && m.mechanical != nullptr) {
+    m.mechanical->forceJacobians(X, t, m.dFdq, m.dFdv, ForceJacobianMode::exact);
+    m.mechanical->massDiagonal(m.mass);
+    m.mechanical->constraintFilter(m.filter);
+    std::fill_n(values, m.J.nonZeros(), 0.0);
+    for (std::size_t d = 0; d < m.identity.size(); ++d)
+      values[m.identity[d]] = m.filter[d];
+    const double* q = m.dFdq.valuePtr();
+    const double* v = m.dFdv.valuePtr();
+    for (std::size_t k = 0; k < m.kRow.size(); ++k) {
+      const auto r = static_cast<std::size_t>(m.kRow[k]);
+      const double scale = m.filter[r] / m.mass[r];
+      values[m.toQ[k]] += scale * q[k];
+      values[m.toV[k]] += scale * v[k];
+    }
+  } else {
+    m.evaluateDifferences(system, X, t, f0);
+  }
+  return m.J;
+}
+
+JacobianSource JacobianEvaluator::source() const { return impl_->used; }
+std::uint64_t JacobianEvaluator::evaluations() const { return impl_->evaluations; }
+std::uint64_t JacobianEvaluator::count() const { return impl_->count; }
+std::size_t JacobianEvaluator::colours() const {
+  return impl_->groupStart.empty() ? 0 : impl_->groupStart.size() - 1;
+}
+
+}  // namespace phase

@@ -1,0 +1,117 @@
+// Analytic force Jacobians against finite differences of f, through the solver side's
+// JacobianEvaluator, and the Baraff-Witkin "definite" approximation's properties.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <random>
+
+#include "phase/ode/jacobian.hpp"
+#include "phase/phase.hpp"
+
+namespace phase {
+namespace {
+
+// Two free particles and one pinned, at a random, stretched and moving state.
+ParticleSystem threeParticles(std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  ParticleSystem system;
+  for (int i = 0; i < 3; ++i) {
+    Particle p;
+    p.position = Vec3(u(rng), u(rng), u(rng)) * 2;
+    p.velocity = Vec3(u(rng), u(rng), u(rng));
+    p.mass = 0.5 + 0.25 * i;
+    p.pinned = (i == 2);
+    system.addParticle(p);
+  }
+  return system;
+}
+
+Eigen::MatrixXd jacobian(const ParticleSystem& system, JacobianSource source) {
+  std::vector<double> X(system.dimension()), f(system.dimension());
+  system.getState(X);
+  system.evaluateDerivatives(X, 0.0, f);
+  JacobianEvaluator evaluator(source);
+  Eigen::MatrixXd J(evaluator.evaluate(system, X, 0.0, f));
+  EXPECT_EQ(evaluator.source(), source);
+  return J;
+}
+
+void expectAnalyticMatchesDifferences(const ParticleSystem& system, const char* what) {
+  const Eigen::MatrixXd analytic = jacobian(system, JacobianSource::analytic);
+  for (auto source : {JacobianSource::denseDifferences, JacobianSource::colouredDifferences}) {
+    const Eigen::MatrixXd differences = jacobian(system, source);
+    const double scale = std::max(1.0, analytic.cwiseAbs().maxCoeff());
+    EXPECT_LT((analytic - differences).cwiseAbs().maxCoeff() / scale, 1e-6)
+        << what << " (" << toString(source) << ")";
+  }
+  EXPECT_GT(analytic.cwiseAbs().maxCoeff(), 0.0) << what;
+}
+
+TEST(ForceJacobian, SpringsMatchFiniteDifferences) {
+  std::mt19937 rng(1);
+  for (int trial = 0; trial < 5; ++trial) {
+    ParticleSystem system = threeParticles(rng);
+    auto springs = std::make_unique<Springs>();
+    springs->add({0, 1, 40.0, 0.7, 0.5});
+    springs->add({1, 2, 25.0, 0.3, 3.0});  // compressed
+    system.addForce(std::move(springs));
+    expectAnalyticMatchesDifferences(system, "springs");
+  }
+}
+
+TEST(ForceJacobian, AnchorSpringMatchesFiniteDifferences) {
+  std::mt19937 rng(2);
+  for (int trial = 0; trial < 5; ++trial) {
+    ParticleSystem system = threeParticles(rng);
+    system.addForce(std::make_unique<AnchorSpring>(1, Vec3(0.3, -0.2, 0.1), 30.0, 0.9, 0.4));
+    expectAnalyticMatchesDifferences(system, "anchor spring");
+  }
+}
+
+TEST(ForceJacobian, DragMatchesFiniteDifferences) {
+  std::mt19937 rng(3);
+  ParticleSystem system = threeParticles(rng);
+  system.addForce(std::make_unique<ViscousDrag>(0.8));
+  expectAnalyticMatchesDifferences(system, "drag");
+}
+
+TEST(ForceJacobian, GravityHasTheKinematicPartOnly) {
+  std::mt19937 rng(4);
+  ParticleSystem system = threeParticles(rng);
+  system.addForce(std::make_unique<Gravity>());
+  expectAnalyticMatchesDifferences(system, "gravity");  // dx'/dv = I for the free particles
+}
+
+TEST(ForceJacobian, ColouringNeedsFewEvaluationsOnAChain) {
+  auto string = makeString({.particles = 30});
+  std::vector<double> X(string->dimension()), f(string->dimension());
+  string->getState(X);
+  string->evaluateDerivatives(X, 0.0, f);
+  JacobianEvaluator evaluator(JacobianSource::colouredDifferences);
+  evaluator.evaluate(*string, X, 0.0, f);
+  // A chain couples each particle to two neighbours: 3 blocks of 6 columns, far below 180.
+  EXPECT_LE(evaluator.colours(), 18u);
+  EXPECT_EQ(evaluator.evaluations(), evaluator.colours());
+}
+
+TEST(ForceJacobian, DefiniteModeIsSymmetricNegativeSemidefinite) {
+  std::mt19937 rng(5);
+  ParticleSystem system = threeParticles(rng);
+  auto springs = std::make_unique<Springs>();
+  springs->add({0, 1, 40.0, 0.7, 0.5});
+  springs->add({1, 2, 25.0, 0.3, 30.0});  // compressed: clamped
+  system.addForce(std::move(springs));
+  std::vector<double> X(system.dimension());
+  system.getState(X);
+  auto dFdx = system.forceJacobianPattern();
+  auto dFdv = dFdx;
+  system.forceJacobians(X, 0.0, dFdx, dFdv, ForceJacobianMode::definite);
+  const Eigen::MatrixXd K(dFdx), D(dFdv);
+  EXPECT_LT((K - K.transpose()).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((D - D.transpose()).cwiseAbs().maxCoeff(), 1e-12);
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(K);
+  EXPECT_LT(eigen.eigenvalues().maxCoeff(), 1e-9);
+}
+
+}  // namespace
+}  // namespace phase

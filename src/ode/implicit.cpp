@@ -58,7 +58,8 @@ class ImplicitStepper final : public Stepper, public CountsSolverWork {
     requireStepSize(h);
     const std::size_t n = system.dimension();
     if (n != x0_.size()) {
-      for (auto* v : {&x0_, &f0_, &base_, &z_, &fz_, &r_, &dz_, &trial_, &rTrial_, &dzNext_, &previous_, &last_})
+      for (auto* v : {&x0_, &f0_, &base_, &z_, &fz_, &r_, &dz_, &trial_, &rTrial_, &dzNext_,
+                      &previous_, &last_})
         v->resize(n);
       haveHistory_ = false;
     }
@@ -74,7 +75,8 @@ class ImplicitStepper final : public Stepper, public CountsSolverWork {
     std::copy(x0_.begin(), x0_.end(), z_.begin());  // predictor
     const bool bdf2 = info_.method == Method::bdf2 && haveHistory_ && continues(t);
     switch (info_.method) {
-      case Method::backwardEuler: break;
+      case Method::backwardEuler:
+        break;
       case Method::implicitMidpoint:
         gamma = 0.5;
         tau = t + 0.5 * h;
@@ -251,8 +253,9 @@ namespace detail {
 void addImplicitSteppers(std::vector<StepperEntry>& registry) {
   for (const auto& m : kMethods) {
     const MethodInfo* info = &m;
-    registry.push_back({{m.name, m.order, m.description, false, ""},
-                        [info] { return std::make_unique<ImplicitStepper>(*info, ImplicitOptions{}); }});
+    registry.push_back({{m.name, m.order, m.description, false, ""}, [info] {
+                          return std::make_unique<ImplicitStepper>(*info, ImplicitOptions{});
+                        }});
   }
 }
 

@@ -13,10 +13,14 @@ namespace phase {
 
 std::string_view toString(JacobianSource source) {
   switch (source) {
-    case JacobianSource::automatic: return "automatic";
-    case JacobianSource::analytic: return "analytic";
-    case JacobianSource::colouredDifferences: return "coloured differences";
-    case JacobianSource::denseDifferences: return "dense differences";
+    case JacobianSource::automatic:
+      return "automatic";
+    case JacobianSource::analytic:
+      return "analytic";
+    case JacobianSource::colouredDifferences:
+      return "coloured differences";
+    case JacobianSource::denseDifferences:
+      return "dense differences";
   }
   return "?";
 }
@@ -142,7 +146,10 @@ void JacobianEvaluator::Impl::setUpMechanical() {
     throw std::invalid_argument("mechanical system: dimension is not a multiple of 2 w");
   }
   const std::size_t dofs = n / 2;
-  auto q = [w](Eigen::Index d) { return (d / static_cast<Eigen::Index>(w)) * 2 * static_cast<Eigen::Index>(w) + d % static_cast<Eigen::Index>(w); };
+  auto q = [w](Eigen::Index d) {
+    return (d / static_cast<Eigen::Index>(w)) * 2 * static_cast<Eigen::Index>(w) +
+           d % static_cast<Eigen::Index>(w);
+  };
   auto v = [w, q](Eigen::Index d) { return q(d) + static_cast<Eigen::Index>(w); };
   dFdq = mechanical->forceJacobianPattern();
   dFdq.makeCompressed();
@@ -248,8 +255,7 @@ void JacobianEvaluator::Impl::evaluateDifferences(const OdeSystem& sys, std::spa
   }
 }
 
-JacobianEvaluator::JacobianEvaluator(JacobianSource requested)
-    : impl_(std::make_unique<Impl>()) {
+JacobianEvaluator::JacobianEvaluator(JacobianSource requested) : impl_(std::make_unique<Impl>()) {
   impl_->requested = requested;
 }
 JacobianEvaluator::~JacobianEvaluator() = default;
@@ -257,9 +263,8 @@ JacobianEvaluator::JacobianEvaluator(JacobianEvaluator&&) noexcept = default;
 JacobianEvaluator& JacobianEvaluator::operator=(JacobianEvaluator&&) noexcept = default;
 
 const Eigen::SparseMatrix<double>& JacobianEvaluator::evaluate(const OdeSystem& system,
-                                                                std::span<const double> X,
-                                                                double t,
-                                                                std::span<const double> f0) {
+                                                               std::span<const double> X, double t,
+                                                               std::span<const double> f0) {
   Impl& m = *impl_;
   if (m.system != &system || m.n != system.dimension()) m.setUp(system);
   requireSize(X.size(), m.n, "JacobianEvaluator::evaluate (X)");
@@ -293,9 +298,15 @@ const Eigen::SparseMatrix<double>& JacobianEvaluator::evaluate(const OdeSystem& 
   return m.J;
 }
 
-JacobianSource JacobianEvaluator::source() const { return impl_->used; }
-std::uint64_t JacobianEvaluator::evaluations() const { return impl_->evaluations; }
-std::uint64_t JacobianEvaluator::count() const { return impl_->count; }
+JacobianSource JacobianEvaluator::source() const {
+  return impl_->used;
+}
+std::uint64_t JacobianEvaluator::evaluations() const {
+  return impl_->evaluations;
+}
+std::uint64_t JacobianEvaluator::count() const {
+  return impl_->count;
+}
 std::size_t JacobianEvaluator::colours() const {
   return impl_->groupStart.empty() ? 0 : impl_->groupStart.size() - 1;
 }

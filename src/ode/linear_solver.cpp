@@ -99,8 +99,9 @@ class ConjugateGradient : public LinearSolver {
   }
   bool solve(std::span<const double> b, std::span<double> x) override {
     const std::size_t n = b.size();
-    const int maxIterations = options_.cgMaxIterations > 0 ? options_.cgMaxIterations
-                                                           : static_cast<int>(std::max<std::size_t>(n, 10));
+    const int maxIterations = options_.cgMaxIterations > 0
+                                  ? options_.cgMaxIterations
+                                  : static_cast<int>(std::max<std::size_t>(n, 10));
     double bb = 0;
     for (double v : b)
       bb += v * v;
@@ -203,10 +204,14 @@ class IncompleteCholeskyCG final : public ConjugateGradient {
 
 std::string_view toString(LinearSolverKind kind) {
   switch (kind) {
-    case LinearSolverKind::automatic: return "automatic";
-    case LinearSolverKind::denseLU: return "dense LU";
-    case LinearSolverKind::sparseLU: return "sparse LU";
-    case LinearSolverKind::conjugateGradientDiagonal: return "conjugate gradient (diagonal)";
+    case LinearSolverKind::automatic:
+      return "automatic";
+    case LinearSolverKind::denseLU:
+      return "dense LU";
+    case LinearSolverKind::sparseLU:
+      return "sparse LU";
+    case LinearSolverKind::conjugateGradientDiagonal:
+      return "conjugate gradient (diagonal)";
     case LinearSolverKind::conjugateGradientIncompleteCholesky:
       return "conjugate gradient (incomplete Cholesky)";
   }
@@ -219,10 +224,14 @@ std::unique_ptr<LinearSolver> makeLinearSolver(const LinearSolverOptions& option
     kind = n <= options.denseLimit ? LinearSolverKind::denseLU : LinearSolverKind::sparseLU;
   }
   switch (kind) {
-    case LinearSolverKind::denseLU: return std::make_unique<DenseLU>();
-    case LinearSolverKind::sparseLU: return std::make_unique<SparseLU>();
-    case LinearSolverKind::conjugateGradientDiagonal: return std::make_unique<DiagonalCG>(options);
-    default: return std::make_unique<IncompleteCholeskyCG>(options);
+    case LinearSolverKind::denseLU:
+      return std::make_unique<DenseLU>();
+    case LinearSolverKind::sparseLU:
+      return std::make_unique<SparseLU>();
+    case LinearSolverKind::conjugateGradientDiagonal:
+      return std::make_unique<DiagonalCG>(options);
+    default:
+      return std::make_unique<IncompleteCholeskyCG>(options);
   }
 }
 

@@ -15,6 +15,8 @@ const std::vector<detail::StepperEntry>& registry() {
     detail::addExplicitSteppers(all);
     detail::addSymplecticSteppers(all);
     detail::addImplicitSteppers(all);
+    detail::addRosenbrockSteppers(all);
+    detail::addBaraffWitkinSteppers(all);
     return all;
   }();
   return entries;

@@ -14,9 +14,15 @@ const std::vector<SplittingMethod>& symplecticMethods() {
   // Stoermer–Verlet steps, theta = 1 / (2 - 2^(1/3)), written as one kick-drift sequence.
   static const double theta = 1.0 / (2.0 - std::cbrt(2.0));
   static const std::vector<SplittingMethod> methods{
-      {"symplectic_euler", 1, {1.0, 0.0}, {1.0},
+      {"symplectic_euler",
+       1,
+       {1.0, 0.0},
+       {1.0},
        "symplectic Euler (kick then drift), order 1, second-order systems"},
-      {"verlet", 2, {0.5, 0.5}, {1.0},
+      {"verlet",
+       2,
+       {0.5, 0.5},
+       {1.0},
        "velocity Verlet / Stoermer-Verlet, order 2, second-order systems"},
       {"forest_ruth",
        4,

@@ -43,8 +43,8 @@ class JacobianProvider {
 
 /// Where a Jacobian comes from.
 enum class JacobianSource {
-  automatic,       ///< analytic if offered, else coloured differences if a pattern is, else dense
-  analytic,        ///< JacobianProvider::jacobian or MechanicalSystem force Jacobians (else throws)
+  automatic,  ///< analytic if offered, else coloured differences if a pattern is, else dense
+  analytic,   ///< JacobianProvider::jacobian or MechanicalSystem force Jacobians (else throws)
   colouredDifferences,  ///< forward differences, columns grouped by Curtis–Powell–Reid colouring
   denseDifferences,     ///< forward differences, one evaluation of f per column
 };

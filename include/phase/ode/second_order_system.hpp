@@ -52,8 +52,9 @@ class MechanicalSystem : public SecondOrderSystem {
 
   /// Writes dF/dq and dF/dv at state X (N/m and N s/m) into dFdq and dFdv, which have the
   /// structure of forceJacobianPattern() in compressed form; only their values change.
-  virtual void forceJacobians(std::span<const double> X, double t, Eigen::SparseMatrix<double>& dFdq,
-                              Eigen::SparseMatrix<double>& dFdv, ForceJacobianMode mode) const = 0;
+  virtual void forceJacobians(std::span<const double> X, double t,
+                              Eigen::SparseMatrix<double>& dFdq, Eigen::SparseMatrix<double>& dFdv,
+                              ForceJacobianMode mode) const = 0;
 };
 
 }  // namespace phase

@@ -1,0 +1,327 @@
+#include "phase/ode/rosenbrock.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "iteration_matrix.hpp"
+#include "stepper_families.hpp"
+
+namespace phase {
+namespace {
+
+/// What rosenbrock23 and rodas4 share: J and df/dt at the step's start (kept while a rejected
+/// step is retried from the same point), the linear solver, counters, and step().
+class RosenbrockBase : public ErrorControlledStepper, public CountsSolverWork {
+ public:
+  explicit RosenbrockBase(const RosenbrockOptions& options)
+      : matrix_(options.jacobian, options.linear) {}
+
+  void step(OdeSystem& system, double t, double h) override {
+    requireStepSize(h);
+    const std::size_t n = system.dimension();
+    if (state_.size() != n) {
+      state_.resize(n);
+      next_.resize(n);
+      error_.resize(n);
+    }
+    system.getState(state_);
+    attempt(system, t, state_, h, next_, error_);
+    accept(system);
+    system.setState(next_);
+  }
+
+  void reset() override {
+    haveJacobian_ = false;
+    haveFsal_ = false;
+  }
+  const SolverCounters& solverCounters() const override { return matrix_.counters(); }
+
+ protected:
+  void resize(std::size_t n, std::size_t stages) {
+    if (x0_.size() == n && k_.size() == stages * n) return;
+    for (auto* v : {&x0_, &f0_, &ft_, &y_, &fy_, &rhs_, &jacobianX_, &x1_, &fsal_, &fsalX_})
+      v->resize(n);
+    k_.resize(stages * n);
+    haveJacobian_ = haveFsal_ = false;
+  }
+  std::span<double> k(std::size_t i) { return {k_.data() + i * x0_.size(), x0_.size()}; }
+  std::span<const double> k(std::size_t i) const { return {k_.data() + i * x0_.size(), x0_.size()}; }
+
+  /// f0 = f(x, t) (reused from the last accepted step when it ended there), J and df/dt at
+  /// (x, t) (reused when a rejected step is retried), and the factorised alpha I - beta J.
+  void prepare(const OdeSystem& system, double t, std::span<const double> x, double alpha,
+               double beta) {
+    const std::uint64_t before = matrix_.jacobianEvaluations();
+    std::copy(x.begin(), x.end(), x0_.begin());
+    t0_ = t;
+    if (haveFsal_ && t == fsalT_ && std::equal(x.begin(), x.end(), fsalX_.begin())) {
+      std::copy(fsal_.begin(), fsal_.end(), f0_.begin());
+    } else {
+      evaluate(system, x, t, f0_);
+    }
+    if (!(haveJacobian_ && t == jacobianT_ && std::equal(x.begin(), x.end(), jacobianX_.begin()))) {
+      matrix_.evaluateJacobian(system, x, t, f0_);
+      const auto* provider = dynamic_cast<const JacobianProvider*>(&system);
+      if (provider != nullptr && provider->autonomous()) {
+        std::fill(ft_.begin(), ft_.end(), 0.0);
+      } else {
+        const double dt = std::sqrt(std::numeric_limits<double>::epsilon()) * std::max(1.0, std::abs(t));
+        evaluate(system, x, t + dt, ft_);
+        for (std::size_t i = 0; i < ft_.size(); ++i)
+          ft_[i] = (ft_[i] - f0_[i]) / dt;
+      }
+      std::copy(x.begin(), x.end(), jacobianX_.begin());
+      jacobianT_ = t;
+      haveJacobian_ = true;
+    }
+    evaluations_ += matrix_.jacobianEvaluations() - before;
+    if (!matrix_.factorize(alpha, beta)) {
+      throw NewtonFailure(std::string(name()) + ": the matrix I - gamma h J is singular at t = " +
+                          std::to_string(t) + " (h = " + std::to_string(1 / alpha) +
+                          "): try a smaller step");
+    }
+  }
+  void evaluate(const OdeSystem& system, std::span<const double> x, double t, std::span<double> out) {
+    system.evaluateDerivatives(x, t, out);
+    ++evaluations_;
+  }
+  void solve(std::span<const double> b, std::span<double> x) {
+    if (!matrix_.solve(b, x)) {
+      throw NewtonFailure(std::string(name()) + ": the linear solver did not converge at t = " +
+                          std::to_string(t0_) + ": use a direct linear solver");
+    }
+  }
+  /// Keeps f(x1, t1) for the next step's first stage.
+  void keepFsal(double t1, std::span<const double> x1, std::span<const double> f1) {
+    std::copy(x1.begin(), x1.end(), fsalX_.begin());
+    std::copy(f1.begin(), f1.end(), fsal_.begin());
+    fsalT_ = t1;
+    haveFsal_ = true;
+  }
+
+  detail::IterationMatrix matrix_;
+  std::vector<double> x0_, f0_, ft_, y_, fy_, rhs_, k_, jacobianX_, x1_, fsal_, fsalX_;
+  double t0_ = 0, h_ = 0;
+  double jacobianT_ = 0, fsalT_ = 0;
+  bool haveJacobian_ = false, haveFsal_ = false;
+  std::vector<double> state_, next_, error_;  // step()'s own buffers
+};
+
+class Rosenbrock23 final : public RosenbrockBase {
+ public:
+  using RosenbrockBase::RosenbrockBase;
+  std::string_view name() const override { return "rosenbrock23"; }
+  int order() const override { return 2; }
+  int errorOrder() const override { return 2; }
+
+  void attempt(const OdeSystem& system, double t, std::span<const double> x, double h,
+               std::span<double> xNew, std::span<double> error) override {
+    requireStepSize(h);
+    const std::size_t n = x.size();
+    requireSize(xNew.size(), n, "rosenbrock23 attempt (xNew)");
+    requireSize(error.size(), n, "rosenbrock23 attempt (error)");
+    resize(n, 3);
+    if (f2_.size() != n) {
+      f2_.resize(n);
+      pendingX1_.resize(n);
+      pendingF2_.resize(n);
+    }
+    prepare(system, t, x, 1.0, h * kD);  // W = I - h d J
+    h_ = h;
+    // Shampine & Reichelt (1997), section 3.1, as in ode23s.
+    auto k1 = k(0), k2 = k(1), k3 = k(2);
+    for (std::size_t i = 0; i < n; ++i)
+      rhs_[i] = f0_[i] + h * kD * ft_[i];
+    solve(rhs_, k1);
+    for (std::size_t i = 0; i < n; ++i)
+      y_[i] = x[i] + 0.5 * h * k1[i];
+    evaluate(system, y_, t + 0.5 * h, fy_);  // F1
+    for (std::size_t i = 0; i < n; ++i)
+      rhs_[i] = fy_[i] - k1[i];
+    solve(rhs_, k2);
+    for (std::size_t i = 0; i < n; ++i) {
+      k2[i] += k1[i];
+      xNew[i] = x[i] + h * k2[i];
+    }
+    evaluate(system, xNew, t + h, f2_);  // F2, the next step's F0
+    for (std::size_t i = 0; i < n; ++i) {
+      rhs_[i] = f2_[i] - kE32 * (k2[i] - fy_[i]) - 2 * (k1[i] - f0_[i]) + h * kD * ft_[i];
+    }
+    solve(rhs_, k3);
+    for (std::size_t i = 0; i < n; ++i)
+      error[i] = h / 6 * (k1[i] - 2 * k2[i] + k3[i]);
+    std::copy(xNew.begin(), xNew.end(), pendingX1_.begin());
+    std::copy(f2_.begin(), f2_.end(), pendingF2_.begin());
+    pendingT1_ = t + h;
+  }
+
+  void accept(const OdeSystem&) override {
+    // The interpolant needs x0, h, k1, k2, all still in place from attempt().
+    keepFsal(pendingT1_, pendingX1_, pendingF2_);
+    accepted_ = true;
+  }
+
+  void interpolate(double tau, std::span<double> out) const override {
+    if (!accepted_) throw std::logic_error("rosenbrock23: interpolate before any accepted step");
+    // x(t0 + s h) = x0 + h [s (1 - s) / (1 - 2d) k1 + s (s - 2d) / (1 - 2d) k2]  (ode23s).
+    const double s = (tau - t0_) / h_;
+    const double a1 = s * (1 - s) / (1 - 2 * kD);
+    const double a2 = s * (s - 2 * kD) / (1 - 2 * kD);
+    const auto k1 = k(0), k2 = k(1);
+    for (std::size_t i = 0; i < out.size(); ++i)
+      out[i] = x0_[i] + h_ * (a1 * k1[i] + a2 * k2[i]);
+  }
+
+ private:
+  static constexpr double kSqrt2 = 1.41421356237309504880;
+  static constexpr double kD = 1 / (2 + kSqrt2);
+  static constexpr double kE32 = 6 + kSqrt2;
+  std::vector<double> f2_, pendingX1_, pendingF2_;
+  double pendingT1_ = 0;
+  bool accepted_ = false;
+};
+
+/// RODAS coefficients from Hairer & Wanner's rodas.f (subroutine ROCOE, METH = 1), in the
+/// form of Solving ODEs II, (VI.4.8): (1/(gamma h) I - J) u_i = f(t + alpha_i h,
+/// x + sum a_ij u_j) + sum (c_ij / h) u_j + gamma_i h df/dt.
+namespace rodas {
+constexpr double gamma = 0.25;
+constexpr double alpha[6] = {0, 0.386, 0.21, 0.63, 1, 1};
+constexpr double gammaSum[6] = {0.25, -0.1043, 0.1035, -0.3620000000000023e-01, 0, 0};
+constexpr double a[6][5] = {
+    {0, 0, 0, 0, 0},
+    {0.1544000000000000e+01, 0, 0, 0, 0},
+    {0.9466785280815826e+00, 0.2557011698983284e+00, 0, 0, 0},
+    {0.3314825187068521e+01, 0.2896124015972201e+01, 0.9986419139977817e+00, 0, 0},
+    {0.1221224509226641e+01, 0.6019134481288629e+01, 0.1253708332932087e+02,
+     -0.6878860361058950e+00, 0},
+    {0.1221224509226641e+01, 0.6019134481288629e+01, 0.1253708332932087e+02,
+     -0.6878860361058950e+00, 1},
+};
+constexpr double c[6][5] = {
+    {0, 0, 0, 0, 0},
+    {-0.5668800000000000e+01, 0, 0, 0, 0},
+    {-0.2430093356833875e+01, -0.2063599157091915e+00, 0, 0, 0},
+    {-0.1073529058151375e+00, -0.9594562251023355e+01, -0.2047028614809616e+02, 0, 0},
+    {0.7496443313967647e+01, -0.1024680431464352e+02, -0.3399990352819905e+02,
+     0.1170890893206160e+02, 0},
+    {0.8083246795921522e+01, -0.7981132988064893e+01, -0.3152159432874371e+02,
+     0.1631930543123136e+02, -0.6058818238834054e+01},
+};
+// Dense output: x(s) = (1 - s) x0 + s (x1 + (1 - s) (d2 + s d3)), d_r = sum_j dr_j u_j.
+constexpr double d2[5] = {0.1012623508344586e+02, -0.7487995877610167e+01,
+                          -0.3480091861555747e+02, -0.7992771707568823e+01,
+                          0.1025137723295662e+01};
+constexpr double d3[5] = {-0.6762803392801253e+00, 0.6087714651680015e+01,
+                          0.1643084320892478e+02, 0.2476722511418386e+02,
+                          -0.6594389125716872e+01};
+}  // namespace rodas
+
+class Rodas4 final : public RosenbrockBase {
+ public:
+  using RosenbrockBase::RosenbrockBase;
+  std::string_view name() const override { return "rodas4"; }
+  int order() const override { return 4; }
+  int errorOrder() const override { return 3; }
+
+  void attempt(const OdeSystem& system, double t, std::span<const double> x, double h,
+               std::span<double> xNew, std::span<double> error) override {
+    requireStepSize(h);
+    const std::size_t n = x.size();
+    requireSize(xNew.size(), n, "rodas4 attempt (xNew)");
+    requireSize(error.size(), n, "rodas4 attempt (error)");
+    resize(n, 6);
+    if (dense2_.size() != n) {
+      dense2_.resize(n);
+      dense3_.resize(n);
+      pendingX1_.resize(n);
+    }
+    prepare(system, t, x, 1.0 / (rodas::gamma * h), 1.0);
+    h_ = h;
+    for (std::size_t s = 0; s < 6; ++s) {
+      std::span<const double> argument = x;
+      if (s > 0) {
+        for (std::size_t i = 0; i < n; ++i) {
+          double sum = x[i];
+          for (std::size_t j = 0; j < s; ++j)
+            sum += rodas::a[s][j] * k(j)[i];
+          y_[i] = sum;
+        }
+        argument = y_;
+        evaluate(system, argument, t + rodas::alpha[s] * h, fy_);
+      }
+      const std::span<const double> f = s == 0 ? std::span<const double>(f0_) : fy_;
+      for (std::size_t i = 0; i < n; ++i) {
+        double sum = f[i] + rodas::gammaSum[s] * h * ft_[i];
+        for (std::size_t j = 0; j < s; ++j)
+          sum += rodas::c[s][j] / h * k(j)[i];
+        rhs_[i] = sum;
+      }
+      solve(rhs_, k(s));
+    }
+    // Stiffly accurate: x1 = y6 + u6, the embedded solution is y6, so the error is u6.
+    for (std::size_t i = 0; i < n; ++i) {
+      xNew[i] = y_[i] + k(5)[i];
+      error[i] = k(5)[i];
+    }
+    std::copy(xNew.begin(), xNew.end(), pendingX1_.begin());
+  }
+
+  void accept(const OdeSystem&) override {
+    const std::size_t n = x0_.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      double s2 = 0, s3 = 0;
+      for (std::size_t j = 0; j < 5; ++j) {
+        s2 += rodas::d2[j] * k(j)[i];
+        s3 += rodas::d3[j] * k(j)[i];
+      }
+      dense2_[i] = s2;
+      dense3_[i] = s3;
+    }
+    std::copy(pendingX1_.begin(), pendingX1_.end(), x1_.begin());
+    accepted_ = true;
+  }
+
+  void interpolate(double tau, std::span<double> out) const override {
+    if (!accepted_) throw std::logic_error("rodas4: interpolate before any accepted step");
+    const double s = (tau - t0_) / h_;
+    for (std::size_t i = 0; i < out.size(); ++i)
+      out[i] = (1 - s) * x0_[i] + s * (x1_[i] + (1 - s) * (dense2_[i] + s * dense3_[i]));
+  }
+
+ private:
+  std::vector<double> dense2_, dense3_, pendingX1_;
+  bool accepted_ = false;
+};
+
+}  // namespace
+
+std::unique_ptr<ErrorControlledStepper> makeRosenbrockStepper(std::string_view name,
+                                                              const RosenbrockOptions& options) {
+  if (name == "rosenbrock23") return std::make_unique<Rosenbrock23>(options);
+  if (name == "rodas4") return std::make_unique<Rodas4>(options);
+  throw std::invalid_argument("unknown Rosenbrock method '" + std::string(name) +
+                              "'; valid: rosenbrock23, rodas4");
+}
+
+namespace detail {
+
+void addRosenbrockSteppers(std::vector<StepperEntry>& registry) {
+  registry.push_back({{"rosenbrock23", 2,
+                       "Rosenbrock (Shampine's ode23s), order 2, error order 3, L-stable, "
+                       "linearly implicit: stiff problems at loose tolerances",
+                       true, ""},
+                      [] { return std::make_unique<Rosenbrock23>(RosenbrockOptions{}); }});
+  registry.push_back({{"rodas4", 4,
+                       "Rosenbrock RODAS (Hairer-Wanner), order 4, embedded order 3, "
+                       "L-stable, stiffly accurate: stiff problems at tight tolerances",
+                       true, ""},
+                      [] { return std::make_unique<Rodas4>(RosenbrockOptions{}); }});
+}
+
+}  // namespace detail
+}  // namespace phase

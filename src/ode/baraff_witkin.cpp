@@ -17,7 +17,8 @@ struct BaraffWitkin::Matrices {
 
 BaraffWitkin::BaraffWitkin(const BaraffWitkinOptions& options)
     : options_(options), matrices_(std::make_shared<Matrices>()) {
-  if (!(options.cgTolerance > 0)) throw std::invalid_argument("baraff_witkin: cgTolerance must be > 0");
+  if (!(options.cgTolerance > 0))
+    throw std::invalid_argument("baraff_witkin: cgTolerance must be > 0");
   if (options.cgMaxIterations < 0) {
     throw std::invalid_argument("baraff_witkin: cgMaxIterations must be >= 0");
   }
@@ -26,7 +27,8 @@ BaraffWitkin::BaraffWitkin(const BaraffWitkinOptions& options)
 void BaraffWitkin::setUp(const MechanicalSystem& system, std::size_t n) {
   const std::size_t w = system.blockWidth();
   if (w == 0 || n % (2 * w) != 0) {
-    throw std::invalid_argument("baraff_witkin: dimension is not a multiple of twice the block width");
+    throw std::invalid_argument(
+        "baraff_witkin: dimension is not a multiple of twice the block width");
   }
   n_ = n;
   const std::size_t dofs = n / 2;
@@ -34,7 +36,8 @@ void BaraffWitkin::setUp(const MechanicalSystem& system, std::size_t n) {
   m.dFdq = system.forceJacobianPattern();
   m.dFdq.makeCompressed();
   if (m.dFdq.rows() != static_cast<Eigen::Index>(dofs) || m.dFdq.cols() != m.dFdq.rows()) {
-    throw std::invalid_argument("baraff_witkin: forceJacobianPattern() must be (dimension()/2) squared");
+    throw std::invalid_argument(
+        "baraff_witkin: forceJacobianPattern() must be (dimension()/2) squared");
   }
   m.dFdv = m.dFdq;
   m.A = m.dFdq;
@@ -108,8 +111,9 @@ int BaraffWitkin::solve() {
   // Jacobi preconditioner P = diag(A). filter() zeroes the fixed components of a vector.
   const std::size_t dofs = b_.size();
   const Matrices& m = *matrices_;
-  const int maxIterations = options_.cgMaxIterations > 0 ? options_.cgMaxIterations
-                                                         : static_cast<int>(std::max<std::size_t>(dofs, 10));
+  const int maxIterations = options_.cgMaxIterations > 0
+                                ? options_.cgMaxIterations
+                                : static_cast<int>(std::max<std::size_t>(dofs, 10));
   const double* a = m.A.valuePtr();
   double delta0 = 0;
   for (std::size_t d = 0; d < dofs; ++d) {

@@ -49,7 +49,9 @@ class RosenbrockBase : public ErrorControlledStepper, public CountsSolverWork {
     haveJacobian_ = haveFsal_ = false;
   }
   std::span<double> k(std::size_t i) { return {k_.data() + i * x0_.size(), x0_.size()}; }
-  std::span<const double> k(std::size_t i) const { return {k_.data() + i * x0_.size(), x0_.size()}; }
+  std::span<const double> k(std::size_t i) const {
+    return {k_.data() + i * x0_.size(), x0_.size()};
+  }
 
   /// f0 = f(x, t) (reused from the last accepted step when it ended there), J and df/dt at
   /// (x, t) (reused when a rejected step is retried), and the factorised alpha I - beta J.
@@ -69,7 +71,8 @@ class RosenbrockBase : public ErrorControlledStepper, public CountsSolverWork {
       if (provider != nullptr && provider->autonomous()) {
         std::fill(ft_.begin(), ft_.end(), 0.0);
       } else {
-        const double dt = std::sqrt(std::numeric_limits<double>::epsilon()) * std::max(1.0, std::abs(t));
+        const double dt =
+            std::sqrt(std::numeric_limits<double>::epsilon()) * std::max(1.0, std::abs(t));
         evaluate(system, x, t + dt, ft_);
         for (std::size_t i = 0; i < ft_.size(); ++i)
           ft_[i] = (ft_[i] - f0_[i]) / dt;
@@ -80,12 +83,13 @@ class RosenbrockBase : public ErrorControlledStepper, public CountsSolverWork {
     }
     evaluations_ += matrix_.jacobianEvaluations() - before;
     if (!matrix_.factorize(alpha, beta)) {
-      throw NewtonFailure(std::string(name()) + ": the matrix I - gamma h J is singular at t = " +
-                          std::to_string(t) + " (h = " + std::to_string(1 / alpha) +
-                          "): try a smaller step");
+      throw NewtonFailure(std::string(name()) +
+                          ": the matrix I - gamma h J is singular at t = " + std::to_string(t) +
+                          " (h = " + std::to_string(1 / alpha) + "): try a smaller step");
     }
   }
-  void evaluate(const OdeSystem& system, std::span<const double> x, double t, std::span<double> out) {
+  void evaluate(const OdeSystem& system, std::span<const double> x, double t,
+                std::span<double> out) {
     system.evaluateDerivatives(x, t, out);
     ++evaluations_;
   }
@@ -213,12 +217,10 @@ constexpr double c[6][5] = {
      0.1631930543123136e+02, -0.6058818238834054e+01},
 };
 // Dense output: x(s) = (1 - s) x0 + s (x1 + (1 - s) (d2 + s d3)), d_r = sum_j dr_j u_j.
-constexpr double d2[5] = {0.1012623508344586e+02, -0.7487995877610167e+01,
-                          -0.3480091861555747e+02, -0.7992771707568823e+01,
-                          0.1025137723295662e+01};
-constexpr double d3[5] = {-0.6762803392801253e+00, 0.6087714651680015e+01,
-                          0.1643084320892478e+02, 0.2476722511418386e+02,
-                          -0.6594389125716872e+01};
+constexpr double d2[5] = {0.1012623508344586e+02, -0.7487995877610167e+01, -0.3480091861555747e+02,
+                          -0.7992771707568823e+01, 0.1025137723295662e+01};
+constexpr double d3[5] = {-0.6762803392801253e+00, 0.6087714651680015e+01, 0.1643084320892478e+02,
+                          0.2476722511418386e+02, -0.6594389125716872e+01};
 }  // namespace rodas
 
 class Rodas4 final : public RosenbrockBase {

@@ -30,7 +30,7 @@ struct RosenbrockOptions {
 };
 
 /// rosenbrock23 or rodas4 (std::invalid_argument for another name).
-std::unique_ptr<ErrorControlledStepper> makeRosenbrockStepper(std::string_view name,
-                                                              const RosenbrockOptions& options = {});
+std::unique_ptr<ErrorControlledStepper> makeRosenbrockStepper(
+    std::string_view name, const RosenbrockOptions& options = {});
 
 }  // namespace phase

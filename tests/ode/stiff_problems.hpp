@@ -1,0 +1,62 @@
+#pragma once
+// The stiff reference problems of ../shared/reference, written against the solver side alone.
+#include <span>
+#include <vector>
+
+#include "phase/ode/jacobian.hpp"
+#include "phase/ode/ode_system.hpp"
+
+namespace phase::test {
+
+/// Robertson (IVP test set ROBER), with its analytic Jacobian.
+class Robertson final : public OdeSystem, public JacobianProvider {
+ public:
+  std::size_t dimension() const override { return 3; }
+  void getState(std::span<double> X) const override { std::copy(y_, y_ + 3, X.begin()); }
+  void setState(std::span<const double> X) override { std::copy(X.begin(), X.end(), y_); }
+  void evaluateDerivatives(std::span<const double> y, double, std::span<double> f) const override {
+    f[0] = -0.04 * y[0] + 1e4 * y[1] * y[2];
+    f[2] = 3e7 * y[1] * y[1];
+    f[1] = -f[0] - f[2];
+  }
+  Eigen::SparseMatrix<double> jacobianPattern() const override {
+    Eigen::SparseMatrix<double> p(3, 3);
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c)
+        p.insert(r, c) = 1;
+    p.makeCompressed();
+    return p;
+  }
+  void jacobian(std::span<const double> y, double, Eigen::SparseMatrix<double>& J) const override {
+    J.coeffRef(0, 0) = -0.04;
+    J.coeffRef(0, 1) = 1e4 * y[2];
+    J.coeffRef(0, 2) = 1e4 * y[1];
+    J.coeffRef(2, 0) = 0;
+    J.coeffRef(2, 1) = 6e7 * y[1];
+    J.coeffRef(2, 2) = 0;
+    for (int c = 0; c < 3; ++c)
+      J.coeffRef(1, c) = -J.coeffRef(0, c) - J.coeffRef(2, c);
+  }
+  bool autonomous() const override { return true; }
+
+ private:
+  double y_[3] = {1, 0, 0};
+};
+
+/// HIRES (IVP test set), 8 equations; no Jacobian offered (finite differences are used).
+inline auto hires() {
+  return makeOdeSystem(
+      [](std::span<const double> y, double, std::span<double> f) {
+        f[0] = -1.71 * y[0] + 0.43 * y[1] + 8.32 * y[2] + 0.0007;
+        f[1] = 1.71 * y[0] - 8.75 * y[1];
+        f[2] = -10.03 * y[2] + 0.43 * y[3] + 0.035 * y[4];
+        f[3] = 8.32 * y[1] + 1.71 * y[2] - 1.12 * y[3];
+        f[4] = -1.745 * y[4] + 0.43 * (y[5] + y[6]);
+        f[5] = -280 * y[5] * y[7] + 0.69 * y[3] + 1.71 * y[4] - 0.43 * y[5] + 0.69 * y[6];
+        f[6] = 280 * y[5] * y[7] - 1.81 * y[6];
+        f[7] = -f[6];
+      },
+      {1, 0, 0, 0, 0, 0, 0, 0.0057});
+}
+
+}  // namespace phase::test

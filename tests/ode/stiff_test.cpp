@@ -148,9 +148,9 @@ TEST(StiffMethods, HiresAgainstTheReference) {
 TEST(StiffMethods, BackwardEulerIsStableWhereRk4IsNot) {
   // y' = -1e4 (y - cos t): h = 0.01 is 100 times rk4's stability limit.
   auto make = [] {
-    return makeOdeSystem(
-        [](std::span<const double> y, double t, std::span<double> f) { f[0] = -1e4 * (y[0] - std::cos(t)); },
-        {0.0});
+    return makeOdeSystem([](std::span<const double> y, double t,
+                            std::span<double> f) { f[0] = -1e4 * (y[0] - std::cos(t)); },
+                         {0.0});
   };
   IntegrateOptions options;
   options.dt = 0.01;
@@ -199,7 +199,8 @@ TEST(LinearSolvers, EveryKindSolvesASymmetricPositiveDefiniteSystem) {
   std::vector<double> b(n), x(n);
   for (int i = 0; i < n; ++i)
     b[static_cast<std::size_t>(i)] = std::sin(0.1 * i);
-  const Eigen::VectorXd expected = Eigen::MatrixXd(A).lu().solve(Eigen::Map<Eigen::VectorXd>(b.data(), n));
+  const Eigen::VectorXd expected =
+      Eigen::MatrixXd(A).lu().solve(Eigen::Map<Eigen::VectorXd>(b.data(), n));
   for (auto kind : {LinearSolverKind::denseLU, LinearSolverKind::sparseLU,
                     LinearSolverKind::conjugateGradientDiagonal,
                     LinearSolverKind::conjugateGradientIncompleteCholesky}) {

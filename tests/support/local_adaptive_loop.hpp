@@ -38,8 +38,8 @@ inline LoopResult integrateAdaptive(OdeSystem& system, ErrorControlledStepper& s
     stepper.attempt(system, t, x, step, xNew, error);
     double sum = 0;
     for (std::size_t i = 0; i < n; ++i) {
-      const double scale = atol[atol.size() == 1 ? 0 : i] +
-                           rtol * std::max(std::abs(x[i]), std::abs(xNew[i]));
+      const double scale =
+          atol[atol.size() == 1 ? 0 : i] + rtol * std::max(std::abs(x[i]), std::abs(xNew[i]));
       sum += (error[i] / scale) * (error[i] / scale);
     }
     const double norm = std::sqrt(sum / static_cast<double>(n));

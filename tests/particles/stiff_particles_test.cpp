@@ -1,0 +1,110 @@
+// Stiff particle systems at a frame-sized step: a stiff String and a cloth patch stay stable
+// with backward_euler and baraff_witkin where rk4 diverges; pinned particles stay put.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "phase/ode/baraff_witkin.hpp"
+#include "phase/phase.hpp"
+#include "support/cloth_patch.hpp"
+
+namespace phase {
+namespace {
+
+constexpr double kFrame = 1.0 / 60;
+
+struct Outcome {
+  bool ok = false;
+  double energyGain = 0;  // largest E(t) - E(0) seen, J (a stable damped run stays <= ~0)
+};
+
+Outcome run(PhysicalSystem& system, const std::string& method, double duration) {
+  std::vector<double> X(system.dimension());
+  system.getState(X);
+  const double e0 = system.energy(X).total();
+  Outcome outcome;
+  IntegrateOptions options;
+  options.method = method;
+  options.dt = kFrame;
+  options.observer = [&](double, std::span<const double> state) {
+    outcome.energyGain = std::max(outcome.energyGain, system.energy(state).total() - e0);
+  };
+  const auto result = integrate(system, 0.0, duration, options);
+  outcome.ok = result.ok();
+  return outcome;
+}
+
+TEST(StiffParticles, StiffStringAtAFrameStep) {
+  // k/m = 1e6 s^-2: omega h = 1000 / 60, over 20 times rk4's stability limit.
+  const StringOptions stiff{.particles = 10, .mass = 0.1, .stiffness = 1e5};
+  for (const std::string method : {"backward_euler", "baraff_witkin"}) {
+    auto system = makeString(stiff);
+    const Outcome o = run(*system, method, 3.0);
+    EXPECT_TRUE(o.ok) << method;
+    // Backward Euler dissipates: the total energy never rises above its start by more than
+    // the rounding of the spring energies.
+    EXPECT_LT(o.energyGain, 1e-6) << method;
+  }
+  auto system = makeString(stiff);
+  const Outcome rk4 = run(*system, "rk4", 3.0);
+  EXPECT_FALSE(rk4.ok && rk4.energyGain < 1.0) << "rk4 unexpectedly stable";
+}
+
+TEST(StiffParticles, ClothPatchAtAFrameStep) {
+  for (const std::string method : {"backward_euler", "baraff_witkin"}) {
+    auto cloth = test::makeClothPatch({.n = 6});
+    const Outcome o = run(*cloth, method, 1.0);
+    EXPECT_TRUE(o.ok) << method;
+    EXPECT_LT(o.energyGain, 1e-6) << method;
+    // It hangs: every particle within the cloth's size of the pinned edge.
+    for (std::size_t i = 0; i < cloth->particleCount(); ++i)
+      EXPECT_LT(cloth->particle(i).position.norm(), 2.0) << method << " particle " << i;
+  }
+  auto cloth = test::makeClothPatch({.n = 6});
+  const Outcome rk4 = run(*cloth, "rk4", 1.0);
+  EXPECT_FALSE(rk4.ok && rk4.energyGain < 1.0) << "rk4 unexpectedly stable";
+}
+
+TEST(StiffParticles, PinnedParticlesStayExactlyPutUnderBaraffWitkin) {
+  auto cloth = test::makeClothPatch({.n = 8});
+  const Vec3 left = cloth->particle(0).position;
+  const Vec3 right = cloth->particle(7).position;
+  BaraffWitkin stepper;
+  for (int k = 0; k < 120; ++k)
+    stepper.step(*cloth, k * kFrame, kFrame);
+  EXPECT_EQ(cloth->particle(0).position, left);
+  EXPECT_EQ(cloth->particle(7).position, right);
+  EXPECT_EQ(cloth->particle(0).velocity, Vec3::Zero());
+  EXPECT_NE(cloth->particle(63).position, Vec3(1, 0, -1));  // the free corner did fall
+  EXPECT_GT(stepper.lastIterations(), 0);
+  EXPECT_EQ(stepper.cgLimitHits(), 0u);
+}
+
+TEST(StiffParticles, BaraffWitkinMatchesBackwardEulerForSmallSteps) {
+  // Both are first-order approximations of the same backward Euler step: as h shrinks their
+  // difference after a fixed time shrinks like h^2 per step, h overall.
+  std::vector<double> gaps;
+  for (double h : {2e-3, 1e-3}) {
+    auto a = makeString({.particles = 5});
+    auto b = makeString({.particles = 5});
+    IntegrateOptions options;
+    options.dt = h;
+    options.method = "backward_euler";
+    ASSERT_TRUE(integrate(*a, 0.0, 0.2, options).ok());
+    options.method = "baraff_witkin";
+    ASSERT_TRUE(integrate(*b, 0.0, 0.2, options).ok());
+    double gap = 0;
+    for (std::size_t i = 0; i < a->state().size(); ++i)
+      gap = std::max(gap, std::abs(a->state()[i] - b->state()[i]));
+    gaps.push_back(gap);
+  }
+  EXPECT_GT(gaps[0] / gaps[1], 1.6);
+}
+
+TEST(StiffParticles, BaraffWitkinRefusesSystemsWithoutForceJacobians) {
+  CircleSystem circle;
+  EXPECT_THROW(makeStepper("baraff_witkin")->step(circle, 0.0, 0.1), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace phase

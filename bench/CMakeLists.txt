@@ -4,3 +4,14 @@ find_package(Boost 1.74 REQUIRED)
 # phase and its peers (Boost.Odeint) side by side in one binary, so ratios are read in one run.
 add_executable(phase_bench_string string_bench.cpp)
 target_link_libraries(phase_bench_string PRIVATE phase::phase benchmark::benchmark Boost::headers)
+
+# Stiff problems against SUNDIALS CVODE (linked here only, never into the library), and the
+# Baraff-Witkin cloth step. Uses the test-local step loop and problems under tests/.
+find_package(SUNDIALS REQUIRED CONFIG PATHS /usr/lib/x86_64-linux-gnu/cmake/sundials)
+add_executable(phase_bench_stiff stiff_bench.cpp)
+target_link_libraries(phase_bench_stiff PRIVATE phase::phase phase_options SUNDIALS::cvode_shared
+                      SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
+                      SUNDIALS::sunlinsoldense_shared)
+target_include_directories(phase_bench_stiff PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_definitions(phase_bench_stiff PRIVATE
+  PHASE_REFERENCE_DIR="${PROJECT_SOURCE_DIR}/../shared/reference")

@@ -92,13 +92,15 @@ void expectVerletBoundedWhereRk4Drifts(long steps) {
   EXPECT_LT(verletLate, 0.01);  // |E0| = 0.5
   // rk4: its energy error grows linearly, so the last tenth is far worse than the first.
   EXPECT_GT(rk4Late, 5 * rk4Early);
-  std::printf("%ld steps of h = %.2f: verlet |dE| %.3g (first tenth) %.3g (last tenth); rk4 %.3g "
-              "then %.3g\n",
-              steps, h, verletEarly, verletLate, rk4Early, rk4Late);
+  std::printf(
+      "%ld steps of h = %.2f: verlet |dE| %.3g (first tenth) %.3g (last tenth); rk4 %.3g "
+      "then %.3g\n",
+      steps, h, verletEarly, verletLate, rk4Early, rk4Late);
 }
 
 TEST(Symplectic, VerletEnergyBoundedOverAMillionStepsWhileRk4Drifts) {
-  if (underSanitizer()) GTEST_SKIP() << "10^6 steps of two methods take too long under ASan; the 10^5 variant runs";
+  if (underSanitizer())
+    GTEST_SKIP() << "10^6 steps of two methods take too long under ASan; the 10^5 variant runs";
   expectVerletBoundedWhereRk4Drifts(1'000'000);
 }
 

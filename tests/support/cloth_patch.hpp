@@ -9,13 +9,13 @@
 namespace phase::test {
 
 struct ClothPatchOptions {
-  int n = 8;                 ///< particles per side
-  double size = 1;           ///< m, side length
-  double mass = 0.5;         ///< kg, whole patch
-  double stiffness = 5000;   ///< N/m, structural and shear springs
-  double bend = 500;         ///< N/m, springs across two cells
-  double damping = 0.05;     ///< N s/m, along each spring
-  double drag = 0.01;        ///< kg/s per particle
+  int n = 8;                ///< particles per side
+  double size = 1;          ///< m, side length
+  double mass = 0.5;        ///< kg, whole patch
+  double stiffness = 5000;  ///< N/m, structural and shear springs
+  double bend = 500;        ///< N/m, springs across two cells
+  double damping = 0.05;    ///< N s/m, along each spring
+  double drag = 0.01;       ///< kg/s per particle
 };
 
 inline std::unique_ptr<ParticleSystem> makeClothPatch(const ClothPatchOptions& o = {}) {
@@ -35,8 +35,10 @@ inline std::unique_ptr<ParticleSystem> makeClothPatch(const ClothPatchOptions& o
   const double diagonal = spacing * std::sqrt(2.0);
   for (int i = 0; i < o.n; ++i) {
     for (int j = 0; j < o.n; ++j) {
-      if (j + 1 < o.n) springs->add({index(i, j), index(i, j + 1), o.stiffness, o.damping, spacing});
-      if (i + 1 < o.n) springs->add({index(i, j), index(i + 1, j), o.stiffness, o.damping, spacing});
+      if (j + 1 < o.n)
+        springs->add({index(i, j), index(i, j + 1), o.stiffness, o.damping, spacing});
+      if (i + 1 < o.n)
+        springs->add({index(i, j), index(i + 1, j), o.stiffness, o.damping, spacing});
       if (i + 1 < o.n && j + 1 < o.n) {
         springs->add({index(i, j), index(i + 1, j + 1), o.stiffness, o.damping, diagonal});
         springs->add({index(i, j + 1), index(i + 1, j), o.stiffness, o.damping, diagonal});

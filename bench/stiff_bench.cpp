@@ -158,10 +158,18 @@ Row best(F run) {
 
 void stiffTables() {
   std::vector<Problem> problems{
-      {"Robertson (t = 1e11)", 1e11, {1, 0, 0}, phase::test::referenceArray({"robertson", "y_end"}),
-       [](double rtol) { return std::vector<double>{rtol * 1e-10, rtol * 1e-16, rtol * 1e-4}; },
-       [] { return std::make_unique<phase::test::Robertson>(); }, true},
-      {"HIRES (t = 321.8122)", 321.8122, {1, 0, 0, 0, 0, 0, 0, 0.0057},
+      {"Robertson (t = 1e11)",
+       1e11,
+       {1, 0, 0},
+       phase::test::referenceArray({"robertson", "y_end"}),
+       [](double rtol) {
+         return std::vector<double>{rtol * 1e-10, rtol * 1e-16, rtol * 1e-4};
+       },
+       [] { return std::make_unique<phase::test::Robertson>(); },
+       true},
+      {"HIRES (t = 321.8122)",
+       321.8122,
+       {1, 0, 0, 0, 0, 0, 0, 0.0057},
        phase::test::referenceArray({"hires", "y_end"}),
        [](double rtol) { return std::vector<double>(8, rtol * 1e-4); },
        [] {
@@ -172,7 +180,9 @@ void stiffTables() {
   };
   for (const auto& p : problems) {
     std::printf("\n### %s\n\n", p.name.c_str());
-    std::printf("| rtol | solver | steps | rejected | f evals | Jacobians | LU | wall ms | worst rel. error |\n");
+    std::printf(
+        "| rtol | solver | steps | rejected | f evals | Jacobians | LU | wall ms | worst rel. "
+        "error |\n");
     std::printf("|---|---|---|---|---|---|---|---|---|\n");
     for (double rtol : {1e-4, 1e-6, 1e-8}) {
       std::vector<Row> rows{best([&] { return runCvode(p, rtol); })};
@@ -191,16 +201,20 @@ void stiffTables() {
 
 void clothTable() {
   std::printf("\n### Cloth, baraff_witkin at h = 1/60 s\n\n");
-  std::printf("Patch: 1 m x 1 m, 0.5 kg, structural and shear springs 5000 N/m, bend 500 N/m, "
-              "two top corners pinned (tests/support/cloth_patch.hpp).\n\n");
-  std::printf("| grid | DOFs | springs | cgTolerance | steps timed | wall s per simulated s | real-time factor | CG iterations per step (mean / max) |\n");
+  std::printf(
+      "Patch: 1 m x 1 m, 0.5 kg, structural and shear springs 5000 N/m, bend 500 N/m, "
+      "two top corners pinned (tests/support/cloth_patch.hpp).\n\n");
+  std::printf(
+      "| grid | DOFs | springs | cgTolerance | steps timed | wall s per simulated s | real-time "
+      "factor | CG iterations per step (mean / max) |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");
   for (int n : {32, 64}) {
     for (double tolerance : {1e-6, 1e-3}) {
       auto cloth = phase::test::makeClothPatch({.n = n});
       std::size_t springs = 0;
       for (const auto& f : cloth->forces()) {
-        if (const auto* s = dynamic_cast<const phase::Springs*>(f.get())) springs = s->springs().size();
+        if (const auto* s = dynamic_cast<const phase::Springs*>(f.get()))
+          springs = s->springs().size();
       }
       phase::BaraffWitkinOptions options;
       options.cgTolerance = tolerance;

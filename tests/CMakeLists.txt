@@ -32,5 +32,6 @@ endif()
 # find_package(phase CONFIG REQUIRED).
 add_test(NAME install_consumer
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check.sh ${PROJECT_BINARY_DIR}
-                 ${CMAKE_CURRENT_SOURCE_DIR}/consumer ${CMAKE_CURRENT_BINARY_DIR}/consumer-work)
+                 ${CMAKE_CURRENT_SOURCE_DIR}/consumer ${CMAKE_CURRENT_BINARY_DIR}/consumer-work
+                 "$<$<BOOL:${PHASE_SANITIZE}>:-fsanitize=address,undefined>")
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)

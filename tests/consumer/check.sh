@@ -3,9 +3,11 @@
 # configure, build and run the consumer project against that prefix alone.
 set -euo pipefail
 build=$1 source=$2 work=$3
+# Optional: linker flags for the consumer (a sanitized libphase.a needs the sanitizer runtimes).
+linkflags=${4:-}
 rm -rf "$work"
 cmake --install "$build" --prefix "$work/prefix" >/dev/null
 cmake -S "$source" -B "$work/build" -DCMAKE_PREFIX_PATH="$work/prefix" \
-  -DCMAKE_BUILD_TYPE=Release >/dev/null
+  -DCMAKE_BUILD_TYPE=Release -DCMAKE_EXE_LINKER_FLAGS="$linkflags" >/dev/null
 cmake --build "$work/build" >/dev/null
 "$work/build/consumer"

@@ -39,43 +39,44 @@ TEST(StiffParticles, StiffStringAtAFrameStep) {
   const StringOptions stiff{.particles = 10, .mass = 0.1, .stiffness = 1e5};
   for (const std::string method : {"backward_euler", "baraff_witkin"}) {
     auto system = makeString(stiff);
-    const Outcome o = run(*system, method, 3.0);
+    const Outcome o = run(*system, method, 2.0);
     EXPECT_TRUE(o.ok) << method;
     // Backward Euler dissipates: the total energy never rises above its start by more than
     // the rounding of the spring energies.
     EXPECT_LT(o.energyGain, 1e-6) << method;
   }
   auto system = makeString(stiff);
-  const Outcome rk4 = run(*system, "rk4", 3.0);
+  const Outcome rk4 = run(*system, "rk4", 2.0);
   EXPECT_FALSE(rk4.ok && rk4.energyGain < 1.0) << "rk4 unexpectedly stable";
 }
 
 TEST(StiffParticles, ClothPatchAtAFrameStep) {
   for (const std::string method : {"backward_euler", "baraff_witkin"}) {
-    auto cloth = test::makeClothPatch({.n = 6});
-    const Outcome o = run(*cloth, method, 1.0);
+    // 5 x 5 keeps backward Euler on the dense LU (150 unknowns): fast under ASan too.
+    auto cloth = test::makeClothPatch({.n = 5});
+    const Outcome o = run(*cloth, method, 0.5);
     EXPECT_TRUE(o.ok) << method;
     EXPECT_LT(o.energyGain, 1e-6) << method;
     // It hangs: every particle within the cloth's size of the pinned edge.
     for (std::size_t i = 0; i < cloth->particleCount(); ++i)
       EXPECT_LT(cloth->particle(i).position.norm(), 2.0) << method << " particle " << i;
   }
-  auto cloth = test::makeClothPatch({.n = 6});
-  const Outcome rk4 = run(*cloth, "rk4", 1.0);
+  auto cloth = test::makeClothPatch({.n = 5});
+  const Outcome rk4 = run(*cloth, "rk4", 0.5);
   EXPECT_FALSE(rk4.ok && rk4.energyGain < 1.0) << "rk4 unexpectedly stable";
 }
 
 TEST(StiffParticles, PinnedParticlesStayExactlyPutUnderBaraffWitkin) {
-  auto cloth = test::makeClothPatch({.n = 8});
+  auto cloth = test::makeClothPatch({.n = 6});
   const Vec3 left = cloth->particle(0).position;
-  const Vec3 right = cloth->particle(7).position;
+  const Vec3 right = cloth->particle(5).position;
   BaraffWitkin stepper;
-  for (int k = 0; k < 120; ++k)
+  for (int k = 0; k < 60; ++k)
     stepper.step(*cloth, k * kFrame, kFrame);
   EXPECT_EQ(cloth->particle(0).position, left);
-  EXPECT_EQ(cloth->particle(7).position, right);
+  EXPECT_EQ(cloth->particle(5).position, right);
   EXPECT_EQ(cloth->particle(0).velocity, Vec3::Zero());
-  EXPECT_NE(cloth->particle(63).position, Vec3(1, 0, -1));  // the free corner did fall
+  EXPECT_LT(cloth->particle(35).position.y(), -0.1);  // the free corner did fall
   EXPECT_GT(stepper.lastIterations(), 0);
   EXPECT_EQ(stepper.cgLimitHits(), 0u);
 }

@@ -8,8 +8,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "phase/particles/forces/springs.hpp"
 #include "phase/ode/stepper.hpp"
+#include "phase/particles/forces/springs.hpp"
 #include "phase/scene/load_scene.hpp"
 #include "phase/scene/run_scene.hpp"
 
@@ -93,7 +93,8 @@ double nsPerParticleEvaluation(int n) {
   scene.system->getState(X);
   const int repeats = std::max(20, 2'000'000 / (n * n));
   const auto start = Clock::now();
-  for (int k = 0; k < repeats; ++k) scene.system->evaluateDerivatives(X, 0.0, dX);
+  for (int k = 0; k < repeats; ++k)
+    scene.system->evaluateDerivatives(X, 0.0, dX);
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
   return seconds * 1e9 / (static_cast<double>(repeats) * n * n);
 }
@@ -129,8 +130,9 @@ bool hasMethod(const std::string& name) {
 int main(int argc, char** argv) {
   std::vector<int> sizes{32, 64, 128};
   if (argc > 1) sizes = {std::atoi(argv[1])};
-  fmt::print("| n x n | ns / particle / f | rk4 largest stable h (s) | rk4 wall s per sim s | "
-             "rk4 max stretch | baraff_witkin h = 1/60: wall s per sim s | max stretch |\n");
+  fmt::print(
+      "| n x n | ns / particle / f | rk4 largest stable h (s) | rk4 wall s per sim s | "
+      "rk4 max stretch | baraff_witkin h = 1/60: wall s per sim s | max stretch |\n");
   fmt::print("|---|---:|---:|---:|---:|---:|---:|\n");
   for (int n : sizes) {
     const double ns = nsPerParticleEvaluation(n);

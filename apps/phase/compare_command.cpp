@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 
 #include "commands.hpp"
 #include "errors.hpp"
@@ -105,12 +106,21 @@ int compareCommand(const SimulationSettings& settings, std::ostream& out) {
              "error against the {}\n",
              scene.source, scene.settings.dt, scene.settings.rtol, scene.settings.atol,
              scene.settings.duration, referenceLabel);
-  fmt::print(out, "{:<12} {:>5} {:>9} {:>8} {:>12} {:>14} {:>12} {:>10}  {}\n", "integrator",
+  fmt::print(out, "{:<18} {:>5} {:>9} {:>8} {:>12} {:>14} {:>12} {:>10}  {}\n", "integrator",
              "order", "steps", "rejected", "f evals", "energy drift", "max error", "wall s",
              "status");
   const double scale = energyScale(ref) + energyDrift(ref);
   for (const StepperInfo& info : stepperInfos()) {
-    const Trajectory run = simulate(settings, info.name, scene.settings.dt);
+    Trajectory run;
+    try {
+      run = simulate(settings, info.name, scene.settings.dt);
+    } catch (const std::invalid_argument& e) {
+      // A method this system cannot run (a symplectic method on a first-order system):
+      // skipped with the reason, so one unsuitable method does not end the table.
+      fmt::print(out, "{:<18} {:>5} {:>9} {:>8} {:>12} {:>14} {:>12} {:>10}  skipped: {}\n",
+                 info.name, info.order, "-", "-", "-", "-", "-", "-", e.what());
+      continue;
+    }
     const bool ok = run.result.ok();
     const double drift = ok ? energyDrift(run) : NAN;
     // Still finite at the end is not the same as stable: an energy ten times the system's
@@ -121,12 +131,12 @@ int compareCommand(const SimulationSettings& settings, std::ostream& out) {
     const bool controlled = info.adaptive && !scene.actsBetweenSteps();
     const std::string rejected =
         controlled ? std::to_string(run.result.stats.rejected) : std::string("-");
-    fmt::print(out, "{:<12} {:>5} {:>9} {:>8} {:>12} {:>14.4g} {:>12.4g} {:>10.4f}  {}\n",
+    fmt::print(out, "{:<18} {:>5} {:>9} {:>8} {:>12} {:>14.4g} {:>12.4g} {:>10.4f}  {}\n",
                info.name, info.order, run.result.stats.steps, rejected,
                run.result.stats.evaluations, drift, ok ? maxError(run, ref) : NAN, run.wall,
                status);
   }
-  fmt::print(out, "{:<12} {:>5} {:>9} {:>8} {:>12} {:>14.4g} {:>12} {:>10}  {}\n", "reference", "",
+  fmt::print(out, "{:<18} {:>5} {:>9} {:>8} {:>12} {:>14.4g} {:>12} {:>10}  {}\n", "reference", "",
              "", "", "", energyDrift(ref), "0", "", "(physical energy loss shows here too)");
   return 0;
 }

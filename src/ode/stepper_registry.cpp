@@ -13,6 +13,10 @@ const std::vector<detail::StepperEntry>& registry() {
   static const std::vector<detail::StepperEntry> entries = [] {
     std::vector<detail::StepperEntry> all;
     detail::addExplicitSteppers(all);
+    detail::addSymplecticSteppers(all);
+    detail::addImplicitSteppers(all);
+    detail::addRosenbrockSteppers(all);
+    detail::addBaraffWitkinSteppers(all);
     return all;
   }();
   return entries;

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "phase/ode/algebra.hpp"
+#include "phase/ode/implicit.hpp"
 #include "phase/ode/stepper.hpp"
 
 namespace phase {
@@ -46,7 +47,14 @@ SceneRunResult runStepByStep(Scene& scene, const std::vector<double>& frames,
     for (std::uint64_t k = 0; k < steps; ++k) {
       const double t0 = start + static_cast<double>(k) * h;
       const double t1 = (k + 1 == steps) ? frames[f + 1] : t0 + h;
-      stepper->step(particles, t0, t1 - t0);
+      try {
+        stepper->step(particles, t0, t1 - t0);
+      } catch (const NewtonFailure& e) {  // an implicit method gave up; the state is unchanged
+        result.status = IntegrateStatus::failed;
+        result.message = e.what();
+        result.stats.evaluations = stepper->evaluations();
+        return result;
+      }
       if (!allFinite(particles.state())) {
         result.status = IntegrateStatus::failed;
         result.message = divergence(t1, result.stats.steps + 1);

@@ -56,6 +56,7 @@ double stepFor(int order, double base) {
 
 TEST(Convergence, EveryStepperOnTheCircle) {
   for (const auto& info : stepperInfos()) {
+    if (!info.needs.empty()) continue;  // the circle is first-order only
     const double p = observedOrder(circleError, info.name, stepFor(info.order, 0.01));
     EXPECT_NEAR(p, info.order, 0.15) << info.name;
   }

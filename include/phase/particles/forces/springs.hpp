@@ -29,6 +29,10 @@ class Springs final : public Force {
   /// Drops the springs with a removed end and renumbers the others.
   void particlesRemoved(std::span<const std::size_t> newIndex) override;
   std::string_view name() const override { return "springs"; }
+  bool hasJacobian() const override { return true; }
+  void addJacobian(const ParticleState& state, double t, ForceJacobian& jacobian) const override;
+  void addJacobianCouplings(
+      std::vector<std::pair<std::uint32_t, std::uint32_t>>& pairs) const override;
   const std::vector<Spring>& springs() const { return springs_; }
 
  private:

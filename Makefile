@@ -17,6 +17,8 @@ build: deps
 demo: build
 	$(PHASE) run string --out out/string
 	@echo "demo: the String demo's frames are in out/string/states.csv, its energy in out/string/energy.csv"
+	$(PHASE) render string --out out/string/string.mp4 >/dev/null
+	@echo "demo: the String demo rendered: out/string/string.mp4"
 
 test: test-release test-asan
 

@@ -9,6 +9,10 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libboost-dev libsundials-dev
   gnuplot-nox
+  # Seeing it: OpenGL through glvnd + EGL with Mesa's software rasteriser (no GPU, no display),
+  # GLFW and Dear ImGui for the viewer, stb for PNG, ffmpeg for video, Xvfb for the viewer test.
+  libgl-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libglfw3-dev libimgui-dev libstb-dev
+  ffmpeg xvfb xauth libxml2-utils
 )
 
 missing=()

@@ -1,11 +1,14 @@
 find_package(CLI11 REQUIRED)
-find_package(fmt REQUIRED)
 
 # The command's parts as a library, so the tests can link them too.
 add_library(phase_cli_lib STATIC atomic_file.cpp settings.cpp run_command.cpp compare_command.cpp
                                  systems_command.cpp cli.cpp)
+# Seeing it: headless rendering (and, below, the viewer, plots and exports) in files of their own.
+target_sources(phase_cli_lib PRIVATE render_command.cpp frame_sink.cpp subprocess.cpp frame_data.cpp
+                                     frame_export.cpp export_vtk.cpp export_obj.cpp compare_plots.cpp
+                                     view_command.cpp)
 target_include_directories(phase_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(phase_cli_lib PUBLIC phase::phase CLI11::CLI11 fmt::fmt PRIVATE phase_options)
+target_link_libraries(phase_cli_lib PUBLIC phase::phase CLI11::CLI11 fmt::fmt PRIVATE phase_render phase_viewer phase_options)
 
 add_executable(phase_cli main.cpp)
 set_target_properties(phase_cli PROPERTIES OUTPUT_NAME phase)

@@ -5,9 +5,11 @@
 
 #include "commands.hpp"
 #include "errors.hpp"
+#include "frame_export.hpp"
+#include "render_command.hpp"
+#include "view_command.hpp"
 
 namespace phase::cli {
-namespace {
 
 void addSimulationOptions(CLI::App& command, SimulationSettings& s) {
   command.add_option("system", s.system, "built-in system (see 'phase systems')")
@@ -22,8 +24,6 @@ void addSimulationOptions(CLI::App& command, SimulationSettings& s) {
       ->allow_extra_args(false);
 }
 
-}  // namespace
-
 int runCli(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
   CLI::App app{"phase: particle systems on black-box ODE solvers"};
   app.name("phase");
@@ -34,6 +34,8 @@ int runCli(int argc, const char* const* argv, std::ostream& out, std::ostream& e
   CLI::App* run = app.add_subcommand("run", "simulate a system, write states.csv and energy.csv");
   addSimulationOptions(*run, runSettings);
   run->add_option("--out,-o", outDir, "output folder")->capture_default_str();
+  std::vector<std::string> formats;
+  addExportOptions(*run, formats);
 
   SimulationSettings compareSettings;
   compareSettings.dt = 0.01;
@@ -41,8 +43,12 @@ int runCli(int argc, const char* const* argv, std::ostream& out, std::ostream& e
   CLI::App* compare =
       app.add_subcommand("compare", "run every integrator on one system and step, side by side");
   addSimulationOptions(*compare, compareSettings);
+  std::string plotsDir;
+  compare->add_option("--plots", plotsDir, "also write energy and convergence PNG plots here");
 
   CLI::App* systems = app.add_subcommand("systems", "list systems, parameters and integrators");
+  const RenderCommand render(app);
+  const ViewCommand view(app);
 
   try {
     app.parse(argc, argv);
@@ -53,9 +59,11 @@ int runCli(int argc, const char* const* argv, std::ostream& out, std::ostream& e
   }
 
   try {
-    if (run->parsed()) return runCommand(runSettings, outDir, out);
-    if (compare->parsed()) return compareCommand(compareSettings, out);
+    if (run->parsed()) return runCommand(runSettings, outDir, out, formats);
+    if (compare->parsed()) return compareCommand(compareSettings, out, plotsDir);
     if (systems->parsed()) return systemsCommand(out);
+    if (render.parsed()) return render.run(out);
+    if (view.parsed()) return view.run(out);
     out << app.help();
     return 0;
   } catch (const UsageError& e) {

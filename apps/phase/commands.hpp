@@ -1,15 +1,24 @@
 #pragma once
 // The subcommands of `phase`. Each returns the process exit code and throws UsageError or
 // RunFailure for the caller to report.
+#include <CLI/CLI.hpp>
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include "settings.hpp"
 
 namespace phase::cli {
 
-int runCommand(const SimulationSettings& settings, const std::string& outDir, std::ostream& out);
-int compareCommand(const SimulationSettings& settings, std::ostream& out);
+/// The options every simulating subcommand shares: system, integrator, step, duration, fps, --set.
+void addSimulationOptions(CLI::App& command, SimulationSettings& settings);
+
+/// `formats`: --format values (csv, vtk, obj); see frame_export.hpp.
+int runCommand(const SimulationSettings& settings, const std::string& outDir, std::ostream& out,
+               const std::vector<std::string>& formats = {});
+/// `plotsDir`: --plots; empty for none (see compare_plots.hpp).
+int compareCommand(const SimulationSettings& settings, std::ostream& out,
+                   const std::string& plotsDir = "");
 int systemsCommand(std::ostream& out);
 
 /// The whole command line: parses argv, runs the subcommand, reports errors on `err` as one

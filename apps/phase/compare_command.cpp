@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "commands.hpp"
+#include "compare_plots.hpp"
 #include "errors.hpp"
 #include "phase/ode/integrate.hpp"
 #include "phase/ode/stepper.hpp"
@@ -88,9 +89,11 @@ double maxError(const Trajectory& t, const Trajectory& ref) {
 
 }  // namespace
 
-int compareCommand(const SimulationSettings& settings, std::ostream& out) {
+int compareCommand(const SimulationSettings& settings, std::ostream& out,
+                   const std::string& plotsDir) {
   validate(settings);
   (void)buildSystem(settings);  // report a bad system or parameter before any work
+  const ComparePlots plots(settings, plotsDir);
   const std::vector<double> times = frameTimes(settings.duration, settings.fps);
 
   std::string referenceLabel;
@@ -117,6 +120,7 @@ int compareCommand(const SimulationSettings& settings, std::ostream& out) {
   }
   fmt::print(out, "{:<12} {:>5} {:>12} {:>14.4g} {:>12} {:>10}  {}\n", "reference", "", "",
              energyDrift(ref), "0", "", "(physical energy loss shows here too)");
+  plots.write(out);
   return 0;
 }
 

@@ -9,13 +9,16 @@
 #include "commands.hpp"
 #include "csv_writer.hpp"
 #include "errors.hpp"
+#include "frame_export.hpp"
 #include "phase/ode/integrate.hpp"
 
 namespace phase::cli {
 
-int runCommand(const SimulationSettings& settings, const std::string& outDir, std::ostream& out) {
+int runCommand(const SimulationSettings& settings, const std::string& outDir, std::ostream& out,
+               const std::vector<std::string>& formats) {
   validate(settings);
   auto system = buildSystem(settings);
+  FrameExport exports(formats, *system, outDir, settings.system);
 
   // Every input is checked before the first byte is written.
   const std::filesystem::path folder(outDir);
@@ -43,6 +46,7 @@ int runCommand(const SimulationSettings& settings, const std::string& outDir, st
     last = e;
     ++frames;
     states.row(t, X);
+    exports.frame(t, X);
     const double values[] = {e.kinetic, e.potential, e.total()};
     energy.row(t, values);
   };
@@ -57,6 +61,7 @@ int runCommand(const SimulationSettings& settings, const std::string& outDir, st
   energy.flush();
   statesFile.commit();
   energyFile.commit();
+  exports.commit();
 
   fmt::print(out, "phase run: {} (dimension {}), {}, dt = {} s, duration {} s\n", settings.system,
              system->dimension(), settings.integrator, settings.dt, settings.duration);
@@ -66,6 +71,8 @@ int runCommand(const SimulationSettings& settings, const std::string& outDir, st
   fmt::print(out, "  energy {:.9g} J at the start, {:.9g} J at the end (change {:.3g} J)\n",
              first.total(), last.total(), last.total() - first.total());
   fmt::print(out, "  wrote {} and {}\n", statesFile.path().string(), energyFile.path().string());
+  for (const auto& folder : exports.written())
+    fmt::print(out, "  wrote {}{}\n", folder.string(), std::filesystem::path::preferred_separator);
   return 0;
 }
 

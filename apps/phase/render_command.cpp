@@ -1,0 +1,116 @@
+#include "render_command.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ostream.h>
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "atomic_file.hpp"
+#include "commands.hpp"
+#include "errors.hpp"
+#include "frame_sink.hpp"
+#include "offscreen_context.hpp"
+#include "phase/ode/integrate.hpp"
+#include "renderer.hpp"
+#include "system_scene.hpp"
+
+namespace phase::cli {
+namespace {
+
+void validate(const RenderSettings& r) {
+  if (r.out.empty()) throw UsageError("--out FILE is required (FILE.mp4, FILE.gif or a folder)");
+  if (r.width < 16 || r.width > 8192 || r.height < 16 || r.height > 8192) {
+    throw UsageError(
+        fmt::format("--width and --height must be in [16, 8192], got {}x{}", r.width, r.height));
+  }
+  if (!std::isfinite(r.azimuth) || !std::isfinite(r.elevation) || std::abs(r.elevation) >= 90) {
+    throw UsageError("--azimuth must be finite and --elevation inside (-90, 90) degrees");
+  }
+  if (!std::isfinite(r.distance) || r.distance < 0) {
+    throw UsageError("--distance must be finite and >= 0 (0: frame the whole motion)");
+  }
+  if (r.samples < 1 || r.samples > 16) throw UsageError("--samples must be in [1, 16]");
+}
+
+}  // namespace
+
+RenderCommand::RenderCommand(CLI::App& app) {
+  simulation_.duration = 5;
+  command_ = app.add_subcommand(
+      "render", "simulate a system and render it offscreen to FILE.mp4, FILE.gif or PNG frames");
+  addSimulationOptions(*command_, simulation_);
+  command_->add_option("--out,-o", render_.out, "FILE.mp4, FILE.gif, or a folder for PNG frames");
+  command_->add_option("--width", render_.width, "image width in pixels")->capture_default_str();
+  command_->add_option("--height", render_.height, "image height in pixels")->capture_default_str();
+  command_->add_option("--azimuth", render_.azimuth, "camera degrees about the vertical")
+      ->capture_default_str();
+  command_->add_option("--elevation", render_.elevation, "camera degrees above the horizontal")
+      ->capture_default_str();
+  command_->add_option("--distance", render_.distance, "camera distance in m (0: fit the motion)")
+      ->capture_default_str();
+  command_->add_option("--samples", render_.samples, "antialiasing samples per pixel")
+      ->capture_default_str();
+}
+
+int RenderCommand::run(std::ostream& out) const {
+  cli::validate(simulation_);
+  validate(render_);
+  auto system = buildSystem(simulation_);
+  const std::filesystem::path target(render_.out);
+  const FrameSinkKind kind = frameSinkKind(target, render_.width, render_.height);
+  if (!target.parent_path().empty() && !std::filesystem::is_directory(target.parent_path())) {
+    prepareOutputFolder(target.parent_path());
+  }
+
+  // The whole motion first: a run that diverges writes nothing, and the camera can frame it.
+  std::vector<std::vector<double>> states;
+  IntegrateOptions options;
+  options.method = simulation_.integrator;
+  options.dt = simulation_.dt;
+  options.outputTimes = frameTimes(simulation_.duration, simulation_.fps);
+  options.observer = [&](double, std::span<const double> X) {
+    states.emplace_back(X.begin(), X.end());
+  };
+  const IntegrateResult result = integrate(*system, 0.0, simulation_.duration, options);
+  if (!result.ok()) throw RunFailure(result.message);
+
+  std::unique_ptr<render::OffscreenContext> context;
+  try {
+    context = std::make_unique<render::OffscreenContext>();
+  } catch (const std::runtime_error& e) {
+    throw RunFailure(e.what());
+  }
+  render::Renderer renderer;
+  render::Framebuffer framebuffer(render_.width, render_.height, render_.samples);
+
+  const float radius = render::sceneOf(*system, states.front()).pointRadius;
+  render::Vec3f lo = render::Vec3f::Constant(std::numeric_limits<float>::infinity()), hi = -lo;
+  for (const auto& X : states)
+    render::growBounds(render::sceneOf(*system, X, radius), lo, hi);
+  render::OrbitCamera camera = render::frameBox(lo, hi, render_.azimuth, render_.elevation);
+  if (render_.distance > 0) camera.distance = render_.distance;
+
+  auto sink = makeFrameSink(kind, target, render_.width, render_.height, simulation_.fps);
+  const auto start = std::chrono::steady_clock::now();
+  for (const auto& X : states) {
+    renderer.draw(render::sceneOf(*system, X, radius), camera, render_.width, render_.height);
+    sink->add(framebuffer.read());
+  }
+  const double drawn =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  sink->commit();
+  const double total =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  fmt::print(out, "phase render: {}, {}, dt = {} s, {} frames of {}x{} at {} fps ({})\n",
+             simulation_.system, simulation_.integrator, simulation_.dt, states.size(),
+             render_.width, render_.height, simulation_.fps, context->rendererName());
+  fmt::print(out, "  {:.1f} ms per frame drawn and read back, {:.2f} s in all with encoding\n",
+             1e3 * drawn / static_cast<double>(states.size()), total);
+  fmt::print(out, "  wrote {}\n", target.string());
+  return 0;
+}
+
+}  // namespace phase::cli

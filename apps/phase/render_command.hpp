@@ -1,0 +1,35 @@
+#pragma once
+// `phase render [SYSTEM] --out FILE`: the system simulated, then drawn frame by frame on an
+// offscreen OpenGL context into an MP4, a GIF or a folder of PNG frames. Needs no display.
+#include <CLI/CLI.hpp>
+#include <ostream>
+#include <string>
+
+#include "settings.hpp"
+
+namespace phase::cli {
+
+struct RenderSettings {
+  std::string out;
+  int width = 640;
+  int height = 360;
+  float azimuth = 20;    ///< degrees about the vertical axis
+  float elevation = 15;  ///< degrees above the horizontal
+  float distance = 0;    ///< m from the target; 0: frame the whole motion
+  int samples = 4;       ///< antialiasing samples per pixel
+};
+
+class RenderCommand {
+ public:
+  /// Registers the subcommand and its options on `app`.
+  explicit RenderCommand(CLI::App& app);
+  bool parsed() const { return command_->parsed(); }
+  int run(std::ostream& out) const;
+
+ private:
+  CLI::App* command_;
+  SimulationSettings simulation_;
+  RenderSettings render_;
+};
+
+}  // namespace phase::cli

@@ -1,0 +1,25 @@
+#pragma once
+// `phase view [SYSTEM]`: the interactive viewer. Without a display it fails with exit code 2
+// and one line suggesting `phase render`: nothing ran, as with bad input.
+#include <CLI/CLI.hpp>
+#include <ostream>
+#include <string>
+
+#include "settings.hpp"
+
+namespace phase::cli {
+
+class ViewCommand {
+ public:
+  explicit ViewCommand(CLI::App& app);
+  bool parsed() const { return command_->parsed(); }
+  int run(std::ostream& out) const;
+
+ private:
+  CLI::App* command_;
+  SimulationSettings simulation_;
+  int width_ = 1280, height_ = 720, frames_ = 0;
+  std::string script_, screenshot_;
+};
+
+}  // namespace phase::cli

@@ -1,0 +1,64 @@
+#pragma once
+// Forces the viewer adds to a ParticleSystem once and switches on and off, since the library
+// has no way to remove a force: a spring from a particle to the mouse cursor, and wind.
+#include <cstddef>
+
+#include "phase/particles/force.hpp"
+
+namespace phase::viewer {
+
+/// A damped spring pulling one particle towards the cursor while a drag is active.
+class CursorSpring final : public Force {
+ public:
+  void grab(std::size_t particle, const Vec3& anchor) {
+    particle_ = particle;
+    anchor_ = anchor;
+    active_ = true;
+  }
+  void moveTo(const Vec3& anchor) { anchor_ = anchor; }
+  void release() { active_ = false; }
+  bool active() const { return active_; }
+  std::size_t particle() const { return particle_; }
+  const Vec3& anchor() const { return anchor_; }
+  /// Scales with the particle's mass so that a light and a heavy system both follow the
+  /// cursor at a similar rate.
+  void setStrength(double stiffness, double damping) {
+    ks_ = stiffness;
+    kd_ = damping;
+  }
+
+  void accumulate(const ParticleState& state, double, ForceAccumulator& forces) const override {
+    if (!active_) return;
+    const double m = state.mass(particle_);
+    forces.add(particle_,
+               m * (ks_ * (anchor_ - state.position(particle_)) - kd_ * state.velocity(particle_)));
+  }
+  double potentialEnergy(const ParticleState& state) const override {
+    if (!active_) return 0;
+    return 0.5 * state.mass(particle_) * ks_ * (anchor_ - state.position(particle_)).squaredNorm();
+  }
+  std::string_view name() const override { return "cursor spring"; }
+
+ private:
+  bool active_ = false;
+  std::size_t particle_ = 0;
+  Vec3 anchor_ = Vec3::Zero();
+  double ks_ = 200, kd_ = 5;  // per kg: 1/s^2 and 1/s
+};
+
+/// Wind as a uniform acceleration along +x on every particle while on (pinned ones stay put:
+/// the system zeroes their derivatives). Not conservative, so it has no potential energy.
+class Wind final : public Force {
+ public:
+  bool on = false;
+  double acceleration = 3;  ///< m/s^2
+
+  void accumulate(const ParticleState& state, double, ForceAccumulator& forces) const override {
+    if (!on) return;
+    for (std::size_t i = 0; i < state.size(); ++i)
+      forces.add(i, state.mass(i) * acceleration * Vec3::UnitX());
+  }
+  std::string_view name() const override { return "wind"; }
+};
+
+}  // namespace phase::viewer

@@ -2,56 +2,16 @@
 #include <CLI/CLI.hpp>
 
 #include <exception>
-#include <utility>
 #include <vector>
 
 #include "commands.hpp"
 #include "errors.hpp"
+#include "frame_export.hpp"
+#include "render_command.hpp"
+#include "simulation_options.hpp"
+#include "view_command.hpp"
 
 namespace phase::cli {
-namespace {
-
-/// The options of run and compare, and which of them the user gave.
-class SimulationOptions {
- public:
-  SimulationOptions(CLI::App& command, SimulationSettings& s) : settings_(s) {
-    command.add_option("system", s.system, "built-in system (see 'phase systems') or scene file")
-        ->capture_default_str();
-    track("integrator", command.add_option("--integrator,-i", s.values.integrator,
-                                           "integration method (see 'phase systems')"));
-    track("dt", command.add_option("--dt", s.values.dt, "step size in seconds (> 0)"));
-    track("rtol", command.add_option("--rtol", s.values.rtol, "relative tolerance (> 0)"));
-    track("atol", command.add_option("--atol", s.values.atol, "absolute tolerance (> 0)"));
-    track("duration", command.add_option("--duration,-T", s.values.duration,
-                                         "simulated time in seconds (>= 0)"));
-    track("fps",
-          command.add_option("--fps", s.values.fps, "output frames per simulated second (> 0)"));
-    command.add_option("--set", s.assignments, "system parameter, name=value (repeatable)")
-        ->allow_extra_args(false);
-  }
-
-  void addOutput(CLI::App& command) {
-    track("output", command.add_option("--out,-o", settings_.values.output,
-                                       "output folder (default: the scene's, else 'out')"));
-  }
-
-  /// After parsing: records which options were given on the command line.
-  void collect() {
-    for (const auto& [key, option] : options_) {
-      if (option->count() > 0) settings_.given.insert(key);
-    }
-  }
-
- private:
-  void track(const char* key, CLI::Option* option) {
-    option->capture_default_str();
-    options_.emplace_back(key, option);
-  }
-  SimulationSettings& settings_;
-  std::vector<std::pair<const char*, CLI::Option*>> options_;
-};
-
-}  // namespace
 
 int runCli(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
   CLI::App app{"phase: particle systems on black-box ODE solvers"};
@@ -63,6 +23,8 @@ int runCli(int argc, const char* const* argv, std::ostream& out, std::ostream& e
       app.add_subcommand("run", "simulate a system or scene file, write states.csv and energy.csv");
   SimulationOptions runOptions(*run, runSettings);
   runOptions.addOutput(*run);
+  std::vector<std::string> formats;
+  addExportOptions(*run, formats);
 
   // compare's defaults for built-in systems: a step and a span that show the lesson quickly.
   SimulationSettings compareSettings;
@@ -71,8 +33,12 @@ int runCli(int argc, const char* const* argv, std::ostream& out, std::ostream& e
   CLI::App* compare =
       app.add_subcommand("compare", "run every integrator on one system and step, side by side");
   SimulationOptions compareOptions(*compare, compareSettings);
+  std::string plotsDir;
+  compare->add_option("--plots", plotsDir, "also write energy and convergence PNG plots here");
 
   CLI::App* systems = app.add_subcommand("systems", "list systems, parameters and integrators");
+  RenderCommand render(app);
+  ViewCommand view(app);
 
   try {
     app.parse(argc, argv);
@@ -85,9 +51,11 @@ int runCli(int argc, const char* const* argv, std::ostream& out, std::ostream& e
   compareOptions.collect();
 
   try {
-    if (run->parsed()) return runCommand(runSettings, out);
-    if (compare->parsed()) return compareCommand(compareSettings, out);
+    if (run->parsed()) return runCommand(runSettings, out, formats);
+    if (compare->parsed()) return compareCommand(compareSettings, out, plotsDir);
     if (systems->parsed()) return systemsCommand(out);
+    if (render.parsed()) return render.run(out);
+    if (view.parsed()) return view.run(out);
     out << app.help();
     return 0;
   } catch (const UsageError& e) {

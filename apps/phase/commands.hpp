@@ -3,6 +3,7 @@
 // RunFailure for the caller to report.
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include "settings.hpp"
 
@@ -11,8 +12,12 @@ namespace phase::cli {
 /// The output folder when neither --out nor the scene names one.
 inline constexpr const char* kDefaultOutput = "out";
 
-int runCommand(const SimulationSettings& settings, std::ostream& out);
-int compareCommand(const SimulationSettings& settings, std::ostream& out);
+/// `formats`: --format values (csv, vtk, obj); see frame_export.hpp.
+int runCommand(const SimulationSettings& settings, std::ostream& out,
+               const std::vector<std::string>& formats = {});
+/// `plotsDir`: --plots; empty for none (see compare_plots.hpp).
+int compareCommand(const SimulationSettings& settings, std::ostream& out,
+                   const std::string& plotsDir = "");
 int systemsCommand(std::ostream& out);
 
 /// The whole command line: parses argv, runs the subcommand, reports errors on `err` as one

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "commands.hpp"
+#include "compare_plots.hpp"
 #include "errors.hpp"
 #include "phase/ode/stepper.hpp"
 #include "phase/scene/run_scene.hpp"
@@ -94,8 +95,10 @@ double maxError(const Trajectory& t, const Trajectory& ref) {
 
 }  // namespace
 
-int compareCommand(const SimulationSettings& settings, std::ostream& out) {
+int compareCommand(const SimulationSettings& settings, std::ostream& out,
+                   const std::string& plotsDir) {
   const Scene scene = loadSimulation(settings);  // report a bad input before any work
+  const ComparePlots plots(settings, plotsDir);
 
   std::string referenceLabel;
   const Trajectory ref = reference(settings, referenceLabel);
@@ -138,6 +141,7 @@ int compareCommand(const SimulationSettings& settings, std::ostream& out) {
   }
   fmt::print(out, "{:<18} {:>5} {:>9} {:>8} {:>12} {:>14.4g} {:>12} {:>10}  {}\n", "reference", "",
              "", "", "", energyDrift(ref), "0", "", "(physical energy loss shows here too)");
+  plots.write(out);
   return 0;
 }
 

@@ -11,6 +11,7 @@
 #include "commands.hpp"
 #include "csv_writer.hpp"
 #include "errors.hpp"
+#include "frame_export.hpp"
 #include "phase/scene/run_scene.hpp"
 
 namespace phase::cli {
@@ -42,10 +43,12 @@ void assembleStates(AtomicFile& states, const std::filesystem::path& body, std::
 
 }  // namespace
 
-int runCommand(const SimulationSettings& settings, std::ostream& out) {
+int runCommand(const SimulationSettings& settings, std::ostream& out,
+               const std::vector<std::string>& formats) {
   Scene scene = loadSimulation(settings);
   const std::string outDir =
       !scene.settings.output.empty() ? scene.settings.output : std::string(kDefaultOutput);
+  FrameExport exports(formats, *scene.system, outDir, exportName(settings.system));
 
   // Every input is checked before the first byte is written.
   const std::filesystem::path folder(outDir);
@@ -70,6 +73,7 @@ int runCommand(const SimulationSettings& settings, std::ostream& out) {
     widest = std::max(widest, X.size());
     varied = varied || X.size() != initialDimension;
     rows.row(t, X);
+    exports.frame(t, X);
     const double values[] = {e.kinetic, e.potential, e.total()};
     energy.row(t, values);
   });
@@ -84,6 +88,7 @@ int runCommand(const SimulationSettings& settings, std::ostream& out) {
   assembleStates(statesFile, rowsFile.temporaryPath(), widest);
   statesFile.commit();
   energyFile.commit();
+  exports.commit();
 
   const SceneSettings& s = scene.settings;
   // Scenes with colliders or emitters run every method at a fixed step (run_scene.hpp).
@@ -106,6 +111,9 @@ int runCommand(const SimulationSettings& settings, std::ostream& out) {
              first.total(), last.total(), last.total() - first.total());
   fmt::print(out, "  wrote {} and {}\n", (folder / "states.csv").string(),
              energyFile.path().string());
+  for (const auto& written : exports.written()) {
+    fmt::print(out, "  wrote {}{}\n", written.string(), std::filesystem::path::preferred_separator);
+  }
   return 0;
 }
 

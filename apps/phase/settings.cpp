@@ -42,6 +42,10 @@ bool isAdaptive(const std::string& integrator) {
   return false;
 }
 
+std::string exportName(const std::string& system) {
+  return isSceneFile(system) ? std::filesystem::path(system).stem().string() : system;
+}
+
 bool isSceneFile(const std::string& system) {
   return system.ends_with(".toml") || system.find('/') != std::string::npos;
 }

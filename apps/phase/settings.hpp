@@ -20,6 +20,9 @@ struct SimulationSettings {
 /// True when the integrator controls its step size (it then runs at rtol/atol, not dt).
 bool isAdaptive(const std::string& integrator);
 
+/// A name for files made from `system`: the built-in name, or the scene file's stem.
+std::string exportName(const std::string& system);
+
 /// True when `system` names a scene file rather than a built-in system.
 bool isSceneFile(const std::string& system);
 

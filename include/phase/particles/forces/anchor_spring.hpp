@@ -19,6 +19,8 @@ class AnchorSpring final : public Force {
   void particlesRemoved(std::span<const std::size_t> newIndex) override;
   std::string_view name() const override { return "anchor spring"; }
   bool attached() const { return particle_ != kRemoved; }
+  /// The particle's index (meaningless once !attached()).
+  std::size_t particle() const { return particle_; }
   bool hasJacobian() const override { return true; }
   void addJacobian(const ParticleState& state, double t, ForceJacobian& jacobian) const override;
 

@@ -27,6 +27,16 @@ std::string tooSmallMessage(double t, double h) {
   return buffer;
 }
 
+/// The method's default controller with whatever the options set explicitly.
+ControllerSettings controllerSettings(ControllerSettings settings, const IntegrateOptions& o) {
+  if (o.controller && *o.controller != settings.kind) {
+    settings.kind = *o.controller;
+    settings.beta = ControllerSettings{}.beta;
+  }
+  if (o.controllerLimits) settings.limits = *o.controllerLimits;
+  return settings;
+}
+
 class AdaptiveRun {
  public:
   AdaptiveRun(OdeSystem& system, ErrorControlledStepper& stepper, const IntegrateOptions& o)
@@ -34,7 +44,7 @@ class AdaptiveRun {
         stepper_(stepper),
         o_(o),
         output_(o),
-        controller_(makeController(o.controller, o.controllerLimits)),
+        controller_(makeController(controllerSettings(stepper.controllerDefaults(), o))),
         q_(stepper.errorOrder()),
         gOld_(o.events.size()),
         gNew_(o.events.size()),
@@ -51,6 +61,10 @@ class AdaptiveRun {
   double atol(std::size_t i) const {
     return o_.atolPerComponent.empty() ? o_.atol : o_.atolPerComponent[i];
   }
+  /// The system's dimension changed (particles born or removed, by an event's action or
+  /// between steps): restart from its state with fresh buffers and no controller history.
+  /// False (status failed) when per-component tolerances no longer fit.
+  bool adoptNewDimension();
   double initialStep(double t0, double t1);
   /// Output times in (t, tEnd] (or the step end, every step) from the last accepted step.
   void emitUpTo(double tEnd, std::span<const double> xEnd, bool includeEnd);
@@ -104,6 +118,22 @@ double AdaptiveRun::initialStep(double t0, double t1) {
       der12 <= 1e-15 ? std::max(1e-6, h * 1e-3) : std::pow(0.01 / der12, 1.0 / stepper_.order());
   result_.stats.evaluations += 2;
   return std::min({100 * h, h1, o_.hmax});
+}
+
+bool AdaptiveRun::adoptNewDimension() {
+  const std::size_t n = system_.dimension();
+  if (!o_.atolPerComponent.empty() && o_.atolPerComponent.size() != n) {
+    result_.status = IntegrateStatus::failed;
+    result_.message = "the system's dimension changed to " + std::to_string(n) +
+                      " at t = " + std::to_string(result_.t) + ", but atolPerComponent has " +
+                      std::to_string(o_.atolPerComponent.size()) + " values";
+    return false;
+  }
+  resize(n);
+  system_.getState(x_);
+  stepper_.reset();
+  controller_->reset();
+  return true;
 }
 
 void AdaptiveRun::prepareDense() {
@@ -181,6 +211,7 @@ bool AdaptiveRun::handleEvents(double t, double tNew) {
   stepper_.interpolate(stopAt, xEvent_);
   emitUpTo(stopAt, xEvent_, true);  // the state just before any action
   if (o_.events[stopper].action) {
+    system_.setState(xEvent_);  // the action may change the system itself (a new particle)
     o_.events[stopper].action(stopAt, xEvent_);
     // A crossing that the action leaves in place must not fire again at once.
     ignoreUntil_[stopper] =
@@ -217,12 +248,7 @@ IntegrateResult AdaptiveRun::run(double t0, double t1) {
                         " (raise maxSteps, loosen the tolerances or try a stiff method)";
       break;
     }
-    if (system_.dimension() != n_) {  // particles were born or removed since the last step
-      resize(system_.dimension());
-      system_.getState(x_);
-      stepper_.reset();
-      controller_->reset();
-    }
+    if (system_.dimension() != n_ && !adoptNewDimension()) break;
     // The last step ends exactly on t1; a step that would leave a sliver is stretched to it.
     const bool last = t + 1.01 * h >= t1;
     if (last) h = t1 - t;
@@ -255,10 +281,14 @@ IntegrateResult AdaptiveRun::run(double t0, double t1) {
         break;
       }
       // Restart from the event's (changed) state: nothing carries over from before it.
-      std::copy(xEvent_.begin(), xEvent_.end(), x_.begin());
       t = tEvent_;
       stepper_.reset();
-      system_.setState(x_);
+      if (system_.dimension() == n_) {
+        std::copy(xEvent_.begin(), xEvent_.end(), x_.begin());
+        system_.setState(x_);
+      } else if (!adoptNewDimension()) {
+        break;
+      }
       evaluateEvents(t, x_, gOld_);
       continue;
     }
@@ -270,7 +300,8 @@ IntegrateResult AdaptiveRun::run(double t0, double t1) {
     system_.setState(x_);
     h = std::min(h * controller_->accepted(err, q_), o_.hmax);
   }
-  system_.setState(x_);
+  // (A run that failed on a changed dimension leaves the system's own state.)
+  if (x_.size() == system_.dimension()) system_.setState(x_);
   result_.stats.evaluations += stepper_.evaluations() - evaluationsBefore - outputEvaluations_;
   result_.stats.outputEvaluations = outputEvaluations_;
   return std::move(result_);

@@ -61,4 +61,11 @@ std::unique_ptr<StepSizeController> makeController(ControllerKind kind, Controll
   }
 }
 
+std::unique_ptr<StepSizeController> makeController(const ControllerSettings& settings) {
+  if (settings.kind == ControllerKind::pi) {
+    return std::make_unique<PIController>(settings.beta, settings.limits);
+  }
+  return makeController(settings.kind, settings.limits);
+}
+
 }  // namespace phase

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
 
 #include "phase/ode/error_controlled.hpp"
 #include "phase/ode/ode_system.hpp"
@@ -38,12 +39,18 @@ double midStepError(const std::string& method, double h, double theta) {
 }
 
 TEST(DenseOutput, LocalOrderOfEachContinuousExtension) {
-  for (const char* method : {"bs3", "dopri5", "tsit5", "dop853", "vern7"}) {
+  // The published orders: bs3's cubic Hermite, Shampine's and Tsitouras' fourth-order ones,
+  // Hairer's seventh-order CONTD8 and Verner's seventh-order interpolant for vern7.
+  const std::pair<const char*, int> expected[] = {
+      {"bs3", 3}, {"dopri5", 4}, {"tsit5", 4}, {"dop853", 7}, {"vern7", 7}};
+  for (const auto& [method, p] : expected) {
     SCOPED_TRACE(method);
-    const int p = findTableau(method)->denseOrder;
-    // Steps large enough that the error stays far above rounding.
-    const double h = p >= 7 ? 0.8 : 0.2;
-    const double rate = std::log2(midStepError(method, h, 0.4) / midStepError(method, h / 2, 0.4));
+    EXPECT_EQ(findTableau(method)->denseOrder, p);
+    // Steps large enough that the error stays far above rounding (the seventh-order ones
+    // reach about 1e-12 at h = 0.2), small enough to be in the asymptotic range (vern7's rate
+    // is still 8.9 between h = 0.8 and 0.4).
+    const double h = p >= 7 ? 0.4 : 0.2;
+    const double rate = std::log2(midStepError(method, h, 0.7) / midStepError(method, h / 2, 0.7));
     EXPECT_NEAR(rate, p + 1, 0.3) << "measured local order of the interpolant";
   }
 }

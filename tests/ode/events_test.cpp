@@ -31,11 +31,11 @@ Event bounce() {
 TEST(Events, BouncingBallImpactTimesMatchTheClosedForm) {
   const auto impacts = reference::numbers({"bouncing", "impacts"});
   ASSERT_EQ(impacts.size(), 4u);
-  // Methods with their own continuous extension locate each impact to 1e-9; bs3 and vern7,
-  // whose dense output is the cubic Hermite one, to what a third-order interpolant allows.
+  // Methods with their own continuous extension locate each impact to 1e-9; bs3, whose dense
+  // output is the cubic Hermite one, to what a third-order interpolant allows.
   for (const char* method : {"bs3", "dopri5", "tsit5", "dop853", "vern7"}) {
     SCOPED_TRACE(method);
-    const bool hermite = std::string(method) == "bs3" || std::string(method) == "vern7";
+    const bool hermite = std::string(method) == "bs3";
     auto system = bouncing();
     IntegrateOptions o;
     o.method = method;

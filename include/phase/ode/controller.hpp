@@ -10,7 +10,8 @@
 
 namespace phase {
 
-/// Bounds shared by every controller (Hairer's DOPRI5 defaults).
+/// Bounds shared by every controller (Hairer's DOPRI5 defaults; each method has its own, see
+/// ControllerSettings).
 struct ControllerLimits {
   double safety = 0.9;     ///< multiplies every proposal, < 1
   double minFactor = 0.2;  ///< the step never shrinks by more than this factor at once
@@ -84,7 +85,19 @@ class PIDController final : public StepSizeController {
 
 enum class ControllerKind { i, pi, pid };
 
+/// A complete controller choice: its kind, its coefficient and its limits. Each method carries
+/// the one its authors' code uses (ButcherTableau::controller); IntegrateOptions can override
+/// the kind and the limits.
+struct ControllerSettings {
+  ControllerKind kind = ControllerKind::pi;
+  /// PI only: the weight of the previous error (Hairer's DOPRI5: 0.04).
+  double beta = 0.04;
+  ControllerLimits limits;
+};
+
 /// The controller of that kind with default coefficients and the given limits.
 std::unique_ptr<StepSizeController> makeController(ControllerKind kind, ControllerLimits limits);
+/// The controller described by `settings` (PI with settings.beta).
+std::unique_ptr<StepSizeController> makeController(const ControllerSettings& settings);
 
 }  // namespace phase

@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <span>
 
+#include "phase/ode/controller.hpp"
 #include "phase/ode/stepper.hpp"
 
 namespace phase {
@@ -18,6 +19,10 @@ class ErrorControlledStepper : public Stepper {
   /// The exponent the controller uses: the lower of the orders of the solution and of the
   /// embedded solution (an error estimate of order q shrinks as h^(q+1)).
   virtual int errorOrder() const = 0;
+
+  /// The controller this method runs with unless IntegrateOptions says otherwise (its
+  /// reference code's defaults). Default: Hairer's DOPRI5 settings.
+  virtual ControllerSettings controllerDefaults() const { return {}; }
 
   /// One trial step of size h from state x at time t: writes the candidate state at t + h to
   /// xNew and the local error estimate (solution minus embedded solution) to error. Only

@@ -37,6 +37,8 @@ class ExplicitRungeKutta final : public ErrorControlledStepper {
 
   // ErrorControlledStepper (the tableau must have bEmbedded; std::logic_error otherwise).
   int errorOrder() const override;
+  /// The tableau's ButcherTableau::controller.
+  ControllerSettings controllerDefaults() const override { return tableau_.controller; }
   void attempt(const OdeSystem& system, double t, std::span<const double> x, double h,
                std::span<double> xNew, std::span<double> error) override;
   /// dop853: Hairer's combined estimate err5^2 / sqrt(err5^2 + 0.01 err3^2) (weighted RMS).

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -33,7 +34,10 @@ struct Event {
   /// Stop the integration at the event (status event, r.t = its time).
   bool terminal = false;
   /// Optional: changes the state at the event (a bounce); the integration then restarts from
-  /// the changed state, with nothing carried over from before it.
+  /// the changed state, with nothing carried over from before it. During the call the system
+  /// holds the state at the event, so the action may also change the system itself (add or
+  /// remove particles): when its dimension changed, the run restarts from the system's state
+  /// (changes to X are then ignored) and the new dimension.
   std::function<void(double t, std::span<double> X)> action;
   /// The event time is located to within this many seconds (times max(1, |t|)); > 0.
   double tolerance = 1e-12;
@@ -64,10 +68,14 @@ struct IntegrateOptions {
   double hmax = std::numeric_limits<double>::infinity();
   /// The integration fails once this many steps were taken without reaching t1.
   std::uint64_t maxSteps = 100'000'000;
-  /// The step-size controller of adaptive methods: PI (Gustafsson, beta = 0.04) by default.
-  ControllerKind controller = ControllerKind::pi;
-  /// Its safety factor and bounds on the step ratio (Hairer's 0.9, 0.2, 10 by default).
-  ControllerLimits controllerLimits;
+  /// The step-size controller of adaptive methods. Unset: the method's own default, that of
+  /// its reference code (ErrorControlledStepper::controllerDefaults; PI with beta = 0.04 for
+  /// dopri5, I for dop853; docs/adaptive.md lists them all). Set, it wins; PI then takes the
+  /// method's beta where its default is PI, else 0.04.
+  std::optional<ControllerKind> controller;
+  /// The controller's safety factor and bounds on the step ratio. Unset: the method's own
+  /// (dopri5: 0.9 and [0.2, 10]; dop853: 0.9 and [1/3, 6]).
+  std::optional<ControllerLimits> controllerLimits;
   /// Times at which `observer` is called, ascending, inside [t0, t1]. They need not fall on
   /// step boundaries: the state there is interpolated, so output never shortens a step.
   /// Empty: the observer is called at t0 and after every step.

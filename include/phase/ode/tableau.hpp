@@ -8,6 +8,8 @@
 #include <string_view>
 #include <vector>
 
+#include "phase/ode/controller.hpp"
+
 namespace phase {
 
 /// An explicit s-stage Runge–Kutta method:
@@ -41,6 +43,11 @@ struct ButcherTableau {
   /// method has none. At theta = 1 it must reproduce b.
   std::vector<std::vector<double>> dense;
   int denseOrder = 0;  ///< order of accuracy of the continuous extension
+
+  /// The step-size control the method runs with when IntegrateOptions leaves it unset: the
+  /// defaults of the method's reference code (Hairer's DOPRI5: PI, beta = 0.04, ratio bounds
+  /// [0.2, 10], safety 0.9; DOP853: I control, [1/3, 6], 0.9).
+  ControllerSettings controller;
 
   double aAt(int i, int j) const { return a[static_cast<std::size_t>(i * stages + j)]; }
   int totalStages() const { return stages + extraStages; }

@@ -17,6 +17,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -139,8 +140,16 @@ double timed(F&& once) {
   return elapsed / runs;
 }
 
-Point runPhase(const Problem& p, const std::string& method, double tol) {
-  Point point{method, tol};
+/// A phase method run with a controller other than its own default (the label names both).
+struct PhaseVariant {
+  std::string label, method;
+  std::optional<phase::ControllerKind> controller;
+  std::optional<phase::ControllerLimits> limits;
+};
+
+Point runPhase(const Problem& p, const PhaseVariant& variant, double tol) {
+  const std::string& method = variant.method;
+  Point point{variant.label, tol};
   State y;
   phase::IntegrateResult r;
   const auto once = [&] {
@@ -150,6 +159,8 @@ Point runPhase(const Problem& p, const std::string& method, double tol) {
     phase::IntegrateOptions o;
     o.method = method;
     o.rtol = o.atol = tol;
+    o.controller = variant.controller;
+    o.controllerLimits = variant.limits;
     r = phase::integrate(system, 0.0, p.tEnd, o);
     y.assign(system.state().begin(), system.state().end());
   };
@@ -235,6 +246,16 @@ int main(int argc, char** argv) {
   data << "# problem method tol error evaluations rejected wall_s\n";
 
   const std::vector<std::string> phaseMethods = {"bs3", "dopri5", "tsit5", "dop853", "vern7"};
+  // Each method runs with its own default controller; these variants show what other
+  // settings would give (not counted as "best phase"): dop853 with the PI control and bounds
+  // that every method shared before the per-method defaults, and vern7 with DOP853's.
+  const phase::ControllerLimits dopri5Limits{.safety = 0.9, .minFactor = 0.2, .maxFactor = 10};
+  const std::vector<PhaseVariant> variants = {
+      {"dop853_pi", "dop853", phase::ControllerKind::pi, dopri5Limits},
+      {"dop853_pid", "dop853", phase::ControllerKind::pid, dopri5Limits},
+      {"vern7_i", "vern7", phase::ControllerKind::i,
+       phase::ControllerLimits{.safety = 0.9, .minFactor = 0.333, .maxFactor = 6}},
+  };
   const std::vector<std::string> odeintMethods = {"odeint_dopri5", "odeint_dopri5_dense",
                                                   "odeint_fehlberg78"};
   const std::vector<double> targets = {1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10};
@@ -249,7 +270,10 @@ int main(int argc, char** argv) {
       const double tol = std::pow(10.0, -k);
       std::vector<Point> points;
       for (const auto& m : phaseMethods)
-        if (m != "bs3" || k <= 8) points.push_back(runPhase(p, m, tol));  // bs3: too slow below
+        if (m != "bs3" || k <= 8)
+          points.push_back(runPhase(p, {m, m, {}, {}}, tol));  // bs3: slow below
+      for (const auto& v : variants)
+        points.push_back(runPhase(p, v, tol));
       points.push_back(
           runOdeintControlled(p, "odeint_dopri5", odeint::runge_kutta_dopri5<State>(), tol));
       points.push_back(runOdeintDense(p, tol));

@@ -12,13 +12,14 @@ namespace {
 std::atomic<long> allocations{0};
 }
 
-void* operator new(std::size_t size) {
+// None of the replacements is inlined: GCC would otherwise pair the malloc() and free() inside
+// them with the operator new and delete of their callers and fail the build with
+// -Wmismatched-new-delete (at -O1 under ASan, where gtest deletes a test object, and at -O2).
+[[gnu::noinline]] void* operator new(std::size_t size) {
   allocations.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
   throw std::bad_alloc();
 }
-// Not inlined: GCC (-O1 and up) would otherwise see free() on a pointer from operator new where
-// gtest deletes a test object and fail the build with -Wmismatched-new-delete.
 [[gnu::noinline]] void operator delete(void* p) noexcept {
   std::free(p);
 }

@@ -2,26 +2,60 @@
 
 #include <array>
 #include <cmath>
+#include <cstdint>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace phase {
 namespace {
 
+// Vectors at least this large (bytes) are written with streaming stores: they do not fit in
+// the cache anyway, and a streaming store skips reading each cache line before writing it,
+// which otherwise costs a third of a stage's memory traffic.
+constexpr std::size_t kStreamingBytes = std::size_t{16} << 20;
+
 // K terms at once: with K a compile-time constant the inner sum unrolls and the loop
 // vectorises.
 template <std::size_t K>
-void combineFixed(double* out, const double* base, const Term* terms, std::size_t n) {
+struct Combination {
   std::array<double, K> c;
   std::array<const double*, K> v;
-  for (std::size_t j = 0; j < K; ++j) {
-    c[j] = terms[j].coeff;
-    v[j] = terms[j].vec;
+  const double* base;
+
+  Combination(const double* b, const Term* terms) : base(b) {
+    for (std::size_t j = 0; j < K; ++j) {
+      c[j] = terms[j].coeff;
+      v[j] = terms[j].vec;
+    }
   }
-  for (std::size_t i = 0; i < n; ++i) {
+  double at(std::size_t i) const {
     double sum = base[i];
     for (std::size_t j = 0; j < K; ++j)
       sum += c[j] * v[j][i];
-    out[i] = sum;
+    return sum;
   }
+};
+
+template <std::size_t K>
+void combineFixed(double* out, const double* base, const Term* terms, std::size_t n) {
+  const Combination<K> f(base, terms);
+  std::size_t i = 0;
+#if defined(__SSE2__)
+  if (n * sizeof(double) >= kStreamingBytes) {
+    for (; i < n && (reinterpret_cast<std::uintptr_t>(out + i) & 15) != 0; ++i)
+      out[i] = f.at(i);
+    for (; i + 2 <= n; i += 2)
+      _mm_stream_pd(out + i, _mm_set_pd(f.at(i + 1), f.at(i)));
+    for (; i < n; ++i)
+      out[i] = f.at(i);
+    _mm_sfence();  // the streamed stores are visible before anyone reads `out`
+    return;
+  }
+#endif
+  for (; i < n; ++i)
+    out[i] = f.at(i);
 }
 
 void combineUpTo8(double* out, const double* base, const Term* terms, std::size_t k,

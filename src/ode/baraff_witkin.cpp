@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "block_matrix.hpp"
 #include "phase/ode/second_order_system.hpp"
 #include "sparse_util.hpp"
 #include "stepper_families.hpp"
@@ -12,7 +13,9 @@
 namespace phase {
 
 struct BaraffWitkin::Matrices {
-  Eigen::SparseMatrix<double> dFdq, dFdv, A;
+  Eigen::SparseMatrix<double> dFdq, dFdv;
+  detail::BlockMatrix A;
+  detail::BlockJacobi preconditioner;
 };
 
 BaraffWitkin::BaraffWitkin(const BaraffWitkinOptions& options)
@@ -40,16 +43,12 @@ void BaraffWitkin::setUp(const MechanicalSystem& system, std::size_t n) {
         "baraff_witkin: forceJacobianPattern() must be (dimension()/2) squared");
   }
   m.dFdv = m.dFdq;
-  m.A = m.dFdq;
-  diagonal_.resize(dofs);
-  for (std::size_t d = 0; d < dofs; ++d) {
-    const auto k = static_cast<Eigen::Index>(d);
-    diagonal_[d] = detail::entryIndex(m.A, k, k);  // the pattern includes the diagonal
-  }
+  m.A.build(m.dFdq, w);
   X_.resize(n);
   f_.resize(n);
-  for (auto* v : {&mass_, &filter_, &v_, &force_, &b_, &dv_, &kv_, &r_, &c_, &q_, &s_, &inverseP_})
-    v->resize(dofs);
+  for (auto* v : {&mass_, &filter_, &v_, &force_, &b_, &dv_, &kv_, &r_, &c_, &q_, &s_})
+    v->assign(dofs, 0.0);
+  lastStep_ = 0;  // no warm start from another system's dv
 }
 
 void BaraffWitkin::step(OdeSystem& system, double t, double h) {
@@ -80,20 +79,16 @@ void BaraffWitkin::step(OdeSystem& system, double t, double h) {
     v_[d] = X_[q(d) + w];
     force_[d] = mass_[d] * f_[q(d) + w];  // F = M a
   }
-  // A = M - h dF/dv - h^2 dF/dq (all three share the pattern), b = h (F0 + h dF/dq v0).
-  const double* kq = m.dFdq.valuePtr();
-  const double* kv = m.dFdv.valuePtr();
-  double* a = m.A.valuePtr();
-  for (Eigen::Index k = 0; k < m.A.nonZeros(); ++k)
-    a[k] = -h * kv[k] - h * h * kq[k];
-  for (std::size_t d = 0; d < dofs; ++d)
-    a[diagonal_[d]] += mass_[d];
+  assemble(h);
   ++counters_.factorizations;
-  detail::multiply(m.dFdq, v_, kv_);
-  for (std::size_t d = 0; d < dofs; ++d)
-    b_[d] = h * (force_[d] + h * kv_[d]);
 
+  // The initial guess: the last step's dv scaled to this step (dv is about h times an
+  // acceleration), or zero.
+  const double scale = options_.warmStart && lastStep_ > 0 ? h / lastStep_ : 0.0;
+  for (std::size_t d = 0; d < dofs; ++d)
+    dv_[d] = scale == 0.0 ? 0.0 : scale * filter_[d] * dv_[d];
   lastIterations_ = solve();
+  lastStep_ = h;
   ++counters_.linearSolves;
   counters_.linearIterations += static_cast<std::uint64_t>(lastIterations_);
 
@@ -106,28 +101,41 @@ void BaraffWitkin::step(OdeSystem& system, double t, double h) {
   system.setState(X_);
 }
 
+void BaraffWitkin::assemble(double h) {
+  // A = M - h dF/dv - h^2 dF/dq (one structure for all three), b = h (F0 + h dF/dq v0).
+  Matrices& m = *matrices_;
+  const double* kq = m.dFdq.valuePtr();
+  const double* kv = m.dFdv.valuePtr();
+  const auto slot = m.A.slotOfEntry();
+  const auto a = m.A.values();
+  for (std::size_t k = 0; k < slot.size(); ++k)
+    a[slot[k]] = -h * kv[k] - h * h * kq[k];
+  const std::size_t w = m.A.blockWidth(), dofs = mass_.size();
+  for (std::size_t d = 0; d < dofs; ++d)
+    a[m.A.diagonalSlot(d / w) + (d % w) * (w + 1)] += mass_[d];
+  m.preconditioner.factor(m.A, filter_,
+                          options_.preconditioner == BaraffWitkinPreconditioner::diagonal);
+  detail::multiply(m.dFdq, v_, kv_);
+  for (std::size_t d = 0; d < dofs; ++d)
+    b_[d] = h * (force_[d] + h * kv_[d]);
+}
+
 int BaraffWitkin::solve() {
-  // Baraff & Witkin 1998, section 5.3, with z = 0 (fixed DOFs keep their velocity) and the
-  // Jacobi preconditioner P = diag(A). filter() zeroes the fixed components of a vector.
+  // Baraff & Witkin 1998, section 5.3, with z = 0 (fixed DOFs keep their velocity), started
+  // from dv_ (filtered) and preconditioned by P (see BaraffWitkinPreconditioner). S is the
+  // filter: it zeroes the fixed components of a vector.
   const std::size_t dofs = b_.size();
   const Matrices& m = *matrices_;
   const int maxIterations = options_.cgMaxIterations > 0
                                 ? options_.cgMaxIterations
                                 : static_cast<int>(std::max<std::size_t>(dofs, 10));
-  const double* a = m.A.valuePtr();
-  double delta0 = 0;
-  for (std::size_t d = 0; d < dofs; ++d) {
-    inverseP_[d] = 1.0 / a[diagonal_[d]];
-    dv_[d] = 0;
-    const double bd = filter_[d] * b_[d];
-    delta0 += bd * inverseP_[d] * bd;
-    r_[d] = bd;  // filter(b - A dv) with dv = 0
-  }
-  double deltaNew = 0;
-  for (std::size_t d = 0; d < dofs; ++d) {
-    c_[d] = filter_[d] * inverseP_[d] * r_[d];
-    deltaNew += r_[d] * c_[d];
-  }
+  for (std::size_t d = 0; d < dofs; ++d)
+    s_[d] = filter_[d] * b_[d];
+  const double delta0 = m.preconditioner.apply(filter_, s_, c_);  // (S b)^T P^-1 (S b)
+  m.A.multiply(dv_, q_);
+  for (std::size_t d = 0; d < dofs; ++d)
+    r_[d] = filter_[d] * (b_[d] - q_[d]);
+  double deltaNew = m.preconditioner.apply(filter_, r_, c_);
   const double stop = options_.cgTolerance * options_.cgTolerance * delta0;
   int iterations = 0;
   while (deltaNew > stop) {
@@ -136,7 +144,7 @@ int BaraffWitkin::solve() {
       break;
     }
     ++iterations;
-    detail::multiply(m.A, c_, q_);
+    m.A.multiply(c_, q_);
     double cq = 0;
     for (std::size_t d = 0; d < dofs; ++d) {
       q_[d] *= filter_[d];
@@ -147,14 +155,12 @@ int BaraffWitkin::solve() {
       break;
     }
     const double alpha = deltaNew / cq;
-    const double deltaOld = deltaNew;
-    deltaNew = 0;
     for (std::size_t d = 0; d < dofs; ++d) {
       dv_[d] += alpha * c_[d];
       r_[d] -= alpha * q_[d];
-      s_[d] = inverseP_[d] * r_[d];
-      deltaNew += r_[d] * s_[d];
     }
+    const double deltaOld = deltaNew;
+    deltaNew = m.preconditioner.apply(filter_, r_, s_);
     const double beta = deltaNew / deltaOld;
     for (std::size_t d = 0; d < dofs; ++d)
       c_[d] = filter_[d] * (s_[d] + beta * c_[d]);

@@ -7,6 +7,8 @@
 /// degrees of freedom exactly fixed by filtering the iterates instead of giving them huge
 /// masses. The force Jacobians are taken in ForceJacobianMode::definite, so the matrix is
 /// symmetric positive definite. Order 1; stable at frame-sized steps for stiff springs.
+/// The matrix is kept in a block layout built once per system (one w x w block per coupled
+/// pair of blocks), its values rewritten in place each step; nothing allocates after setup.
 
 #include <cstdint>
 #include <memory>
@@ -17,12 +19,24 @@
 
 namespace phase {
 
+/// The preconditioner P of the filtered PCG.
+enum class BaraffWitkinPreconditioner {
+  diagonal,       ///< P = diag(A), as in the paper
+  blockDiagonal,  ///< P = the w x w diagonal blocks of A (one per particle), inverted
+};
+
 struct BaraffWitkinOptions {
-  /// CG stops when r^T P^-1 r <= cgTolerance^2 * b^T P^-1 b (P = diag(A), filtered vectors).
-  double cgTolerance = 1e-6;
+  /// CG stops when r^T P^-1 r <= cgTolerance^2 * b^T P^-1 b (r, b filtered): the residual,
+  /// measured in the preconditioner's norm, relative to the right-hand side.
+  double cgTolerance = 1e-3;
   /// CG stops after this many iterations (the step is then taken with the last iterate, and
   /// the stepper counts it in cgLimitHits()); 0: the number of degrees of freedom.
   int cgMaxIterations = 0;
+  /// Default blockDiagonal.
+  BaraffWitkinPreconditioner preconditioner = BaraffWitkinPreconditioner::blockDiagonal;
+  /// Start CG from the previous step's dv (scaled by the ratio of the steps) instead of 0.
+  /// Default true; the first step, and the first after a change of system, start from 0.
+  bool warmStart = true;
 };
 
 class BaraffWitkin final : public Stepper, public CountsSolverWork {
@@ -44,14 +58,15 @@ class BaraffWitkin final : public Stepper, public CountsSolverWork {
 
  private:
   void setUp(const class MechanicalSystem& system, std::size_t n);
-  int solve();  // the modified PCG on A dv = b, returns iterations
+  void assemble(double h);  // A and b from the force Jacobians
+  int solve();              // the modified PCG on A dv = b, returns iterations
 
   BaraffWitkinOptions options_;
   std::size_t n_ = 0;
   const void* system_ = nullptr;
+  double lastStep_ = 0;  // h of the step whose dv_ is kept for the warm start; 0: none
   struct Matrices;
-  std::vector<double> X_, f_, mass_, filter_, v_, force_, b_, dv_, kv_, r_, c_, q_, s_, inverseP_;
-  std::vector<long> diagonal_;
+  std::vector<double> X_, f_, mass_, filter_, v_, force_, b_, dv_, kv_, r_, c_, q_, s_;
   // Kept behind a pointer so that this header does not need Eigen's sparse module.
   std::shared_ptr<Matrices> matrices_;
   SolverCounters counters_;

@@ -2,10 +2,9 @@
 // phase's Rosenbrock methods on Robertson (to t = 1e11) and HIRES at rtol 1e-4, 1e-6, 1e-8,
 // then the Baraff-Witkin cloth step at 32x32 and 64x64. Prints markdown tables.
 //
-// phase has no adaptive driver on this branch yet, so its Rosenbrock methods run through the
-// test-local step loop tests/support/local_adaptive_loop.hpp (elementary controller over the
-// ErrorControlledStepper interface), not through phase::integrate. SUNDIALS is linked here
-// only, never into the library.
+// phase's Rosenbrock methods run through phase::integrate (the library's adaptive driver:
+// PI controller, automatic first step, per-component atol). SUNDIALS is linked here only,
+// never into the library.
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sunlinsol/sunlinsol_dense.h>
@@ -22,9 +21,8 @@
 #include "../tests/ode/stiff_problems.hpp"
 #include "phase/ode/baraff_witkin.hpp"
 #include "phase/ode/implicit.hpp"
-#include "phase/ode/rosenbrock.hpp"
+#include "phase/ode/integrate.hpp"
 #include "support/cloth_patch.hpp"
-#include "support/local_adaptive_loop.hpp"
 #include "support/reference.hpp"
 
 namespace {
@@ -127,18 +125,19 @@ Row runCvode(const Problem& p, double rtol) {
 
 Row runPhase(const Problem& p, const std::string& method, double rtol) {
   auto system = p.make();
-  auto stepper = phase::makeRosenbrockStepper(method);
-  const auto atol = p.atol(rtol);
+  phase::IntegrateOptions options;
+  options.method = method;
+  options.rtol = rtol;
+  options.atolPerComponent = p.atol(rtol);
   const auto start = Clock::now();
-  const auto r = phase::test::integrateAdaptive(*system, *stepper, 0.0, p.t1, rtol, atol, 1e-6);
-  Row row{"phase " + method + (r.ok ? "" : " (FAILED)")};
+  const auto r = phase::integrate(*system, 0.0, p.t1, options);
+  Row row{"phase " + method + (r.ok() ? "" : " (FAILED)")};
   row.wall = std::chrono::duration<double>(Clock::now() - start).count();
-  const auto& c = dynamic_cast<const phase::CountsSolverWork&>(*stepper).solverCounters();
-  row.steps = static_cast<long>(r.accepted);
-  row.rejected = static_cast<long>(r.rejected);
-  row.f = static_cast<long>(stepper->evaluations());
-  row.jacobians = static_cast<long>(c.jacobians);
-  row.factorizations = static_cast<long>(c.factorizations);
+  row.steps = static_cast<long>(r.stats.steps);
+  row.rejected = static_cast<long>(r.stats.rejected);
+  row.f = static_cast<long>(r.stats.evaluations);
+  row.jacobians = static_cast<long>(r.stats.jacobians);
+  row.factorizations = static_cast<long>(r.stats.factorizations);
   std::vector<double> y(p.y0.size());
   system->getState(y);
   row.error = worstRelative(y, p.reference);
@@ -209,7 +208,7 @@ void clothTable() {
       "factor | CG iterations per step (mean / max) |\n");
   std::printf("|---|---|---|---|---|---|---|---|\n");
   for (int n : {32, 64}) {
-    for (double tolerance : {1e-6, 1e-3}) {
+    for (double tolerance : {1e-6, 1e-3, 1e-2}) {
       auto cloth = phase::test::makeClothPatch({.n = n});
       std::size_t springs = 0;
       for (const auto& f : cloth->forces()) {

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "drivers.hpp"
+#include "phase/ode/implicit.hpp"
 
 namespace phase {
 namespace {
@@ -39,6 +40,16 @@ void validate(double t0, double t1, const IntegrateOptions& o) {
   }
 }
 
+IntegrateResult withSolverWork(IntegrateResult result, const Stepper& stepper) {
+  if (const auto* counting = dynamic_cast<const CountsSolverWork*>(&stepper)) {
+    const SolverCounters& c = counting->solverCounters();
+    result.stats.jacobians = c.jacobians;
+    result.stats.factorizations = c.factorizations;
+    result.stats.linearIterations = c.linearIterations;
+  }
+  return result;
+}
+
 }  // namespace
 
 IntegrateResult integrate(OdeSystem& system, double t0, double t1,
@@ -54,7 +65,8 @@ IntegrateResult integrate(OdeSystem& system, double t0, double t1,
     if (!(options.dt >= 0) || !std::isfinite(options.dt)) {
       throw std::invalid_argument("integrate: dt must be 0 (automatic) or a positive first step");
     }
-    return detail::integrateAdaptive(system, *controlled, t0, t1, options);
+    return withSolverWork(detail::integrateAdaptive(system, *controlled, t0, t1, options),
+                          *stepper);
   }
   if (!options.events.empty()) {
     throw std::invalid_argument("integrate: events need an adaptive method ('" + options.method +
@@ -64,7 +76,7 @@ IntegrateResult integrate(OdeSystem& system, double t0, double t1,
     throw std::invalid_argument("integrate: method '" + options.method +
                                 "' takes a fixed step: set dt > 0");
   }
-  return detail::integrateFixed(system, *stepper, t0, t1, options);
+  return withSolverWork(detail::integrateFixed(system, *stepper, t0, t1, options), *stepper);
 }
 
 }  // namespace phase

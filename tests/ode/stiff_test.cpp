@@ -11,7 +11,6 @@
 #include "phase/ode/linear_solver.hpp"
 #include "phase/ode/rosenbrock.hpp"
 #include "stiff_problems.hpp"
-#include "support/local_adaptive_loop.hpp"
 #include "support/reference.hpp"
 
 namespace phase {
@@ -98,27 +97,36 @@ TEST(StiffMethods, RosenbrockDenseOutputMatchesAShorterStep) {
   }
 }
 
+// The library's adaptive driver with per-component absolute tolerances, first step chosen
+// automatically.
+IntegrateOptions stiffOptions(const std::string& method, double rtol, std::vector<double> atol) {
+  IntegrateOptions options;
+  options.method = method;
+  options.rtol = rtol;
+  options.atolPerComponent = std::move(atol);
+  return options;
+}
+
 TEST(StiffMethods, RobertsonToTenToTheElevenAgainstTheReference) {
   const std::vector<double> reference = test::referenceArray({"robertson", "y_end"});
   for (const std::string name : {"rosenbrock23", "rodas4"}) {
     for (double rtol : {1e-4, 1e-6, 1e-8}) {
       if (name == "rosenbrock23" && rtol < 1e-6) continue;  // order 2: too many steps
       test::Robertson system;
-      auto stepper = makeRosenbrockStepper(name);
       // y1 ends near 2e-8 and y2 near 8e-14: their absolute tolerances sit below those scales
       // so that the relative error of every component is controlled.
       const std::vector<double> atol{rtol * 1e-10, rtol * 1e-16, rtol * 1e-4};
-      const auto r = test::integrateAdaptive(system, *stepper, 0.0, 1e11, rtol, atol, 1e-6);
-      ASSERT_TRUE(r.ok) << name;
+      const auto r = integrate(system, 0.0, 1e11, stiffOptions(name, rtol, atol));
+      ASSERT_TRUE(r.ok()) << name << ": " << r.message;
       std::vector<double> y(3);
       system.getState(y);
       double worst = 0;  // largest relative error of the three components
       for (int i = 0; i < 3; ++i)
         worst = std::max(worst, std::abs(y[i] - reference[i]) / std::abs(reference[i]));
       // Global error grows past the local tolerance over 1e11 s of decay; 100 rtol bounds it.
-      EXPECT_LT(worst, 100 * rtol) << name << " rtol " << rtol << " steps " << r.accepted;
+      EXPECT_LT(worst, 100 * rtol) << name << " rtol " << rtol << " steps " << r.stats.steps;
       std::printf("Robertson %s rtol %g: %llu steps, worst relative error %.3g\n", name.c_str(),
-                  rtol, static_cast<unsigned long long>(r.accepted), worst);
+                  rtol, static_cast<unsigned long long>(r.stats.steps), worst);
     }
   }
 }
@@ -129,19 +137,20 @@ TEST(StiffMethods, HiresAgainstTheReference) {
     for (double rtol : {1e-4, 1e-6, 1e-8}) {
       if (name == "rosenbrock23" && rtol < 1e-6) continue;
       auto system = test::hires();
-      auto stepper = makeRosenbrockStepper(name);
-      const std::vector<double> atol{rtol * 1e-4};
-      const auto r = test::integrateAdaptive(system, *stepper, 0.0, 321.8122, rtol, atol, 1e-6);
-      ASSERT_TRUE(r.ok) << name;
+      const std::vector<double> atol(8, rtol * 1e-4);
+      const auto r = integrate(system, 0.0, 321.8122, stiffOptions(name, rtol, atol));
+      ASSERT_TRUE(r.ok()) << name << ": " << r.message;
       double worst = 0;
       for (int i = 0; i < 8; ++i) {
         worst = std::max(worst, std::abs(system.state()[static_cast<std::size_t>(i)] -
                                          reference[static_cast<std::size_t>(i)]) /
                                     std::abs(reference[static_cast<std::size_t>(i)]));
       }
-      EXPECT_LT(worst, 100 * rtol) << name << " rtol " << rtol << " steps " << r.accepted;
+      EXPECT_LT(worst, 100 * rtol) << name << " rtol " << rtol << " steps " << r.stats.steps;
+      EXPECT_GT(r.stats.jacobians, 0u) << name;  // the driver reports the linear algebra
+      EXPECT_GE(r.stats.factorizations, r.stats.steps) << name;
       std::printf("HIRES %s rtol %g: %llu steps, worst relative error %.3g\n", name.c_str(), rtol,
-                  static_cast<unsigned long long>(r.accepted), worst);
+                  static_cast<unsigned long long>(r.stats.steps), worst);
     }
   }
 }

@@ -90,6 +90,11 @@ struct IntegrateStats {
   /// Extra evaluations of f made only to interpolate output between steps (the cubic Hermite
   /// interpolant of methods without a continuous extension of their own needs f at both ends).
   std::uint64_t outputEvaluations = 0;
+  /// Linear algebra of implicit, Rosenbrock and Baraff-Witkin methods (0 for explicit ones):
+  /// Jacobian evaluations, iteration matrices factorised, and iterative-solver iterations.
+  std::uint64_t jacobians = 0;
+  std::uint64_t factorizations = 0;
+  std::uint64_t linearIterations = 0;
 };
 
 struct IntegrateResult {

@@ -31,12 +31,14 @@ int ViewCommand::run(std::ostream& out) {
     throw UsageError(e.what());
   }
   viewer::ViewerOptions options;
-  // The viewer steps the system alone: a scene's colliders and emitters are not shown here.
+  // Reset rebuilds the whole scene, so emitters start their sequence over as well.
   const SimulationSettings settings = simulation_;
-  options.build = [settings] { return loadSimulation(settings).system; };
+  options.build = [settings] { return loadSimulation(settings); };
   options.systemName = scene.source;
   options.integrator = scene.settings.integrator;
   options.dt = scene.settings.dt;
+  options.rtol = scene.settings.rtol;
+  options.atol = scene.settings.atol;
   options.width = width_;
   options.height = height_;
   options.frames = frames_;

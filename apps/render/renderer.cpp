@@ -233,9 +233,11 @@ struct Renderer::Impl {
 Renderer::Renderer() : impl_(std::make_unique<Impl>()) {}
 Renderer::~Renderer() = default;
 
-void Renderer::draw(const Scene& scene, const OrbitCamera& camera, int width, int height) {
-  glViewport(0, 0, width, height);
+void Renderer::draw(const Scene& scene, const OrbitCamera& camera, const Viewport& viewport) {
+  const int width = viewport.width, height = viewport.height;
+  glViewport(viewport.x, viewport.y, width, height);
   glClearColor(kBackground.x(), kBackground.y(), kBackground.z(), 1);
+  glDisable(GL_SCISSOR_TEST);  // clear all of it, whatever the last user of the context left
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glEnable(GL_DEPTH_TEST);
   glDisable(GL_CULL_FACE);  // the mesh is two-sided

@@ -1,6 +1,7 @@
 #pragma once
 // Forces the viewer adds to a ParticleSystem once and switches on and off, since the library
-// has no way to remove a force: a spring from a particle to the mouse cursor, and wind.
+// has no way to remove a force: a spring from a particle to the mouse cursor, and wind (for
+// scenes without air of their own).
 #include <cstddef>
 
 #include "phase/particles/force.hpp"
@@ -38,6 +39,17 @@ class CursorSpring final : public Force {
     return 0.5 * state.mass(particle_) * ks_ * (anchor_ - state.position(particle_)).squaredNorm();
   }
   std::string_view name() const override { return "cursor spring"; }
+  /// A scene's emitters and lifetimes remove particles: follow the dragged one to its new
+  /// index, or let go when it is gone.
+  void particlesRemoved(std::span<const std::size_t> newIndex) override {
+    if (particle_ >= newIndex.size()) return;
+    if (newIndex[particle_] == kRemoved) {
+      active_ = false;
+      particle_ = 0;
+    } else {
+      particle_ = newIndex[particle_];
+    }
+  }
 
  private:
   bool active_ = false;

@@ -4,41 +4,71 @@
 
 #include <fmt/format.h>
 
+#include "phase/ode/implicit.hpp"
+#include "phase/ode/integrate.hpp"
 #include "phase/particles/particle_system.hpp"
+#include "phase/scene/run_scene.hpp"
 
 namespace phase::viewer {
 namespace {
 
 constexpr std::size_t kHistory = 600;  // samples in the energy plot
 
+bool isAdaptive(const std::string& name) {
+  for (const auto& info : stepperInfos()) {
+    if (info.name == name) return info.adaptive;
+  }
+  return false;
+}
+
 }  // namespace
 
-Session::Session(Factory build, const std::string& integrator, double h)
-    : dt(h), build_(std::move(build)) {
-  setIntegrator(integrator);
+Session::Session(Factory build, const SessionSettings& settings)
+    : build_(std::move(build)), settings_(settings) {
+  setIntegrator(settings.integrator);
+  setTolerances(settings.rtol, settings.atol);
   reset();
 }
 
 void Session::attachForces() {
+  aerodynamics_.clear();
   wind_ = nullptr;
   cursor_ = nullptr;
-  if (auto* particles = dynamic_cast<ParticleSystem*>(system_.get())) {
-    wind_ = &particles->addForce(std::make_unique<Wind>());
-    cursor_ = &particles->addForce(std::make_unique<CursorSpring>());
+  ParticleSystem* particles = scene_.particles;
+  if (particles == nullptr) return;
+  for (const auto& force : particles->forces()) {
+    if (auto* air = dynamic_cast<Aerodynamics*>(force.get())) aerodynamics_.push_back(air);
   }
+  // A scene with air of its own switches that; a uniform push on top would be a second wind.
+  if (aerodynamics_.empty()) wind_ = &particles->addForce(std::make_unique<Wind>());
+  cursor_ = &particles->addForce(std::make_unique<CursorSpring>());
+}
+
+bool Session::windOn() const {
+  if (!aerodynamics_.empty()) return aerodynamics_.front()->windEnabled();
+  return wind_ != nullptr && wind_->on;
+}
+
+void Session::setWind(bool on) {
+  for (Aerodynamics* air : aerodynamics_)
+    air->setWindEnabled(on);
+  if (wind_ != nullptr) wind_->on = on;
 }
 
 void Session::reset() {
-  const bool windOn = wind_ != nullptr && wind_->on;
-  system_ = build_();
+  // The switch keeps its position over a reset; the first build starts as the scene says.
+  const bool keepWind = scene_.system != nullptr;
+  const bool windWasOn = windOn();
+  scene_ = build_();
   attachForces();
-  if (wind_ != nullptr) wind_->on = windOn;
-  X_.resize(system_->dimension());
-  system_->getState(X_);
+  if (keepWind) setWind(windWasOn);
+  X_.resize(scene_.system->dimension());
+  scene_.system->getState(X_);
   lastGood_ = X_;
   t = 0;
+  target_ = 0;
   steps = 0;
-  evaluations = 0;
+  evaluations_ = 0;
   stepper_->reset();
   stepper_->resetEvaluations();
   divergence.clear();
@@ -48,42 +78,90 @@ void Session::reset() {
 
 void Session::setIntegrator(const std::string& name) {
   auto stepper = makeStepper(name);  // throws before anything changes
-  if (stepper_) evaluations += stepper_->evaluations();
+  if (stepper_) evaluations_ += stepper_->evaluations();
   stepper_ = std::move(stepper);
-  integrator_ = name;
+  settings_.integrator = name;
+  adaptive_ = isAdaptive(name);
+}
+
+void Session::setTolerances(double rtol, double atol) {
+  if (!(rtol > 0) || !(atol > 0) || !std::isfinite(rtol) || !std::isfinite(atol))
+    throw std::invalid_argument("rtol and atol must be positive and finite");
+  settings_.rtol = rtol;
+  settings_.atol = atol;
 }
 
 int Session::advance(double simulated, int maxSteps) {
-  if (!divergence.empty()) return 0;
-  const double end = t + simulated;
-  int taken = 0;
-  while (taken < maxSteps && t < end - 1e-12 * std::max(1.0, std::abs(end))) {
-    stepper_->step(*system_, t, dt);
-    system_->getState(X_);
-    ++taken;
-    bool finite = true;
-    for (double x : X_)
-      finite = finite && std::isfinite(x);
-    if (!finite) {
-      divergence = fmt::format(
-          "{} diverged at t = {:.4g} s, step {}: reset, or try a smaller step "
-          "or another integrator",
-          integrator_, t, steps + 1);
-      system_->setState(lastGood_);
-      X_ = lastGood_;
-      stepper_->reset();
-      break;
-    }
-    t += dt;
-    ++steps;
-    lastGood_ = X_;
-  }
+  if (!divergence.empty() || !(simulated > 0)) return 0;
+  // Towards a target rather than by `simulated` from t: a step that overshoots one frame's end
+  // is taken off the next frame, so the simulated time keeps pace with the frames.
+  target_ = std::max(target_ + simulated, t);
+  const int taken = errorControlled() ? integrateInterval(maxSteps) : stepByStep(maxSteps);
+  // A frame that ran out of steps drops the rest of its interval instead of owing it.
+  if (taken >= maxSteps) target_ = t;
   record();
   return taken;
 }
 
+int Session::stepByStep(int maxSteps) {
+  const double end = target_;
+  const double h = settings_.dt;
+  int taken = 0;
+  while (taken < maxSteps && t < end - 1e-12 * std::max(1.0, std::abs(end))) {
+    SceneStep step;
+    std::string failure;
+    try {
+      step = stepScene(scene_, *stepper_, t, t + h);
+    } catch (const NewtonFailure& e) {
+      failure = e.what();
+    }
+    if (failure.empty() && !step.finite) {
+      failure = fmt::format(
+          "diverged at t = {:.4g} s, step {}: reset, or try a smaller step or another "
+          "integrator",
+          t, steps + 1);
+    }
+    if (!failure.empty()) {
+      divergence = settings_.integrator + ": " + failure;
+      // The step failed before anything acted between steps: the dimension is unchanged.
+      scene_.system->setState(lastGood_);
+      X_ = lastGood_;
+      stepper_->reset();
+      break;
+    }
+    ++taken;
+    t += h;
+    ++steps;
+    X_.resize(scene_.system->dimension());  // emitters add particles, lifetimes remove them
+    scene_.system->getState(X_);
+    lastGood_ = X_;
+  }
+  return taken;
+}
+
+int Session::integrateInterval(int maxSteps) {
+  IntegrateOptions options;
+  options.method = settings_.integrator;
+  options.rtol = settings_.rtol;
+  options.atol = settings_.atol;
+  options.maxSteps = static_cast<std::uint64_t>(maxSteps);
+  // Each interval starts afresh (the first step chosen from the tolerances): a few extra
+  // evaluations per frame, and no controller state to carry over a switch or a drag.
+  const IntegrateResult r = integrate(*scene_.system, t, target_, options);
+  evaluations_ += r.stats.evaluations + r.stats.outputEvaluations;
+  steps += r.stats.steps;
+  // The system holds the last good state at r.t, also when it failed.
+  t = r.t;
+  scene_.system->getState(X_);
+  lastGood_ = X_;
+  // Running out of steps only means the frame's budget is spent, as in stepByStep.
+  if (!r.ok() && r.stats.steps < options.maxSteps)
+    divergence = settings_.integrator + ": " + r.message;
+  return static_cast<int>(r.stats.steps);
+}
+
 void Session::record() {
-  const Energy e = system_->energy(X_);
+  const Energy e = scene_.system->energy(X_);
   history.push_back({static_cast<float>(e.kinetic), static_cast<float>(e.potential),
                      static_cast<float>(e.total())});
   while (history.size() > kHistory)

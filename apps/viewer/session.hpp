@@ -1,7 +1,13 @@
 #pragma once
-// The simulation behind the viewer's window: a system advanced by a stepper that can be
-// swapped between steps, with reset, divergence caught (the last good state kept), and a
-// history of energies for the live plot. No graphics here.
+// The simulation behind the viewer's window: a whole scene (its system, colliders and emitters)
+// advanced by a method that can be swapped between steps, with reset, divergence caught (the
+// last good state kept), and a history of energies for the live plot. No graphics here.
+//
+// Two ways to advance, chosen by the method and the scene:
+// - step by step (fixed-step methods, and every method on a scene with colliders or emitters):
+//   steps of dt through phase::stepScene, exactly as `phase run` does for such scenes;
+// - error-controlled (an adaptive method on a scene where nothing acts between steps): one
+//   phase::integrate per frame interval at rtol/atol, dt unused, as `phase run` does.
 #include <deque>
 #include <functional>
 #include <memory>
@@ -10,7 +16,8 @@
 
 #include "interaction_forces.hpp"
 #include "phase/ode/stepper.hpp"
-#include "phase/particles/physical_system.hpp"
+#include "phase/particles/forces/aerodynamics.hpp"
+#include "phase/scene/scene.hpp"
 
 namespace phase::viewer {
 
@@ -18,47 +25,72 @@ struct EnergySample {
   float kinetic, potential, total;
 };
 
+/// How the session advances: the settings the panel changes.
+struct SessionSettings {
+  std::string integrator = "rk4";
+  double dt = 1e-3;
+  double rtol = 1e-6;
+  double atol = 1e-9;
+};
+
 class Session {
  public:
-  using Factory = std::function<std::unique_ptr<PhysicalSystem>()>;
-  /// `build` makes the system afresh (for reset); throws what makeStepper throws.
-  Session(Factory build, const std::string& integrator, double dt);
+  using Factory = std::function<Scene()>;
+  /// `build` makes the scene afresh (for reset); throws what makeStepper throws.
+  Session(Factory build, const SessionSettings& settings);
 
-  /// Steps until the simulated time has grown by `simulated` seconds (at most `maxSteps`
-  /// steps); returns the steps taken. Does nothing once diverged.
+  /// Advances until the simulated time has grown by `simulated` seconds (at most `maxSteps`
+  /// steps; the rest of the interval is dropped, so a tiny dt slows the motion rather than the
+  /// window); returns the steps taken. Does nothing once diverged.
   int advance(double simulated, int maxSteps);
-  /// One step of size dt.
-  void singleStep() { advance(dt, 1); }
+  /// One step of dt; error-controlled, one interval of dt at the tolerances.
+  void singleStep() { advance(settings_.dt, 1); }
   void reset();
   void setIntegrator(const std::string& name);
-  void setDt(double h) { dt = h; }
+  void setDt(double h) { settings_.dt = h; }
+  void setTolerances(double rtol, double atol);
 
-  PhysicalSystem& system() { return *system_; }
-  const PhysicalSystem& system() const { return *system_; }
-  /// The wind and cursor forces, or null when the system is not a ParticleSystem.
-  Wind* wind() { return wind_; }
-  CursorSpring* cursor() const { return cursor_; }
-  const std::string& integrator() const { return integrator_; }
+  const SessionSettings& settings() const { return settings_; }
+  /// The current method controls its step size.
+  bool adaptive() const { return adaptive_; }
+  /// It does here: adaptive, and nothing acts between steps (see the file comment).
+  bool errorControlled() const { return adaptive_ && !scene_.actsBetweenSteps(); }
+
+  const Scene& scene() const { return scene_; }
+  const PhysicalSystem& system() const { return *scene_.system; }
   std::span<const double> state() const { return X_; }
-  /// Evaluations of f since the last reset, over every integrator used.
-  std::uint64_t totalEvaluations() const { return evaluations + stepper_->evaluations(); }
 
-  double dt;
+  /// The wind switch: the scene's own Aerodynamics forces when it has any, else the viewer's
+  /// uniform push; there is none for a system without particles.
+  bool hasWind() const { return !aerodynamics_.empty() || wind_ != nullptr; }
+  bool windOn() const;
+  void setWind(bool on);
+  /// The cursor spring, or null when the system is not a ParticleSystem.
+  CursorSpring* cursor() const { return cursor_; }
+
+  /// Evaluations of f since the last reset, over every integrator used.
+  std::uint64_t totalEvaluations() const { return evaluations_ + stepper_->evaluations(); }
+
   double t = 0;
   std::uint64_t steps = 0;
   std::string divergence;  ///< why the run stopped; empty while it runs
   std::deque<EnergySample> history;
 
  private:
-  std::uint64_t evaluations = 0;  // of the integrators used before the current one
   void attachForces();
+  int stepByStep(int maxSteps);
+  int integrateInterval(int maxSteps);
   void record();
 
   Factory build_;
-  std::unique_ptr<PhysicalSystem> system_;
+  SessionSettings settings_;
+  Scene scene_;
   std::unique_ptr<Stepper> stepper_;
-  std::string integrator_;
+  bool adaptive_ = false;
+  double target_ = 0;              // the simulated time the frames so far ask for
+  std::uint64_t evaluations_ = 0;  // not counted by the current stepper
   std::vector<double> X_, lastGood_;
+  std::vector<Aerodynamics*> aerodynamics_;
   Wind* wind_ = nullptr;
   CursorSpring* cursor_ = nullptr;
 };

@@ -7,7 +7,7 @@
 namespace phase::viewer {
 
 std::vector<ScriptAction> parseViewScript(const std::string& script) {
-  static const std::set<std::string> kWithValue = {"integrator", "dt", "wind"};
+  static const std::set<std::string> kWithValue = {"integrator", "dt", "rtol", "atol", "wind"};
   static const std::set<std::string> kPlain = {"pause", "resume", "step", "reset"};
   std::vector<ScriptAction> actions;
   std::stringstream items(script);

@@ -11,7 +11,9 @@
 #include <fmt/format.h>
 #include <fmt/ostream.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <limits>
 
@@ -92,6 +94,36 @@ struct Gui {
   Gui& operator=(const Gui&) = delete;
 };
 
+/// The control panel is a strip down the left of the window, this wide (window coordinates)
+/// or half the window in a narrow one; the 3-D view has the rest, so the panel hides nothing.
+constexpr float kPanelWidth = 340;
+
+float panelWidth(int windowWidth) {
+  return std::min(kPanelWidth, 0.5f * static_cast<float>(windowWidth));
+}
+
+/// The box the camera first frames: the particles, anchors and colliders (a plane counts by
+/// its point only: its drawn square is much larger than the scene).
+void initialBounds(const render::Scene& s, bool hasColliders, render::Vec3f& lo,
+                   render::Vec3f& hi) {
+  render::growBounds(s, lo, hi);
+  for (const auto& sphere : s.spheres) {
+    lo = lo.cwiseMin(sphere.center - render::Vec3f::Constant(sphere.radius));
+    hi = hi.cwiseMax(sphere.center + render::Vec3f::Constant(sphere.radius));
+  }
+  for (const auto& plane : s.planes) {
+    lo = lo.cwiseMin(plane.point);
+    hi = hi.cwiseMax(plane.point);
+  }
+  if (!(lo.x() <= hi.x())) {  // nothing yet (smoke starts empty): a 2 m box above the origin
+    lo = render::Vec3f(-1, 0, -1);
+    hi = render::Vec3f(1, 2, 1);
+  } else if (!hasColliders) {
+    // A free system (the String demo) swings below its pins: leave room for the motion.
+    lo.y() -= (hi - lo).maxCoeff();
+  }
+}
+
 /// Mouse handling in the 3-D view: drag a particle (left button on it), orbit (left button
 /// elsewhere, or right button), zoom (wheel).
 struct MouseState {
@@ -107,14 +139,13 @@ class ViewerLoop {
         out_(out),
         window_(options.width, options.height, "phase view: " + options.systemName),
         gui_(window_.handle),
-        session_(options.build, options.integrator, options.dt),
+        session_(options.build, {options.integrator, options.dt, options.rtol, options.atol}),
         script_(parseViewScript(options.script)) {
-    const render::Scene first = render::sceneOf(session_.system(), session_.state());
+    render::Scene first = render::sceneOf(session_.system(), session_.state());
+    render::addColliders(session_.scene(), 0, first);
     radius_ = first.pointRadius;
     render::Vec3f lo = render::Vec3f::Constant(std::numeric_limits<float>::infinity()), hi = -lo;
-    render::growBounds(first, lo, hi);
-    // The String demo swings below its pin: leave room for the motion, not only the start.
-    lo.y() -= (hi - lo).maxCoeff();
+    initialBounds(first, !session_.scene().colliders.empty(), lo, hi);
     camera_ = render::frameBox(lo, hi, 20, 15);
     home_ = camera_;
     for (const auto& info : stepperInfos())
@@ -138,9 +169,9 @@ class ViewerLoop {
       ImGui::Render();
       int width = 0, height = 0;
       glfwGetFramebufferSize(window_.handle, &width, &height);
-      if (width > 0 && height > 0) {
+      if (const render::Viewport view = viewport(width, height); view.width > 0 && height > 0) {
         glBindFramebuffer(GL_FRAMEBUFFER, 0);
-        renderer_.draw(scene(), camera_, width, height);
+        renderer_.draw(scene(), camera_, view);
       }
       ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
       ++frame_;
@@ -151,14 +182,26 @@ class ViewerLoop {
       glfwSwapBuffers(window_.handle);
     }
     fmt::print(out_, "phase view: {} frames, t = {:.4g} s, {} steps, integrator {}{}\n", frame_,
-               session_.t, session_.steps, session_.integrator(),
+               session_.t, session_.steps, session_.settings().integrator,
                session_.divergence.empty() ? "" : "; " + session_.divergence);
     return 0;
   }
 
  private:
+  /// The 3-D view's part of a width x height framebuffer: right of the panel. The framebuffer
+  /// may have more pixels than the window has coordinates (a high-density display).
+  render::Viewport viewport(int width, int height) const {
+    int w = 0, h = 0;
+    glfwGetWindowSize(window_.handle, &w, &h);
+    if (w <= 0) return {};
+    const int left = static_cast<int>(
+        std::lround(panelWidth(w) * static_cast<float>(width) / static_cast<float>(w)));
+    return {left, 0, width - left, height};
+  }
+
   render::Scene scene() const {
     render::Scene s = render::sceneOf(session_.system(), session_.state(), radius_);
+    render::addColliders(session_.scene(), session_.t, s);
     if (CursorSpring* cursor = session_.cursor(); cursor != nullptr && cursor->active()) {
       s.highlighted = static_cast<int>(cursor->particle());
       const auto index = static_cast<std::uint32_t>(s.points.size() + s.anchors.size());
@@ -183,9 +226,14 @@ class ViewerLoop {
       if (a.frame != frame_) continue;
       if (a.action == "integrator") {
         session_.setIntegrator(a.value);
-        fmt::print(out_, "frame {}: integrator {}\n", frame_, a.value);
+        fmt::print(out_, "frame {}: integrator {}{}\n", frame_, a.value,
+                   session_.errorControlled() ? " (error-controlled)" : "");
       } else if (a.action == "dt") {
         session_.setDt(std::stod(a.value));
+      } else if (a.action == "rtol") {
+        session_.setTolerances(std::stod(a.value), session_.settings().atol);
+      } else if (a.action == "atol") {
+        session_.setTolerances(session_.settings().rtol, std::stod(a.value));
       } else if (a.action == "pause") {
         paused_ = true;
       } else if (a.action == "resume") {
@@ -194,8 +242,8 @@ class ViewerLoop {
         session_.singleStep();
       } else if (a.action == "reset") {
         session_.reset();
-      } else if (a.action == "wind" && session_.wind() != nullptr) {
-        session_.wind()->on = a.value == "on";
+      } else if (a.action == "wind") {
+        session_.setWind(a.value == "on");
       }
     }
   }
@@ -206,6 +254,10 @@ class ViewerLoop {
     glfwGetCursorPos(window_.handle, &x, &y);
     int w = 0, h = 0;
     glfwGetWindowSize(window_.handle, &w, &h);
+    // From here on x and w are the 3-D view's, right of the panel.
+    const float panel = panelWidth(w);
+    x -= panel;
+    w -= static_cast<int>(panel);
     if (w <= 0 || h <= 0) return;
     CursorSpring* cursor = session_.cursor();
     const bool left = glfwGetMouseButton(window_.handle, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS;
@@ -237,7 +289,7 @@ class ViewerLoop {
       const float along = mouse_.dragDepth / std::max(ray.direction.dot(forward), 1e-3f);
       cursor->moveTo((ray.origin + along * ray.direction).cast<double>());
     }
-    mouse_.lastX = x;
+    mouse_.lastX = x;  // both in view coordinates, so orbiting sees only their difference
     mouse_.lastY = y;
   }
 
@@ -257,23 +309,25 @@ class ViewerLoop {
   }
 
   void drawPanel() {
-    ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_FirstUseEver);
-    ImGui::SetNextWindowSize(ImVec2(360, 0), ImGuiCond_FirstUseEver);
-    ImGui::Begin("phase");
+    const ImVec2 display = ImGui::GetIO().DisplaySize;
+    ImGui::SetNextWindowPos(ImVec2(0, 0));
+    ImGui::SetNextWindowSize(ImVec2(panelWidth(static_cast<int>(display.x)), display.y));
+    ImGui::Begin("phase", nullptr,
+                 ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
     ImGui::Text("t = %.3f s   step %llu", session_.t,
                 static_cast<unsigned long long>(session_.steps));
     ImGui::Text("%llu evaluations/frame   %.2fx real time",
                 static_cast<unsigned long long>(evaluationsPerFrame_), paused_ ? 0.0 : speed_);
-    if (ImGui::BeginCombo("integrator", session_.integrator().c_str())) {
+    const std::string& integrator = session_.settings().integrator;
+    if (ImGui::BeginCombo("integrator", integrator.c_str())) {
       for (const auto& name : integrators_) {
-        if (ImGui::Selectable(name.c_str(), name == session_.integrator()))
-          session_.setIntegrator(name);
+        if (ImGui::Selectable(name.c_str(), name == integrator)) session_.setIntegrator(name);
       }
       ImGui::EndCombo();
     }
-    float dt = static_cast<float>(session_.dt);
-    if (ImGui::SliderFloat("dt (s)", &dt, 1e-5f, 0.05f, "%.5f", ImGuiSliderFlags_Logarithmic))
-      session_.setDt(dt);
+    stepControls();
+    if (session_.errorControlled())
+      ImGui::TextDisabled("error-controlled: one phase::integrate per frame");
     ImGui::SliderFloat("slow motion", &slowMotion_, 0.02f, 1.0f, "%.2fx",
                        ImGuiSliderFlags_Logarithmic);
     if (ImGui::Button(paused_ ? "run" : "pause")) paused_ = !paused_;
@@ -286,12 +340,11 @@ class ViewerLoop {
     if (ImGui::Button("reset")) session_.reset();
     ImGui::SameLine();
     if (ImGui::Button("camera")) camera_ = home_;
-    Wind* wind = session_.wind();
-    ImGui::BeginDisabled(wind == nullptr);
-    bool windOn = wind != nullptr && wind->on;
-    if (ImGui::Checkbox("wind", &windOn) && wind != nullptr) wind->on = windOn;
+    ImGui::BeginDisabled(!session_.hasWind());
+    bool windOn = session_.windOn();
+    if (ImGui::Checkbox("wind", &windOn)) session_.setWind(windOn);
     ImGui::EndDisabled();
-    if (wind == nullptr && ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+    if (!session_.hasWind() && ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
       ImGui::SetTooltip("wind acts on particles; this system has none");
 
     if (!session_.divergence.empty()) {
@@ -304,8 +357,37 @@ class ViewerLoop {
     plot("kinetic", &EnergySample::kinetic);
     plot("potential", &EnergySample::potential);
     plot("total", &EnergySample::total);
+    ImGui::PushTextWrapPos(0);  // the narrow panel of a small window wraps it
     ImGui::TextDisabled("drag a particle: left button; orbit: drag; zoom: wheel");
+    ImGui::PopTextWrapPos();
     ImGui::End();
+  }
+
+  /// dt for a method that takes fixed steps; rtol and atol for one that controls its step.
+  void stepControls() {
+    const bool controlled = session_.errorControlled();
+    ImGui::BeginDisabled(controlled);
+    float dt = static_cast<float>(session_.settings().dt);
+    if (ImGui::SliderFloat("dt (s)", &dt, 1e-5f, 0.05f, "%.5f", ImGuiSliderFlags_Logarithmic))
+      session_.setDt(dt);
+    ImGui::EndDisabled();
+    if (controlled && ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+      ImGui::SetTooltip("an adaptive method chooses its own steps from rtol and atol");
+    ImGui::BeginDisabled(!controlled);
+    // Sliders over the exponents: tolerances span many decades.
+    float rtolExponent = static_cast<float>(std::log10(session_.settings().rtol));
+    float atolExponent = static_cast<float>(std::log10(session_.settings().atol));
+    const bool rtolChanged = ImGui::SliderFloat("log10 rtol", &rtolExponent, -12, -1, "%.1f");
+    const bool atolChanged = ImGui::SliderFloat("log10 atol", &atolExponent, -14, -1, "%.1f");
+    if (rtolChanged || atolChanged)
+      session_.setTolerances(std::pow(10.0, rtolExponent), std::pow(10.0, atolExponent));
+    ImGui::EndDisabled();
+    if (!controlled && ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled)) {
+      ImGui::SetTooltip(session_.adaptive()
+                            ? "colliders or emitters act between steps: every method takes "
+                              "fixed steps of dt here"
+                            : "tolerances steer adaptive methods; this one takes fixed steps");
+    }
   }
 
   void plot(const char* label, float EnergySample::*field) {

@@ -6,15 +6,18 @@
 #include <stdexcept>
 #include <string>
 
-#include "phase/particles/physical_system.hpp"
+#include "phase/scene/scene.hpp"
 
 namespace phase::viewer {
 
 struct ViewerOptions {
-  std::function<std::unique_ptr<PhysicalSystem>()> build;
+  /// Makes the scene afresh: at the start and on every reset.
+  std::function<Scene()> build;
   std::string systemName;
   std::string integrator = "rk4";
   double dt = 1e-3;
+  double rtol = 1e-6;  ///< tolerances of adaptive methods
+  double atol = 1e-9;
   int width = 1280;
   int height = 720;
   /// Scripted mode: stop after this many frames (0: run until the window is closed), each

@@ -34,10 +34,9 @@ std::string divergence(double t, std::uint64_t step) {
 /// The step-by-step loop for scenes where colliders and emitters act between steps.
 SceneRunResult runStepByStep(Scene& scene, const std::vector<double>& frames,
                              const FrameObserver& frame) {
-  ParticleSystem& particles = *scene.particles;
   auto stepper = makeStepper(scene.settings.integrator);
   SceneRunResult result;
-  if (frame) frame(frames.front(), particles.state());
+  if (frame) frame(frames.front(), scene.particles->state());
   for (std::size_t f = 0; f + 1 < frames.size(); ++f) {
     const double start = frames[f];
     const double span = frames[f + 1] - start;
@@ -47,15 +46,16 @@ SceneRunResult runStepByStep(Scene& scene, const std::vector<double>& frames,
     for (std::uint64_t k = 0; k < steps; ++k) {
       const double t0 = start + static_cast<double>(k) * h;
       const double t1 = (k + 1 == steps) ? frames[f + 1] : t0 + h;
+      SceneStep step;
       try {
-        stepper->step(particles, t0, t1 - t0);
+        step = stepScene(scene, *stepper, t0, t1);
       } catch (const NewtonFailure& e) {  // an implicit method gave up; the state is unchanged
         result.status = IntegrateStatus::failed;
         result.message = e.what();
         result.stats.evaluations = stepper->evaluations();
         return result;
       }
-      if (!allFinite(particles.state())) {
+      if (!step.finite) {
         result.status = IntegrateStatus::failed;
         result.message = divergence(t1, result.stats.steps + 1);
         result.stats.evaluations = stepper->evaluations();
@@ -63,25 +63,39 @@ SceneRunResult runStepByStep(Scene& scene, const std::vector<double>& frames,
       }
       ++result.stats.steps;
       result.t = t1;
-      // Between steps: collisions, then births and deaths. Whatever changed the state from
-      // outside invalidates what a method carries from step to step (a multistep history).
-      const std::size_t contacts = scene.colliders.resolve(particles, t1);
-      std::size_t born = 0;
-      for (Emitter& emitter : scene.emitters)
-        born += emitter.emit(particles, t0, t1);
-      const std::size_t expired = particles.removeExpired(t1);
-      if (contacts + born + expired > 0) stepper->reset();
-      result.scene.contacts += contacts;
-      result.scene.born += born;
-      result.scene.expired += expired;
+      result.scene.contacts += step.scene.contacts;
+      result.scene.born += step.scene.born;
+      result.scene.expired += step.scene.expired;
     }
-    if (frame) frame(frames[f + 1], particles.state());
+    if (frame) frame(frames[f + 1], scene.particles->state());
   }
   result.stats.evaluations = stepper->evaluations();
   return result;
 }
 
 }  // namespace
+
+SceneStep stepScene(Scene& scene, Stepper& stepper, double t0, double t1) {
+  SceneStep result;
+  stepper.step(*scene.system, t0, t1 - t0);
+  ParticleSystem* particles = scene.particles;
+  if (particles == nullptr) {  // a system without particles: nothing can act between steps
+    std::vector<double> X(scene.system->dimension());
+    scene.system->getState(X);
+    result.finite = allFinite(X);
+    return result;
+  }
+  result.finite = allFinite(particles->state());
+  if (!result.finite) return result;
+  // Between steps: collisions, then births and deaths. Whatever changed the state from
+  // outside invalidates what a method carries from step to step (a multistep history).
+  result.scene.contacts = scene.colliders.resolve(*particles, t1);
+  for (Emitter& emitter : scene.emitters)
+    result.scene.born += emitter.emit(*particles, t0, t1);
+  result.scene.expired = particles->removeExpired(t1);
+  if (result.scene.contacts + result.scene.born + result.scene.expired > 0) stepper.reset();
+  return result;
+}
 
 std::vector<double> frameTimes(double duration, double fps) {
   std::vector<double> times;

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
 
 #include "image_file.hpp"
 #include "phase_process.hpp"
@@ -78,6 +79,32 @@ TEST_F(Render, WritesAGif) {
       "-of csv=p=0 " +
       gif.string());
   EXPECT_EQ(probe.out, "gif,6\n") << probe.err;
+}
+
+// A scene file with a sphere collider: the ball is drawn. The same scene without its sphere
+// (a copy with that collider cut out) renders the first frame alike but for the ball.
+TEST_F(Render, ASceneFileDrawsItsSphereCollider) {
+  const std::string scene = phase::testing::slurp(PHASE_SOURCE_DIR "/scenes/cloth-on-sphere.toml");
+  const auto sphere = scene.find("[[collider]]\ntype = \"sphere\"");
+  ASSERT_NE(sphere, std::string::npos);
+  const auto next = scene.find("[[collider]]", sphere + 1);
+  {
+    std::ofstream out(dir_ / "no-sphere.toml");
+    out << scene.substr(0, sphere) << scene.substr(next);
+  }
+  const std::string args =
+      " --duration 0.05 --fps 20 --width 160 --height 120 --azimuth 20 --elevation 15 --out ";
+  const Outcome with = phase("render " PHASE_SOURCE_DIR "/scenes/cloth-on-sphere.toml" + args +
+                             (dir_ / "with").string());
+  ASSERT_EQ(with.code, 0) << with.err;
+  const Outcome without =
+      phase("render " + (dir_ / "no-sphere.toml").string() + args + (dir_ / "without").string());
+  ASSERT_EQ(without.code, 0) << without.err;
+  const Image a = phase::render::readPng(dir_ / "with" / "frame_00000.png");
+  const Image b = phase::render::readPng(dir_ / "without" / "frame_00000.png");
+  ASSERT_EQ(a.width, b.width);
+  // The ball (radius 0.5 m under a 1.6 m cloth) covers several percent of the image.
+  EXPECT_GT(differingFraction(a, b, 20), 0.03);
 }
 
 TEST_F(Render, BadInputIsOneLineAndWritesNothing) {

@@ -40,6 +40,72 @@ TEST_F(View, ScriptedRunUnderXvfbSwitchesTheIntegratorAndTakesAScreenshot) {
   EXPECT_FALSE(fs::exists(dir_ / "imgui.ini"));
 }
 
+/// Where the cloth is in a screenshot: the count and mean column of its pixels, those of the
+/// lit blue front or red back of the mesh (the renderer's kClothFront, kClothBack).
+struct ClothPixels {
+  std::size_t count = 0;
+  double meanX = 0;
+};
+
+ClothPixels clothPixels(const phase::render::Image& image) {
+  ClothPixels c;
+  double sumX = 0;
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      const auto* p = &image.rgb[(static_cast<std::size_t>(y) * image.width + x) * 3];
+      const int r = p[0], g = p[1], b = p[2];
+      const bool front = b > r + 60 && b > g + 25;
+      const bool back = r > g + 60 && r > b + 60 && g < r / 2 + 40 && b > g - 30;
+      if (front || back) ++c.count, sumX += x;
+    }
+  }
+  if (c.count > 0) c.meanX = sumX / static_cast<double>(c.count);
+  return c;
+}
+
+// The cloth scene: colliders act (the cloth settles on the ball instead of falling through),
+// the cloth is drawn as a mesh, and it sits in the middle of the 3-D view right of the panel,
+// not half under it.
+TEST_F(View, ClothSceneShowsTheMeshRightOfThePanel) {
+  const fs::path shot = dir_ / "cloth.png";
+  const Outcome o = shell("LIBGL_ALWAYS_SOFTWARE=1 xvfb-run -a -s '-screen 0 1024x768x24' " +
+                          std::string(PHASE_CLI) + " view " + PHASE_SOURCE_DIR +
+                          "/scenes/cloth-on-sphere.toml --frames 24 --width 960 --height 540 " +
+                          "--screenshot " + shot.string());
+  ASSERT_EQ(o.code, 0) << o.out << o.err;
+  const auto image = phase::render::readPng(shot);
+  ASSERT_EQ(image.width, 960);
+  const ClothPixels cloth = clothPixels(image);
+  EXPECT_GT(cloth.count, image.rgb.size() / 3 / 50) << "no cloth mesh in the screenshot";
+  // The panel takes the left 340 pixels; the view's centre is at 340 + 620 / 2 = 650.
+  EXPECT_GT(cloth.meanX, 560) << "the cloth is not centred in the 3-D view";
+  EXPECT_LT(cloth.meanX, 740);
+}
+
+// An adaptive method on a scene where nothing acts between steps runs error-controlled at the
+// tolerances; on a scene with colliders it takes fixed steps of dt, as `phase run` does.
+TEST_F(View, AdaptiveMethodsAreErrorControlledUnlessSomethingActsBetweenSteps) {
+  const std::string view = "LIBGL_ALWAYS_SOFTWARE=1 xvfb-run -a " + std::string(PHASE_CLI) +
+                           " view --width 320 --height 200 --frames 20 ";
+  const Outcome loose = shell(view + "--script integrator=dopri5@0,rtol=1e-3@0,atol=1e-3@0");
+  ASSERT_EQ(loose.code, 0) << loose.out << loose.err;
+  EXPECT_NE(loose.out.find("integrator dopri5 (error-controlled)"), std::string::npos) << loose.out;
+  const Outcome tight = shell(view + "--script integrator=dopri5@0,rtol=1e-9@0,atol=1e-9@0");
+  ASSERT_EQ(tight.code, 0) << tight.out << tight.err;
+  const auto steps = [](const std::string& out) {
+    const auto at = out.find(" steps,");
+    return std::stoul(out.substr(out.rfind(' ', at - 1) + 1));
+  };
+  EXPECT_GT(steps(tight.out), 2 * steps(loose.out)) << loose.out << tight.out;
+
+  const Outcome fixed =
+      shell(view + PHASE_SOURCE_DIR +
+            "/scenes/cloth-on-sphere.toml --script integrator=dopri5@0,dt=0.005@0");
+  ASSERT_EQ(fixed.code, 0) << fixed.out << fixed.err;
+  EXPECT_NE(fixed.out.find("frame 0: integrator dopri5\n"), std::string::npos) << fixed.out;
+  EXPECT_NE(fixed.out.find(", 67 steps,"), std::string::npos) << fixed.out;  // 20/60 s in 0.005
+}
+
 TEST_F(View, WithoutADisplayOneLineSuggestingRender) {
   const Outcome o = shell("env -u DISPLAY -u WAYLAND_DISPLAY " + std::string(PHASE_CLI) + " view");
   EXPECT_EQ(o.code, 2);

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "phase/ode/integrate.hpp"
+#include "phase/ode/stepper.hpp"
 #include "phase/scene/scene.hpp"
 
 namespace phase {
@@ -30,6 +31,21 @@ struct SceneRunStats {
 struct SceneRunResult : IntegrateResult {
   SceneRunStats scene;
 };
+
+/// What one stepScene call did.
+struct SceneStep {
+  /// False when the step made the state non-finite; nothing acted after it then, and the
+  /// system holds the non-finite state (the caller restores a good one or stops).
+  bool finite = true;
+  SceneRunStats scene;  ///< what acted after the step
+};
+
+/// One step of the step-by-step loop, shared by runScene and the viewer: `stepper` advances
+/// `scene.system` from t0 to t1; then, if the state is finite, the colliders push particles
+/// back out at t1, the emitters add those born in (t0, t1], and particles that expired by t1
+/// are removed; any of that resets the stepper (it invalidates a multistep history). Throws
+/// what the stepper throws (NewtonFailure from an implicit method: the state is unchanged).
+SceneStep stepScene(Scene& scene, Stepper& stepper, double t0, double t1);
 
 /// 0, 1/fps, 2/fps, ... up to the duration, the duration itself always the last.
 std::vector<double> frameTimes(double duration, double fps);

@@ -1,0 +1,74 @@
+// stepScene, the one step shared by runScene and the viewer: the step, then colliders,
+// emitters and lifetimes, in that order, and nothing after a step that left the state
+// non-finite.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "phase/scene/load_scene.hpp"
+#include "phase/scene/run_scene.hpp"
+
+namespace phase {
+namespace {
+
+// A particle 1 cm above the ground, falling at 1 m/s: one 0.1 s step takes it below.
+const char* kFalling = R"(
+[[points]]
+positions = [[0, 0.01, 0]]
+velocities = [[0, -1, 0]]
+[[collider]]
+type = "plane"
+)";
+
+TEST(StepScene, TheColliderActsAfterTheStep) {
+  Scene scene = parseScene(kFalling, "falling");
+  auto stepper = makeStepper("euler");
+  const SceneStep step = stepScene(scene, *stepper, 0, 0.1);
+  ASSERT_TRUE(step.finite);
+  EXPECT_EQ(step.scene.contacts, 1u);
+  EXPECT_GE(scene.particles->state()[1], 0.0);  // y: back on the ground, not 9 cm under it
+  EXPECT_GE(scene.particles->state()[4], 0.0);  // and no longer moving into it
+}
+
+TEST(StepScene, EmittersAddAndLifetimesRemove) {
+  Scene scene = parseScene(R"(
+[[emitter]]
+rate = 100
+lifetime = 0.05
+)",
+                           "emitter");
+  auto stepper = makeStepper("rk4");
+  std::uint64_t born = 0, expired = 0;
+  for (int k = 0; k < 10; ++k) {
+    const SceneStep step = stepScene(scene, *stepper, 0.01 * k, 0.01 * (k + 1));
+    ASSERT_TRUE(step.finite);
+    born += step.scene.born;
+    expired += step.scene.expired;
+  }
+  EXPECT_EQ(born, 10u);  // one per 1/100 s
+  EXPECT_GT(expired, 0u);
+  EXPECT_EQ(scene.particles->particleCount(), born - expired);
+  EXPECT_EQ(scene.system->dimension(), 6 * (born - expired));
+}
+
+TEST(StepScene, NothingActsAfterANonFiniteStep) {
+  Scene scene = parseScene(std::string(kFalling) + R"(
+[[emitter]]
+rate = 1000
+lifetime = 1
+)",
+                           "falling");
+  std::vector<double> X(scene.system->dimension());
+  scene.system->getState(X);
+  X[1] = std::numeric_limits<double>::quiet_NaN();
+  scene.system->setState(X);
+  auto stepper = makeStepper("euler");
+  const SceneStep step = stepScene(scene, *stepper, 0, 0.1);
+  EXPECT_FALSE(step.finite);
+  EXPECT_EQ(step.scene.contacts + step.scene.born, 0u);
+  EXPECT_EQ(scene.particles->particleCount(), 1u);
+}
+
+}  // namespace
+}  // namespace phase

@@ -30,7 +30,7 @@ phase_test_program(phase_allocation_tests allocation/no_allocation_test.cpp)
 if(PHASE_BUILD_APPS)
   file(GLOB APP_TESTS CONFIGURE_DEPENDS apps/*_test.cpp)
   phase_test_program(phase_app_tests ${APP_TESTS})
-  target_link_libraries(phase_app_tests PRIVATE phase_cli_lib phase_render)
+  target_link_libraries(phase_app_tests PRIVATE phase_cli_lib phase_render phase_viewer)
   add_dependencies(phase_app_tests phase_cli)
   target_compile_definitions(phase_app_tests PRIVATE PHASE_CLI="$<TARGET_FILE:phase_cli>"
                                                      PHASE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

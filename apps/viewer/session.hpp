@@ -43,7 +43,7 @@ class Session {
   /// steps; the rest of the interval is dropped, so a tiny dt slows the motion rather than the
   /// window); returns the steps taken. Does nothing once diverged.
   int advance(double simulated, int maxSteps);
-  /// One step of dt; error-controlled, one interval of dt at the tolerances.
+  /// One step of dt; error-controlled, one adaptive step at most dt long.
   void singleStep() { advance(settings_.dt, 1); }
   void reset();
   void setIntegrator(const std::string& name);

@@ -10,6 +10,7 @@ find_package(fmt REQUIRED)
 add_executable(phase_bench_work_precision work_precision_bench.cpp)
 target_link_libraries(phase_bench_work_precision PRIVATE phase::phase Boost::headers fmt::fmt
                                                          phase_options)
+target_include_directories(phase_bench_work_precision PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(phase_bench_work_precision PRIVATE
   PHASE_REFERENCE_DIR="${PROJECT_SOURCE_DIR}/../shared/reference")
 

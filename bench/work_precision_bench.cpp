@@ -24,6 +24,7 @@
 
 #include "phase/ode/integrate.hpp"
 #include "phase/ode/ode_system.hpp"
+#include "support/reference.hpp"
 
 namespace {
 
@@ -31,33 +32,9 @@ namespace odeint = boost::numeric::odeint;
 using State = std::vector<double>;
 using Rhs = std::function<void(const double* y, double* dy)>;
 
-/// The numbers after a chain of keys in problems.json (the array's entries).
+/// The numbers after a chain of keys in problems.json (the tests' reader).
 std::vector<double> referenceNumbers(std::initializer_list<std::string> keys) {
-  std::ifstream in(std::string(PHASE_REFERENCE_DIR) + "/problems.json");
-  std::stringstream s;
-  s << in.rdbuf();
-  const std::string text = s.str();
-  std::size_t at = 0;
-  for (const auto& key : keys) {
-    at = text.find("\"" + key + "\"", at);
-    if (at == std::string::npos) throw std::runtime_error("problems.json: no key " + key);
-  }
-  at = text.find(':', at) + 1;
-  const bool array = text.find_first_not_of(" \n", at) == text.find('[', at);
-  if (array) at = text.find('[', at) + 1;
-  std::vector<double> values;
-  while (true) {
-    char* end = nullptr;
-    const double v = std::strtod(text.c_str() + at, &end);
-    if (end == text.c_str() + at) break;
-    values.push_back(v);
-    at = static_cast<std::size_t>(end - text.c_str());
-    if (!array) break;
-    at = text.find_first_not_of(" \n", at);
-    if (text[at] != ',') break;
-    ++at;
-  }
-  return values;
+  return phase::reference::numbers(keys);
 }
 
 struct Problem {

@@ -6,7 +6,7 @@
 
 #include "phase/ode/integrate.hpp"
 #include "phase/ode/ode_system.hpp"
-#include "reference.hpp"
+#include "support/reference.hpp"
 
 namespace phase {
 namespace {

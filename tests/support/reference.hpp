@@ -1,6 +1,7 @@
 #pragma once
-// Reads arrays of numbers from the shared reference problems (PHASE_REFERENCE_DIR/problems.json)
-// without a JSON library: the first array after a key path such as {"robertson", "y_end"}.
+// Reads published values from the shared reference folder's problems.json (see its README),
+// for the tests and the benchmarks alike. A minimal reader, no JSON library: the numbers of the
+// first array or number after a chain of keys.
 #include <cstdlib>
 #include <fstream>
 #include <initializer_list>
@@ -9,36 +10,52 @@
 #include <string>
 #include <vector>
 
-namespace phase::test {
+namespace phase::reference {
 
-inline std::vector<double> referenceArray(std::initializer_list<std::string> keys) {
-  std::ifstream in(std::string(PHASE_REFERENCE_DIR) + "/problems.json");
-  if (!in) throw std::runtime_error("cannot open problems.json under " PHASE_REFERENCE_DIR);
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  const std::string text = buffer.str();
+inline const std::string& problemsJson() {
+  static const std::string text = [] {
+    std::ifstream in(std::string(PHASE_REFERENCE_DIR) + "/problems.json");
+    if (!in) throw std::runtime_error("cannot open problems.json under " PHASE_REFERENCE_DIR);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }();
+  return text;
+}
+
+/// The numbers after the keys, in order (e.g. {"kepler_t20", "values", "0.5"}): the array's
+/// entries, or the one number. Throws std::runtime_error when a key is missing.
+inline std::vector<double> numbers(std::initializer_list<std::string> keys) {
+  const std::string& text = problemsJson();
   std::size_t at = 0;
   for (const auto& key : keys) {
     at = text.find("\"" + key + "\"", at);
-    if (at == std::string::npos) throw std::runtime_error("problems.json: no key " + key);
+    if (at == std::string::npos) throw std::runtime_error("problems.json has no key " + key);
     at += key.size() + 2;
   }
-  const std::size_t open = text.find('[', at);
-  const std::size_t close = text.find(']', open);
+  at = text.find(':', at) + 1;
   std::vector<double> values;
-  const char* p = text.c_str() + open + 1;
-  const char* end = text.c_str() + close;
-  while (p < end) {
-    char* next = nullptr;
-    const double v = std::strtod(p, &next);
-    if (next == p) {
-      ++p;
-      continue;
-    }
+  const bool array = text.find_first_not_of(" \n", at) == text.find('[', at);
+  if (array) at = text.find('[', at) + 1;
+  while (true) {
+    char* end = nullptr;
+    const double v = std::strtod(text.c_str() + at, &end);
+    if (end == text.c_str() + at) break;
     values.push_back(v);
-    p = next;
+    at = static_cast<std::size_t>(end - text.c_str());
+    if (!array) break;
+    at = text.find_first_not_of(" \n", at);
+    if (text[at] != ',') break;
+    ++at;
   }
   return values;
 }
 
+}  // namespace phase::reference
+
+namespace phase::test {
+/// The same reader under the name the stiff tests use.
+inline std::vector<double> referenceArray(std::initializer_list<std::string> keys) {
+  return reference::numbers(keys);
+}
 }  // namespace phase::test

@@ -54,6 +54,9 @@ void combineFixed(double* out, const double* base, const Term* terms, std::size_
     return;
   }
 #endif
+  // out[i] depends on element i of the inputs alone, and out is either base itself or
+  // disjoint from every input: no dependence between iterations, whatever the compiler fears.
+#pragma GCC ivdep
   for (; i < n; ++i)
     out[i] = f.at(i);
 }

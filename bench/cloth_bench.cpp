@@ -66,7 +66,8 @@ double maxStretch(const phase::ParticleSystem& system, std::span<const double> X
 }
 
 struct Run {
-  bool stable = false;
+  bool finished = false;  ///< reached the end without diverging
+  bool stable = false;    ///< finished, and no spring stretched past 20 %
   double wallPerSecond = 0;
   double stretch = 0;
   std::uint64_t steps = 0;
@@ -83,7 +84,8 @@ Run simulate(int n, const std::string& integrator, double dt, double duration) {
   run.steps = result.stats.steps;
   // Stable: it finished and no spring stretched past 20 % (the cloth at small steps stays near
   // 10 %; an unstable run grows without bound, and just below the limit it already swells).
-  run.stable = result.ok() && run.stretch < 0.2;
+  run.finished = result.ok();
+  run.stable = run.finished && run.stretch < 0.2;
   return run;
 }
 
@@ -141,7 +143,8 @@ int main(int argc, char** argv) {
     std::string implicit = "not built", implicitStretch = "-";
     if (hasMethod("baraff_witkin")) {
       const Run bw = simulate(n, "baraff_witkin", 1.0 / 60, 1.0);
-      implicit = bw.stable ? fmt::format("{:.3g}", bw.wallPerSecond) : "unstable";
+      // Reported whenever it finishes: the stretch column says how well it held the cloth.
+      implicit = bw.finished ? fmt::format("{:.3g}", bw.wallPerSecond) : "failed";
       implicitStretch = fmt::format("{:.1f} %", 100 * bw.stretch);
     }
     fmt::print("| {}x{} | {:.1f} | {:.3g} | {:.3g} | {:.1f} % | {} | {} |\n", n, n, ns, h,

@@ -48,7 +48,10 @@ int runCommand(const SimulationSettings& settings, std::ostream& out,
   Scene scene = loadSimulation(settings);
   const std::string outDir =
       !scene.settings.output.empty() ? scene.settings.output : std::string(kDefaultOutput);
-  FrameExport exports(formats, *scene.system, outDir, exportName(settings.system));
+  // --format adds to the formats the scene's [output] names.
+  std::vector<std::string> allFormats = scene.settings.formats;
+  allFormats.insert(allFormats.end(), formats.begin(), formats.end());
+  FrameExport exports(allFormats, *scene.system, outDir, exportName(settings.system));
 
   // Every input is checked before the first byte is written.
   const std::filesystem::path folder(outDir);

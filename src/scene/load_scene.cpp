@@ -72,6 +72,15 @@ void readOutput(TableReader& root, Scene& scene) {
   if (!t) return;
   TableReader r(*t, "[output]", root.source());
   scene.settings.output = r.text("folder", scene.settings.output);
+  if (const toml::array* formats = r.array("formats")) {
+    for (const toml::node& n : *formats) {
+      const auto format = n.value<std::string>();
+      if (!format || (*format != "csv" && *format != "vtk" && *format != "obj")) {
+        r.fail(n, "formats: expected \"csv\", \"vtk\" or \"obj\"");
+      }
+      scene.settings.formats.push_back(*format);
+    }
+  }
   r.finish();
 }
 

@@ -170,6 +170,32 @@ TEST_F(Cli, ASceneErrorExitsTwoWithItsLocation) {
   EXPECT_EQ(run("run no/such/scene.toml").code, 2);
 }
 
+TEST_F(Cli, EveryMalformedSceneFileExitsTwoWithItsLocationAndWritesNothing) {
+  int files = 0;
+  for (const auto& entry :
+       fs::directory_iterator(std::string(PHASE_SOURCE_DIR) + "/tests/scene/errors")) {
+    ++files;
+    const fs::path out = dir_ / ("result-" + entry.path().stem().string());
+    const Outcome o = run("run " + entry.path().string() + " --out " + out.string());
+    EXPECT_EQ(o.code, 2) << entry.path();
+    EXPECT_EQ(o.err.rfind("phase: error: " + entry.path().string() + ":", 0), 0u) << o.err;
+    EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 1) << o.err;
+    EXPECT_FALSE(fs::exists(out)) << entry.path();
+  }
+  EXPECT_GE(files, 15);
+}
+
+TEST_F(Cli, ASceneNamesItsExportFormats) {
+  const fs::path scene = dir_ / "export.toml";
+  std::ofstream(scene) << "[output]\nformats = [\"vtk\"]\n\n[[string]]\nparticles = 3\n";
+  const fs::path out = dir_ / "exported";
+  const Outcome o = run("run " + scene.string() + " --duration 0.1 --fps 10 --out " + out.string());
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_TRUE(fs::exists(out / "vtk" / "export.pvd"));
+  std::ofstream(scene) << "[output]\nformats = [\"stl\"]\n\n[[string]]\n";
+  EXPECT_EQ(run("run " + scene.string() + " --out " + out.string()).code, 2);
+}
+
 TEST_F(Cli, SystemsListsParametersAndDefaults) {
   const Outcome o = run("systems");
   ASSERT_EQ(o.code, 0);

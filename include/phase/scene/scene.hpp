@@ -24,6 +24,8 @@ struct SceneSettings {
   double duration = 5;             ///< s of simulated time (>= 0)
   double fps = 30;                 ///< frames written per simulated second (> 0)
   std::string output;              ///< output folder; empty: the command line's default
+  /// Frame files written besides states.csv and energy.csv: "vtk" (ParaView), "obj".
+  std::vector<std::string> formats;
 };
 
 struct Scene {

@@ -93,6 +93,10 @@ int RenderCommand::run(std::ostream& out) {
   for (auto& frame : drawn) {
     if (radius > 0) frame.pointRadius = radius;
     render::growBounds(frame, lo, hi);
+    for (const auto& sphere : frame.spheres) {  // a moving ball stays in the picture too
+      lo = lo.cwiseMin(sphere.center - render::Vec3f::Constant(sphere.radius));
+      hi = hi.cwiseMax(sphere.center + render::Vec3f::Constant(sphere.radius));
+    }
   }
   render::OrbitCamera camera = render::frameBox(lo, hi, render_.azimuth, render_.elevation);
   if (render_.distance > 0) camera.distance = render_.distance;

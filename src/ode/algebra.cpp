@@ -56,9 +56,7 @@ void combineFixed(double* out, const double* base, const Term* terms, std::size_
 #endif
   // out[i] depends on element i of the inputs alone, and out is either base itself or
   // disjoint from every input: no dependence between iterations, whatever the compiler fears.
-#if defined(__clang__)
-#pragma clang loop vectorize(assume_safety)
-#elif defined(__GNUC__)
+#if defined(__GNUC__) && !defined(__clang__)  // clang vectorises it without being told
 #pragma GCC ivdep
 #endif
   for (; i < n; ++i)

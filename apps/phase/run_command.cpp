@@ -12,6 +12,7 @@
 #include "csv_writer.hpp"
 #include "errors.hpp"
 #include "frame_export.hpp"
+#include "phase/ode/stepper.hpp"
 #include "phase/scene/run_scene.hpp"
 
 namespace phase::cli {

@@ -35,13 +35,6 @@ void check(const SceneSettings& s) {
 
 }  // namespace
 
-bool isAdaptive(const std::string& integrator) {
-  for (const auto& info : stepperInfos()) {
-    if (info.name == integrator) return info.adaptive;
-  }
-  return false;
-}
-
 std::string exportName(const std::string& system) {
   return isSceneFile(system) ? std::filesystem::path(system).stem().string() : system;
 }

@@ -17,9 +17,6 @@ struct SimulationSettings {
   std::set<std::string> given;           ///< ...of which these were given: "dt", "fps", ...
 };
 
-/// True when the integrator controls its step size (it then runs at rtol/atol, not dt).
-bool isAdaptive(const std::string& integrator);
-
 /// A name for files made from `system`: the built-in name, or the scene file's stem.
 std::string exportName(const std::string& system);
 

@@ -6,6 +6,7 @@
 
 #include "phase/ode/implicit.hpp"
 #include "phase/ode/integrate.hpp"
+#include "phase/ode/stepper.hpp"
 #include "phase/particles/particle_system.hpp"
 #include "phase/scene/run_scene.hpp"
 
@@ -13,13 +14,6 @@ namespace phase::viewer {
 namespace {
 
 constexpr std::size_t kHistory = 600;  // samples in the energy plot
-
-bool isAdaptive(const std::string& name) {
-  for (const auto& info : stepperInfos()) {
-    if (info.name == name) return info.adaptive;
-  }
-  return false;
-}
 
 }  // namespace
 

@@ -1,7 +1,6 @@
 #pragma once
 // Private to src/ode: the integration loops behind phase::integrate, and what they share.
 
-#include <cstdio>
 #include <string>
 
 #include "phase/ode/error_controlled.hpp"
@@ -30,14 +29,6 @@ class OutputSchedule {
   const IntegrateOptions& options_;
   std::size_t next_ = 0;
 };
-
-inline std::string divergenceMessage(double t, std::uint64_t step) {
-  char buffer[160];
-  std::snprintf(buffer, sizeof buffer,
-                "diverged at t = %.6g, step %llu: try a smaller step or another integrator", t,
-                static_cast<unsigned long long>(step));
-  return buffer;
-}
 
 /// Error-controlled steps of `stepper` with options.rtol/atol, dense output and events.
 IntegrateResult integrateAdaptive(OdeSystem& system, ErrorControlledStepper& stepper, double t0,

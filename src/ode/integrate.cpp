@@ -1,6 +1,7 @@
 #include "phase/ode/integrate.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -52,14 +53,19 @@ IntegrateResult withSolverWork(IntegrateResult result, const Stepper& stepper) {
 
 }  // namespace
 
+std::string divergenceMessage(double t, std::uint64_t step) {
+  char buffer[160];
+  std::snprintf(buffer, sizeof buffer,
+                "diverged at t = %.6g, step %llu: try a smaller step or another integrator", t,
+                static_cast<unsigned long long>(step));
+  return buffer;
+}
+
 IntegrateResult integrate(OdeSystem& system, double t0, double t1,
                           const IntegrateOptions& options) {
   validate(t0, t1, options);
   auto stepper = makeStepper(options.method);
-  bool adaptive = false;
-  for (const auto& info : stepperInfos()) {
-    if (info.name == options.method) adaptive = info.adaptive && options.adaptive;
-  }
+  const bool adaptive = isAdaptive(options.method) && options.adaptive;
   auto* controlled = dynamic_cast<ErrorControlledStepper*>(stepper.get());
   if (adaptive && controlled != nullptr) {
     if (!(options.dt >= 0) || !std::isfinite(options.dt)) {

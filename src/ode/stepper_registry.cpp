@@ -52,6 +52,13 @@ const std::vector<StepperInfo>& stepperInfos() {
   return infos;
 }
 
+bool isAdaptive(std::string_view name) {
+  for (const auto& e : registry()) {
+    if (e.info.name == name) return e.info.adaptive;
+  }
+  return false;
+}
+
 void requireStepSize(double h) {
   if (!std::isfinite(h) || h == 0.0) {
     throw std::invalid_argument("step size must be finite and non-zero, got " + std::to_string(h));

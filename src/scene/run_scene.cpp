@@ -1,7 +1,6 @@
 #include "phase/scene/run_scene.hpp"
 
 #include <cmath>
-#include <cstdio>
 #include <stdexcept>
 
 #include "phase/ode/algebra.hpp"
@@ -21,14 +20,6 @@ void validate(const SceneSettings& s) {
   if (!(s.fps > 0) || !std::isfinite(s.fps)) {
     throw std::invalid_argument("fps must be positive and finite");
   }
-}
-
-std::string divergence(double t, std::uint64_t step) {
-  char buffer[160];
-  std::snprintf(buffer, sizeof buffer,
-                "diverged at t = %.6g, step %llu: try a smaller step or another integrator", t,
-                static_cast<unsigned long long>(step));
-  return buffer;
 }
 
 /// The step-by-step loop for scenes where colliders and emitters act between steps.
@@ -57,7 +48,7 @@ SceneRunResult runStepByStep(Scene& scene, const std::vector<double>& frames,
       }
       if (!step.finite) {
         result.status = IntegrateStatus::failed;
-        result.message = divergence(t1, result.stats.steps + 1);
+        result.message = divergenceMessage(t1, result.stats.steps + 1);
         result.stats.evaluations = stepper->evaluations();
         return result;
       }
@@ -116,11 +107,7 @@ SceneRunResult runScene(Scene& scene, const FrameObserver& frame) {
   IntegrateOptions options;
   options.method = scene.settings.integrator;
   // An adaptive method picks its own first step from the tolerances; a fixed-step one takes dt.
-  bool adaptive = false;
-  for (const auto& info : stepperInfos()) {
-    if (info.name == options.method) adaptive = info.adaptive;
-  }
-  options.dt = adaptive ? 0.0 : scene.settings.dt;
+  options.dt = isAdaptive(options.method) ? 0.0 : scene.settings.dt;
   options.rtol = scene.settings.rtol;
   options.atol = scene.settings.atol;
   options.outputTimes = frames;

@@ -114,6 +114,10 @@ struct IntegrateResult {
   bool ok() const { return status != IntegrateStatus::failed; }
 };
 
+/// "diverged at t = ..., step ...: try a smaller step or another integrator": the one wording
+/// every driver (the scene runner too) uses when the state stops being finite.
+std::string divergenceMessage(double t, std::uint64_t step);
+
 /// Advances `system` from t0 to t1 (t1 >= t0) with `options.method`. The final state is in the
 /// system. Bad options (unknown method, dt <= 0 for a fixed-step method, tolerances <= 0 or
 /// NaN, output times out of order or outside [t0, t1], events with a fixed step) throw

@@ -63,6 +63,10 @@ std::vector<std::string> stepperNames();
 /// Name, order and a one-line description of every method, in the order of stepperNames().
 const std::vector<StepperInfo>& stepperInfos();
 
+/// True when `name` is a method with an error estimate (StepperInfo::adaptive); false for a
+/// fixed-step method or an unknown name.
+bool isAdaptive(std::string_view name);
+
 /// Throws std::invalid_argument unless h is finite and non-zero.
 void requireStepSize(double h);
 

@@ -9,7 +9,7 @@ include(GNUInstallDirs)
 
 option(PHASE_BUILD_APPS "Build the phase command line" ON)
 option(PHASE_BUILD_TESTS "Build the tests" ON)
-option(PHASE_BUILD_BENCH "Build the benchmarks (needs Google Benchmark, Boost)" ON)
+option(PHASE_BUILD_BENCH "Build the benchmarks (needs Google Benchmark, Boost, SUNDIALS)" OFF)
 option(PHASE_WERROR "Treat warnings as errors" ON)
 option(PHASE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PHASE_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)

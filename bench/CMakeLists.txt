@@ -12,7 +12,7 @@ target_link_libraries(phase_bench_work_precision PRIVATE phase::phase Boost::hea
                                                          phase_options)
 target_include_directories(phase_bench_work_precision PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(phase_bench_work_precision PRIVATE
-  PHASE_REFERENCE_DIR="${PROJECT_SOURCE_DIR}/../shared/reference")
+  PHASE_REFERENCE_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 
 # Cloth n x n on a sphere: cost per evaluation, rk4 at its largest stable step, baraff_witkin.
 add_executable(phase_bench_cloth cloth_bench.cpp)
@@ -27,4 +27,4 @@ target_link_libraries(phase_bench_stiff PRIVATE phase::phase phase_options SUNDI
                       SUNDIALS::sunlinsoldense_shared)
 target_include_directories(phase_bench_stiff PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(phase_bench_stiff PRIVATE
-  PHASE_REFERENCE_DIR="${PROJECT_SOURCE_DIR}/../shared/reference")
+  PHASE_REFERENCE_DIR="${PROJECT_SOURCE_DIR}/tests/data")

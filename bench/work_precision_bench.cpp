@@ -1,6 +1,6 @@
 // Work–precision: phase's adaptive methods and Boost.Odeint's runge_kutta_dopri5 (controlled
 // and dense output) and runge_kutta_fehlberg78 on the Arenstorf orbit and the Pleiades problem
-// (../shared/reference), tolerances 1e-4 ... 1e-12. Methods are compared at equal achieved
+// (tests/data), tolerances 1e-4 ... 1e-12. Methods are compared at equal achieved
 // error (log evaluations interpolated against log error), since the codes' tolerances mean
 // different norms. Prints a table and writes the raw points for bench/work_precision.gp.
 //   phase_bench_work_precision [data file, default out/bench/work_precision.dat]

@@ -1,30 +1,64 @@
 #!/usr/bin/env bash
-# Installs the Debian 12 packages phase needs to build, test and benchmark, skipping those that
-# are already there. Runs apt-get as root (or through sudo).
+# Installs the Debian 12 packages that one purpose needs, skipping those already there:
+#
+#   install-deps.sh demo    build the library and the command line, run and render the demo
+#   install-deps.sh test    demo + what the tests add (GoogleTest, Xvfb, gnuplot, xmllint)
+#   install-deps.sh bench   demo + the benchmarks and their peers (Google Benchmark,
+#                           Boost.Odeint, SUNDIALS: the peers pull in MPI, HDF5 and Fortran)
+#   install-deps.sh fuzz    demo + clang and its libFuzzer runtime
+#   install-deps.sh format  clang-format
+#   install-deps.sh all     every group above (what CI uses)
+#
+# Several groups may be named at once. Runs apt-get as root (or through sudo), with
+# --no-install-recommends, so a group installs what it names and what that depends on, no more.
 set -euo pipefail
 
-packages=(
-  build-essential cmake git pkg-config clang-format clang libclang-rt-14-dev
-  libeigen3-dev libcli11-dev libfmt-dev libtomlplusplus-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
-  libboost-dev libsundials-dev
-  gnuplot-nox
-  # Seeing it: OpenGL through glvnd + EGL with Mesa's software rasteriser (no GPU, no display),
-  # GLFW and Dear ImGui for the viewer, stb for PNG, ffmpeg for video, Xvfb for the viewer test.
-  libgl-dev libegl-dev libegl-mesa0 libgl1-mesa-dri libglfw3-dev libimgui-dev libstb-dev
-  ffmpeg xvfb xauth libxml2-utils
+# Build and run: compiler, CMake, the library's own dependencies (Eigen; toml++ for scenes;
+# CLI11 and fmt for the command line), and what the command line links to see a simulation:
+# OpenGL through glvnd (libOpenGL and EGL) with Mesa's software rasteriser (no GPU, no display
+# needed), GLFW and Dear ImGui for the viewer, stb for PNG, ffmpeg for video.
+demo=(
+  build-essential cmake pkg-config
+  libeigen3-dev libtomlplusplus-dev libcli11-dev libfmt-dev
+  libgl-dev libopengl-dev libegl-dev libegl-mesa0 libgl1-mesa-dri
+  libglfw3-dev libimgui-dev libstb-dev ffmpeg
 )
+# The tests: GoogleTest, an X server for the viewer test, gnuplot for the plot test, xmllint
+# for the VTK export test.
+test=(libgtest-dev libgmock-dev xvfb xauth gnuplot-nox libxml2-utils)
+# The benchmarks: Google Benchmark, and the peers measured in the same binaries.
+bench=(libbenchmark-dev libboost-dev libsundials-dev gnuplot-nox)
+fuzz=(clang libclang-rt-14-dev)
+format=(clang-format)
+
+groups=("$@")
+((${#groups[@]})) || groups=(demo)
+packages=()
+for g in "${groups[@]}"; do
+  case "$g" in
+    demo) packages+=("${demo[@]}") ;;
+    test) packages+=("${demo[@]}" "${test[@]}") ;;
+    bench) packages+=("${demo[@]}" "${bench[@]}") ;;
+    fuzz) packages+=("${demo[@]}" "${fuzz[@]}") ;;
+    format) packages+=("${format[@]}") ;;
+    all) packages+=("${demo[@]}" "${test[@]}" "${bench[@]}" "${fuzz[@]}" "${format[@]}") ;;
+    *)
+      echo "install-deps: unknown group '$g' (expected demo, test, bench, fuzz, format or all)" >&2
+      exit 2
+      ;;
+  esac
+done
 
 missing=()
-for p in "${packages[@]}"; do
+for p in $(printf '%s\n' "${packages[@]}" | sort -u); do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
 if ((${#missing[@]} == 0)); then
-  echo "install-deps: all ${#packages[@]} packages present"
+  echo "install-deps (${groups[*]}): all packages present"
   exit 0
 fi
 
-echo "install-deps: installing ${missing[*]}"
+echo "install-deps (${groups[*]}): installing ${missing[*]}"
 sudo=()
 if [ "$(id -u)" -ne 0 ]; then sudo=(sudo); fi
 export DEBIAN_FRONTEND=noninteractive

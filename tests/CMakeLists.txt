@@ -7,7 +7,7 @@ function(phase_test_program name)
   target_link_libraries(${name} PRIVATE phase::phase GTest::gtest_main phase_options)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
-    PHASE_REFERENCE_DIR="${PROJECT_SOURCE_DIR}/../shared/reference"
+    PHASE_REFERENCE_DIR="${PROJECT_SOURCE_DIR}/tests/data"
     $<$<BOOL:${PHASE_SANITIZE}>:PHASE_SANITIZED>)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()

@@ -10,7 +10,7 @@ namespace phase {
 namespace {
 
 // y' = t^3 - t y, y(0) = 0, with y(1) = 0.2130613194252668472 (Apache Commons Math / SciPy
-// test problem, ../shared/reference/README.md): a non-particle ODE through the adapter.
+// test problem, tests/data/README.md): a non-particle ODE through the adapter.
 auto cubicProblem() {
   return makeOdeSystem([](std::span<const double> y, double t,
                           std::span<double> dy) { dy[0] = t * t * t - t * y[0]; },

@@ -1,5 +1,5 @@
 // Events on the dense output: the bouncing oscillator of Commons Math's TestProblem4 (impact
-// times from ../shared/reference), directions, terminal events, output around an event.
+// times from tests/data), directions, terminal events, output around an event.
 #include <gtest/gtest.h>
 
 #include <cmath>

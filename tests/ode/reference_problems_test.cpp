@@ -1,4 +1,4 @@
-// Adaptive methods on published problems (../shared/reference): Arenstorf, Kepler, Brusselator,
+// Adaptive methods on published problems (tests/data): Arenstorf, Kepler, Brusselator,
 // Pleiades, and tolerance proportionality.
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 #pragma once
-// The stiff reference problems of ../shared/reference, written against the solver side alone.
+// The stiff reference problems of tests/data, written against the solver side alone.
 #include <span>
 #include <vector>
 
@@ -83,7 +83,7 @@ inline auto vanDerPol() {
 }
 
 /// y(2) of vanDerPol(), as published with the problem (Hairer's test set; the same digits
-/// are used by the Radau5 and ODE.jl test suites). Not in ../shared/reference.
+/// are used by the Radau5 and ODE.jl test suites). Not in tests/data.
 inline constexpr double kVanDerPolAt2[2] = {1.706167732170483, -0.8928097010247975};
 
 }  // namespace phase::test

@@ -1,5 +1,5 @@
 #pragma once
-// Reads published values from the shared reference folder's problems.json (see its README),
+// Reads published values from tests/data/problems.json (sources in tests/data/README.md),
 // for the tests and the benchmarks alike. A minimal reader, no JSON library: the numbers of the
 // first array or number after a chain of keys.
 #include <cstdlib>

@@ -1,5 +1,5 @@
 #pragma once
-// Right-hand sides of the non-stiff reference problems in ../shared/reference, written once
+// Right-hand sides of the non-stiff reference problems in tests/data, written once
 // for the tests and the work-precision bench, and the closed-form Kepler orbit.
 #include <cmath>
 #include <span>

@@ -35,20 +35,24 @@ endif()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(tomlplusplus 3 REQUIRED)
 
-# The library: the solver side (src/ode), the particle side (src/particles) and scenes
-# (src/scene, the only part that reads files).
-file(GLOB_RECURSE PHASE_SOURCES CONFIGURE_DEPENDS src/*.cpp)
-add_library(phase ${PHASE_SOURCES})
+# The library, as the lecture's two entities and what joins them to files, one target each:
+#   phase::ode        the solver side: knows only X, t and f (Eigen only)
+#   phase::particles  the particle side: particle systems, forces, colliders (links phase::ode)
+#   phase::scene      scene files and built-in systems -> scenes, and running them (toml++)
+#   phase::phase      all three, and <phase/phase.hpp>
+# Each target's include path holds its own headers only (cmake/phase_headers.cmake), so the
+# build itself refuses a solver-side file that includes a particle or scene header.
+include(cmake/phase_headers.cmake)
+add_subdirectory(src/ode)
+add_subdirectory(src/particles)
+add_subdirectory(src/scene)
+add_library(phase INTERFACE)
 add_library(phase::phase ALIAS phase)
-target_include_directories(phase PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-                                        $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_compile_features(phase PUBLIC cxx_std_20)
-target_link_libraries(phase PUBLIC Eigen3::Eigen PRIVATE tomlplusplus::tomlplusplus
-                                   $<BUILD_INTERFACE:phase_options>)
-set_target_properties(phase PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(phase INTERFACE phase_ode phase_particles phase_scene)
+phase_public_headers(phase umbrella phase.hpp)
 
 include(CMakePackageConfigHelpers)
-install(TARGETS phase EXPORT phaseTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+install(TARGETS phase_ode phase_particles phase_scene phase EXPORT phaseTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/phase DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT phaseTargets NAMESPACE phase:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/phase)

@@ -65,7 +65,7 @@ report=${PHASE_FRESH_REPORT:-$work/report.txt}
 cleanup() {
   # Unmount whatever is still mounted below the root, deepest first, then remove it all.
   if [ -d "$root" ]; then
-    findmnt -rn -o TARGET | grep -F "$root" | sort -r | while read -r m; do
+    for m in $(findmnt -rn -o TARGET | grep -F "$root" | sort -r || true); do
       umount -l "$m" 2>/dev/null || true
     done
   fi
@@ -100,7 +100,7 @@ if [ -n "$(debian_sources)" ]; then debian_sources >"$root/etc/apt/sources.list.
 if [ -n "$(debian_lines)" ]; then debian_lines >"$root/etc/apt/sources.list"; fi
 [ -s "$root/etc/apt/sources.list.d/debian.sources" ] || [ -s "$root/etc/apt/sources.list" ] ||
   echo "deb $mirror $suite main" >"$root/etc/apt/sources.list"
-grep -ls 'Acquire::[a-z]*::Proxy' /etc/apt/apt.conf.d/* 2>/dev/null | while read -r f; do
+for f in $(grep -ls 'Acquire::[a-z]*::Proxy' /etc/apt/apt.conf.d/* 2>/dev/null || true); do
   cp "$f" "$root/etc/apt/apt.conf.d/"
 done
 cp -L /etc/resolv.conf "$root/etc/resolv.conf" 2>/dev/null || true

@@ -1,10 +1,11 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# One test program per side of the design, mirroring src/.
-function(phase_test_program name)
+# One test program per side of the design, mirroring src/, each linking only the library it
+# tests (and what that library links).
+function(phase_test_program name library)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE phase::phase GTest::gtest_main phase_options)
+  target_link_libraries(${name} PRIVATE ${library} GTest::gtest_main phase_options)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     PHASE_REFERENCE_DIR="${PROJECT_SOURCE_DIR}/tests/data"
@@ -13,29 +14,39 @@ function(phase_test_program name)
 endfunction()
 
 file(GLOB ODE_TESTS CONFIGURE_DEPENDS ode/*_test.cpp)
-phase_test_program(phase_ode_tests ${ODE_TESTS})
+phase_test_program(phase_ode_tests phase::ode ${ODE_TESTS})
 
 file(GLOB PARTICLE_TESTS CONFIGURE_DEPENDS particles/*_test.cpp)
-phase_test_program(phase_particle_tests ${PARTICLE_TESTS})
+phase_test_program(phase_particle_tests phase::particles ${PARTICLE_TESTS})
 
 file(GLOB SCENE_TESTS CONFIGURE_DEPENDS scene/*_test.cpp)
-phase_test_program(phase_scene_tests ${SCENE_TESTS})
+phase_test_program(phase_scene_tests phase::scene ${SCENE_TESTS})
 target_compile_definitions(phase_scene_tests PRIVATE
   PHASE_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes"
   PHASE_SCENE_ERRORS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scene/errors")
 
 # Replaces the global operator new to count allocations, so it is a program of its own.
-phase_test_program(phase_allocation_tests allocation/no_allocation_test.cpp)
+phase_test_program(phase_allocation_tests phase::phase allocation/no_allocation_test.cpp)
 
 if(PHASE_BUILD_APPS)
   file(GLOB APP_TESTS CONFIGURE_DEPENDS apps/*_test.cpp)
-  phase_test_program(phase_app_tests ${APP_TESTS})
+  phase_test_program(phase_app_tests phase::phase ${APP_TESTS})
   target_link_libraries(phase_app_tests PRIVATE phase_cli_lib phase_render phase_viewer)
   add_dependencies(phase_app_tests phase_cli)
   target_compile_definitions(phase_app_tests PRIVATE PHASE_CLI="$<TARGET_FILE:phase_cli>"
                                                      PHASE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                      PHASE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/apps/data")
 endif()
+
+# The layering is a property of the build: a solver-side source that includes a particle header
+# must not compile. The probe is built only by this test, which passes on the compiler's
+# "no such file" for that header.
+add_library(phase_layering_probe OBJECT EXCLUDE_FROM_ALL layering/ode_includes_particles.cpp)
+target_link_libraries(phase_layering_probe PRIVATE phase::ode)
+add_test(NAME ode_cannot_include_particles
+         COMMAND ${CMAKE_COMMAND} --build ${PROJECT_BINARY_DIR} --target phase_layering_probe)
+set_tests_properties(ode_cannot_include_particles PROPERTIES
+  PASS_REGULAR_EXPRESSION "phase/particles/particle_system.hpp: No such file")
 
 # Installs the library into a scratch prefix and builds an outside project against it with
 # find_package(phase CONFIG REQUIRED).

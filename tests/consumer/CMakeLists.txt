@@ -4,3 +4,7 @@ project(phase_consumer LANGUAGES CXX)
 find_package(phase CONFIG REQUIRED)
 add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE phase::phase)
+
+# The solver side alone: links phase::ode, nothing of particles or scenes.
+add_executable(consumer_ode ode_main.cpp)
+target_link_libraries(consumer_ode PRIVATE phase::ode)

@@ -10,3 +10,10 @@ cmake -S "$source" -B "$work/build" -DCMAKE_PREFIX_PATH="$work/prefix" \
 cmake --build "$work/build" >/dev/null
 "$work/build/consumer"
 "$work/build/consumer_ode"
+# The solver side alone links the solver-side library alone.
+link="$work/build/CMakeFiles/consumer_ode.dir/link.txt"
+if grep -q "phase_particles\|phase_scene" "$link"; then
+  echo "consumer_ode links more than phase::ode: $(cat "$link")" >&2
+  exit 1
+fi
+grep -q "libphase_ode.a" "$link"

@@ -8,7 +8,16 @@
 #include <cmath>
 
 #include "phase/ode/baraff_witkin.hpp"
-#include "phase/phase.hpp"
+#include "phase/ode/integrate.hpp"
+#include "phase/ode/stepper.hpp"
+#include "phase/particles/forces/anchor_spring.hpp"
+#include "phase/particles/forces/gravity.hpp"
+#include "phase/particles/forces/springs.hpp"
+#include "phase/particles/forces/viscous_drag.hpp"
+#include "phase/particles/particle_system.hpp"
+#include "phase/particles/systems/cloth.hpp"
+#include "phase/particles/systems/pendulum.hpp"
+#include "phase/particles/systems/string.hpp"
 #include "support/cloth_patch.hpp"
 
 namespace phase {

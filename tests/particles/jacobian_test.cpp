@@ -5,8 +5,17 @@
 #include <Eigen/Dense>
 #include <random>
 
+#include "phase/ode/integrate.hpp"
 #include "phase/ode/jacobian.hpp"
-#include "phase/phase.hpp"
+#include "phase/ode/stepper.hpp"
+#include "phase/particles/forces/anchor_spring.hpp"
+#include "phase/particles/forces/gravity.hpp"
+#include "phase/particles/forces/springs.hpp"
+#include "phase/particles/forces/viscous_drag.hpp"
+#include "phase/particles/particle_system.hpp"
+#include "phase/particles/systems/cloth.hpp"
+#include "phase/particles/systems/pendulum.hpp"
+#include "phase/particles/systems/string.hpp"
 
 namespace phase {
 namespace {

@@ -4,7 +4,12 @@
 // the two top corners pinned, under gravity and a little drag.
 #include <memory>
 
-#include "phase/phase.hpp"
+#include "phase/ode/integrate.hpp"
+#include "phase/ode/stepper.hpp"
+#include "phase/particles/forces/gravity.hpp"
+#include "phase/particles/forces/springs.hpp"
+#include "phase/particles/forces/viscous_drag.hpp"
+#include "phase/particles/particle_system.hpp"
 
 namespace phase::test {
 

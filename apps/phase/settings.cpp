@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "errors.hpp"
+#include "phase/ode/number_format.hpp"
 #include "phase/ode/stepper.hpp"
 #include "phase/scene/load_scene.hpp"
 
@@ -13,15 +14,14 @@ namespace {
 
 void requirePositive(double value, const char* flag, const char* what) {
   if (!std::isfinite(value) || value <= 0) {
-    throw UsageError(std::string(flag) + " must be " + what + ", got " + std::to_string(value));
+    throw UsageError(std::string(flag) + " must be " + what + ", got " + formatNumber(value));
   }
 }
 
 void check(const SceneSettings& s) {
   requirePositive(s.dt, "--dt", "a positive finite step in seconds");
   if (!std::isfinite(s.duration) || s.duration < 0) {
-    throw UsageError("--duration must be finite and not negative, got " +
-                     std::to_string(s.duration));
+    throw UsageError("--duration must be finite and not negative, got " + formatNumber(s.duration));
   }
   requirePositive(s.fps, "--fps", "positive and finite");
   requirePositive(s.rtol, "--rtol", "a positive finite tolerance");

@@ -4,7 +4,6 @@
 
 #include <fmt/format.h>
 
-#include "phase/ode/implicit.hpp"
 #include "phase/ode/integrate.hpp"
 #include "phase/ode/stepper.hpp"
 #include "phase/particles/particle_system.hpp"
@@ -58,7 +57,6 @@ void Session::reset() {
   if (keepWind) setWind(windWasOn);
   X_.resize(scene_.system->dimension());
   scene_.system->getState(X_);
-  lastGood_ = X_;
   t = 0;
   target_ = 0;
   steps = 0;
@@ -98,59 +96,58 @@ int Session::advance(double simulated, int maxSteps) {
 }
 
 int Session::stepByStep(int maxSteps) {
-  const double end = target_;
+  // Whole steps of dt (never shortened: dt is what the panel shows) until the target is reached.
   const double h = settings_.dt;
-  int taken = 0;
-  while (taken < maxSteps && t < end - 1e-12 * std::max(1.0, std::abs(end))) {
-    SceneStep step;
-    std::string failure;
-    try {
-      step = stepScene(scene_, *stepper_, t, t + h);
-    } catch (const NewtonFailure& e) {
-      failure = e.what();
-    }
-    if (failure.empty() && !step.finite) {
-      failure = fmt::format(
-          "diverged at t = {:.4g} s, step {}: reset, or try a smaller step or another "
-          "integrator",
-          t, steps + 1);
-    }
-    if (!failure.empty()) {
-      divergence = settings_.integrator + ": " + failure;
-      // The step failed before anything acted between steps: the dimension is unchanged.
-      scene_.system->setState(lastGood_);
-      X_ = lastGood_;
-      stepper_->reset();
-      break;
-    }
-    ++taken;
-    t += h;
-    ++steps;
-    X_.resize(scene_.system->dimension());  // emitters add particles, lifetimes remove them
-    scene_.system->getState(X_);
-    lastGood_ = X_;
-  }
-  return taken;
+  const double due = std::ceil((target_ - t) / h * (1 - 1e-12));
+  if (!(due >= 1)) return 0;
+  const auto count = static_cast<std::uint64_t>(std::min(due, static_cast<double>(maxSteps)));
+  IntegrateOptions options;
+  options.adaptive = false;
+  options.dt = h;
+  options.betweenSteps = [this](double t0, double t1) {
+    return actBetweenSteps(scene_, t0, t1).acted();
+  };
+  const double end = t + static_cast<double>(count) * h;
+  const std::uint64_t before = stepper_->evaluations();
+  return finish(integrate(*scene_.system, *stepper_, t, end, options), h, before);
 }
 
 int Session::integrateInterval(int maxSteps) {
   IntegrateOptions options;
-  options.method = settings_.integrator;
   options.rtol = settings_.rtol;
   options.atol = settings_.atol;
   options.maxSteps = static_cast<std::uint64_t>(maxSteps);
   // Each interval starts afresh (the first step chosen from the tolerances): a few extra
   // evaluations per frame, and no controller state to carry over a switch or a drag.
-  const IntegrateResult r = integrate(*scene_.system, t, target_, options);
-  evaluations_ += r.stats.evaluations + r.stats.outputEvaluations;
-  steps += r.stats.steps;
-  // The system holds the last good state at r.t, also when it failed.
+  stepper_->reset();
+  const std::uint64_t before = stepper_->evaluations();
+  return finish(integrate(*scene_.system, *stepper_, t, target_, options), 0, before);
+}
+
+int Session::finish(const IntegrateResult& r, double h, std::uint64_t stepperBefore) {
+  // What the driver evaluated itself (an adaptive run's first-step estimate, output), beside
+  // what the stepper counts.
+  evaluations_ +=
+      r.stats.evaluations + r.stats.outputEvaluations - (stepper_->evaluations() - stepperBefore);
+  // The system holds the last good state at r.t, also when the run failed.
   t = r.t;
+  X_.resize(scene_.system->dimension());  // emitters add particles, lifetimes remove them
   scene_.system->getState(X_);
-  lastGood_ = X_;
-  // Running out of steps only means the frame's budget is spent, as in stepByStep.
-  if (!r.ok() && r.stats.steps < options.maxSteps)
-    divergence = settings_.integrator + ": " + r.message;
+  switch (r.failure) {
+    case IntegrateFailure::none:
+    case IntegrateFailure::tooManySteps:  // only the frame's budget is spent
+      break;
+    case IntegrateFailure::diverged:  // numbered over the whole session, not this frame
+      divergence =
+          settings_.integrator + ": " + divergenceMessage(r.t + h, steps + r.stats.steps + 1);
+      stepper_->reset();
+      break;
+    default:
+      divergence = settings_.integrator + ": " + r.message;
+      stepper_->reset();
+      break;
+  }
+  steps += r.stats.steps;
   return static_cast<int>(r.stats.steps);
 }
 

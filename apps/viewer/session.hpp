@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "interaction_forces.hpp"
+#include "phase/ode/integrate.hpp"
 #include "phase/ode/stepper.hpp"
 #include "phase/particles/forces/aerodynamics.hpp"
 #include "phase/scene/scene.hpp"
@@ -80,6 +81,9 @@ class Session {
   void attachForces();
   int stepByStep(int maxSteps);
   int integrateInterval(int maxSteps);
+  /// Takes in what one integrate() call did; h: its fixed step (0 for an adaptive run);
+  /// stepperBefore: the stepper's evaluations before the call.
+  int finish(const IntegrateResult& r, double h, std::uint64_t stepperBefore);
   void record();
 
   Factory build_;
@@ -89,7 +93,7 @@ class Session {
   bool adaptive_ = false;
   double target_ = 0;              // the simulated time the frames so far ask for
   std::uint64_t evaluations_ = 0;  // not counted by the current stepper
-  std::vector<double> X_, lastGood_;
+  std::vector<double> X_;
   std::vector<Aerodynamics*> aerodynamics_;
   Wind* wind_ = nullptr;
   CursorSpring* cursor_ = nullptr;

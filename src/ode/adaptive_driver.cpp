@@ -10,6 +10,7 @@
 #include "drivers.hpp"
 #include "phase/ode/algebra.hpp"
 #include "phase/ode/controller.hpp"
+#include "phase/ode/number_format.hpp"
 #include "root_finding.hpp"
 
 namespace phase::detail {
@@ -66,8 +67,10 @@ class AdaptiveRun {
   /// False (status failed) when per-component tolerances no longer fit.
   bool adoptNewDimension();
   double initialStep(double t0, double t1);
-  /// Output times in (t, tEnd] (or the step end, every step) from the last accepted step.
-  void emitUpTo(double tEnd, std::span<const double> xEnd, bool includeEnd);
+  /// Output times in (t, tEnd] (or the step end, every step) from the last accepted step:
+  /// due up to tEnd: inside the step from the dense output, at tEnd xEnd (unless
+  /// holdEnd); with output on every step, tEnd itself when includeEnd.
+  void emitUpTo(double tEnd, std::span<const double> xEnd, bool includeEnd, bool holdEnd = false);
   void prepareDense();
   void evaluateEvents(double t, std::span<const double> X, std::vector<double>& g) const;
   /// Looks for event roots inside the accepted step [t, tNew]; records them. Returns true when
@@ -124,8 +127,9 @@ bool AdaptiveRun::adoptNewDimension() {
   const std::size_t n = system_.dimension();
   if (!o_.atolPerComponent.empty() && o_.atolPerComponent.size() != n) {
     result_.status = IntegrateStatus::failed;
+    result_.failure = IntegrateFailure::solverFailed;
     result_.message = "the system's dimension changed to " + std::to_string(n) +
-                      " at t = " + std::to_string(result_.t) + ", but atolPerComponent has " +
+                      " at t = " + formatNumber(result_.t) + ", but atolPerComponent has " +
                       std::to_string(o_.atolPerComponent.size()) + " values";
     return false;
   }
@@ -144,7 +148,8 @@ void AdaptiveRun::prepareDense() {
   denseReady_ = true;
 }
 
-void AdaptiveRun::emitUpTo(double tEnd, std::span<const double> xEnd, bool includeEnd) {
+void AdaptiveRun::emitUpTo(double tEnd, std::span<const double> xEnd, bool includeEnd,
+                           bool holdEnd) {
   if (!output_.active()) return;
   if (output_.everyStep()) {
     if (includeEnd) output_.emit(tEnd, xEnd);
@@ -153,6 +158,7 @@ void AdaptiveRun::emitUpTo(double tEnd, std::span<const double> xEnd, bool inclu
   while (output_.due(tEnd)) {
     const double tOut = output_.nextTime();
     if (tOut == tEnd) {
+      if (holdEnd) return;
       output_.emit(tOut, xEnd);
       continue;
     }
@@ -243,8 +249,9 @@ IntegrateResult AdaptiveRun::run(double t0, double t1) {
   while (t < t1) {
     if (result_.stats.steps >= o_.maxSteps) {
       result_.status = IntegrateStatus::failed;
+      result_.failure = IntegrateFailure::tooManySteps;
       result_.message = "too many steps: maxSteps = " + std::to_string(o_.maxSteps) +
-                        " reached at t = " + std::to_string(t) +
+                        " reached at t = " + formatNumber(t) +
                         " (raise maxSteps, loosen the tolerances or try a stiff method)";
       break;
     }
@@ -254,12 +261,18 @@ IntegrateResult AdaptiveRun::run(double t0, double t1) {
     if (last) h = t1 - t;
     if (!(h > 10 * kEps * std::abs(t)) || t + h == t) {
       result_.status = IntegrateStatus::failed;
+      result_.failure = IntegrateFailure::stepTooSmall;
       result_.message = tooSmallMessage(t, h);
       break;
     }
-    stepper_.attempt(system_, t, x_, h, xNew_, error_);
+    bool attempted = true;
+    try {
+      stepper_.attempt(system_, t, x_, h, xNew_, error_);
+    } catch (const StepFailure&) {  // e.g. a singular iteration matrix: retry with a smaller h
+      attempted = false;
+    }
     double err = std::numeric_limits<double>::infinity();
-    if (allFinite(xNew_) && allFinite(error_)) {
+    if (attempted && allFinite(xNew_) && allFinite(error_)) {
       for (std::size_t i = 0; i < n_; ++i)
         scale_[i] = atol(i) + o_.rtol * std::max(std::abs(x_[i]), std::abs(xNew_[i]));
       err = stepper_.errorNorm(error_, scale_);
@@ -292,13 +305,29 @@ IntegrateResult AdaptiveRun::run(double t0, double t1) {
       evaluateEvents(t, x_, gOld_);
       continue;
     }
-    emitUpTo(tNew, xNew_, true);
+    // With a between-steps hook, output on the step's end waits for what the hook does.
+    const bool hook = static_cast<bool>(o_.betweenSteps);
+    emitUpTo(tNew, xNew_, !hook, hook);
+    const double tStart = t;
     std::swap(x_, xNew_);
     std::swap(gOld_, gNew_);
     t = tNew;
     result_.t = t;
     system_.setState(x_);
     h = std::min(h * controller_->accepted(err, q_), o_.hmax);
+    if (hook) {
+      if (o_.betweenSteps(tStart, t)) {
+        // Changed from outside: restart from the system's state, as after an event's action.
+        stepper_.reset();
+        if (system_.dimension() != n_) {
+          if (!adoptNewDimension()) break;
+        } else {
+          system_.getState(x_);
+        }
+        evaluateEvents(t, x_, gOld_);
+      }
+      emitUpTo(t, x_, true);
+    }
   }
   // (A run that failed on a changed dimension leaves the system's own state.)
   if (x_.size() == system_.dimension()) system_.setState(x_);

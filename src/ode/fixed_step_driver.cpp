@@ -1,12 +1,46 @@
+// The one fixed-step loop: integrate() with a fixed step, and through it the scene runner (with
+// colliders and emitters as the between-steps hook) and the viewer.
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "drivers.hpp"
 #include "phase/ode/algebra.hpp"
 #include "phase/ode/hermite.hpp"
-#include "phase/ode/implicit.hpp"
+#include "phase/ode/number_format.hpp"
 
 namespace phase::detail {
+namespace {
+
+/// An interval filled with `steps` steps of length h, the last one ending exactly on `end`.
+struct Segment {
+  double start, end, h;
+  std::uint64_t steps;
+};
+
+/// Steps of dt from t0 over [t0, t1]; or, when steps end on output times, each interval between
+/// output times filled with whole steps of at most dt.
+std::vector<Segment> segments(double t0, double t1, const IntegrateOptions& options) {
+  std::vector<double> ends;
+  if (options.stepsEndOnOutputTimes) {
+    for (double t : options.outputTimes) {
+      if (t > (ends.empty() ? t0 : ends.back())) ends.push_back(t);
+    }
+  }
+  if (ends.empty() || ends.back() < t1) ends.push_back(t1);
+  std::vector<Segment> all;
+  double start = t0;
+  for (double end : ends) {
+    const double span = end - start;
+    const auto steps = static_cast<std::uint64_t>(std::ceil(span / options.dt * (1 - 1e-12)));
+    const double h = options.stepsEndOnOutputTimes ? span / static_cast<double>(steps) : options.dt;
+    if (steps > 0) all.push_back({start, end, h, steps});
+    start = end;
+  }
+  return all;
+}
+
+}  // namespace
 
 IntegrateResult integrateFixed(OdeSystem& system, Stepper& stepper, double t0, double t1,
                                const IntegrateOptions& options) {
@@ -18,73 +52,91 @@ IntegrateResult integrateFixed(OdeSystem& system, Stepper& stepper, double t0, d
 
   std::size_t n = system.dimension();
   std::vector<double> before(n), after(n), fBefore(n), fAfter(n), dense(n);
+  const auto resize = [&] {
+    n = system.dimension();
+    for (auto* v : {&before, &after, &fBefore, &fAfter, &dense})
+      v->resize(n);
+  };
   system.getState(before);
   if (output.active()) {
     if (output.everyStep()) output.emit(t0, before);
     while (output.due(t0))
       output.emit(output.nextTime(), before);
   }
+  const auto fail = [&](IntegrateFailure why, std::string message) {
+    result.status = IntegrateStatus::failed;
+    result.failure = why;
+    result.message = std::move(message);
+  };
 
-  // Step k starts at t0 + k*dt (not a running sum, so no drift in t); the last step is
-  // shortened to end exactly on t1.
-  const double span = t1 - t0;
-  const auto steps = static_cast<std::uint64_t>(std::ceil(span / options.dt * (1 - 1e-12)));
-  for (std::uint64_t k = 0; k < steps; ++k) {
-    if (k >= options.maxSteps) {
-      result.status = IntegrateStatus::failed;
-      result.message = "too many steps: maxSteps = " + std::to_string(options.maxSteps) +
-                       " reached at t = " + std::to_string(result.t);
-      break;
+  // One step from tBegin to tEnd, with its output and the hook; false when the run must stop.
+  std::uint64_t taken = 0;
+  const auto step = [&](double tBegin, double tEnd) {
+    if (taken >= options.maxSteps) {
+      fail(IntegrateFailure::tooManySteps,
+           "too many steps: maxSteps = " + std::to_string(options.maxSteps) +
+               " reached at t = " + formatNumber(result.t));
+      return false;
     }
-    const double tBegin = t0 + static_cast<double>(k) * options.dt;
-    const double tEnd = (k + 1 == steps) ? t1 : t0 + static_cast<double>(k + 1) * options.dt;
-    if (system.dimension() != n) {  // particles were born or removed since the last step
-      n = system.dimension();
-      for (auto* v : {&before, &after, &fBefore, &fAfter, &dense})
-        v->resize(n);
+    if (system.dimension() != n) {  // changed from outside since the last step
+      resize();
       system.getState(before);
     }
     try {
       stepper.step(system, tBegin, tEnd - tBegin);
-    } catch (const NewtonFailure& e) {  // the stepper left the state as it was
-      result.status = IntegrateStatus::failed;
-      result.message = e.what();
-      break;
+    } catch (const StepFailure& e) {  // the stepper left the state as it was
+      fail(IntegrateFailure::solverFailed, e.what());
+      return false;
     }
     system.getState(after);
     if (!allFinite(after)) {
       system.setState(before);  // leave the user the last good state
-      result.status = IntegrateStatus::failed;
-      result.message = divergenceMessage(tEnd, k + 1);
-      break;
+      fail(IntegrateFailure::diverged, divergenceMessage(tEnd, taken + 1));
+      return false;
     }
+    ++taken;
     ++result.stats.steps;
     result.t = tEnd;
-    if (output.active()) {
-      if (output.everyStep()) {
-        output.emit(tEnd, after);
-      } else if (output.due(tEnd)) {
-        // Output times inside the step come from the cubic Hermite interpolant, which needs f
-        // at both ends; an output time on the step's end is the state itself.
-        bool haveSlopes = false;
-        while (output.due(tEnd)) {
-          const double tOut = output.nextTime();
-          if (tEnd - tOut <= 1e-12 * std::max(1.0, std::abs(tEnd))) {
-            output.emit(tOut, after);
-            continue;
-          }
-          if (!haveSlopes) {
-            system.evaluateDerivatives(before, tBegin, fBefore);
-            system.evaluateDerivatives(after, tEnd, fAfter);
-            outputEvaluations += 2;
-            haveSlopes = true;
-          }
-          hermiteInterpolate(tBegin, before, fBefore, tEnd, after, fAfter, tOut, dense);
-          output.emit(tOut, dense);
+    // Output inside the step comes from the cubic Hermite interpolant, which needs f at both
+    // ends; output on the step's end is the state itself, after the hook acted.
+    const auto onEnd = [&](double t) { return tEnd - t <= 1e-12 * std::max(1.0, std::abs(tEnd)); };
+    if (output.active() && !output.everyStep()) {
+      bool haveSlopes = false;
+      while (output.due(tEnd) && !onEnd(output.nextTime())) {
+        if (!haveSlopes) {
+          system.evaluateDerivatives(before, tBegin, fBefore);
+          system.evaluateDerivatives(after, tEnd, fAfter);
+          outputEvaluations += 2;
+          haveSlopes = true;
         }
+        hermiteInterpolate(tBegin, before, fBefore, tEnd, after, fAfter, output.nextTime(), dense);
+        output.emit(output.nextTime(), dense);
       }
     }
+    if (options.betweenSteps && options.betweenSteps(tBegin, tEnd)) {
+      stepper.reset();
+      if (system.dimension() != n) resize();
+      system.getState(after);
+    }
+    if (output.active()) {
+      if (output.everyStep()) output.emit(tEnd, after);
+      while (output.due(tEnd))
+        output.emit(output.nextTime(), after);
+    }
     std::swap(before, after);
+    return true;
+  };
+
+  // Step k of a segment starts at start + k*h (not a running sum, so no drift in t); its last
+  // step ends exactly on the segment's end.
+  for (const Segment& s : segments(t0, t1, options)) {
+    bool going = true;
+    for (std::uint64_t k = 0; going && k < s.steps; ++k) {
+      const double tBegin = s.start + static_cast<double>(k) * s.h;
+      const double tEnd = (k + 1 == s.steps) ? s.end : s.start + static_cast<double>(k + 1) * s.h;
+      going = step(tBegin, tEnd);
+    }
+    if (!going) break;
   }
   result.stats.evaluations = stepper.evaluations() - evaluationsBefore;
   result.stats.outputEvaluations = outputEvaluations;

@@ -170,7 +170,6 @@ class ImplicitStepper final : public Stepper, public CountsSolverWork {
     double previousCorrection = INFINITY;
     int growing = 0;  // consecutive full steps whose correction grew
     for (int k = 1; k <= options_.maxNewtonIterations; ++k) {
-      ++matrix_.counters().newtonIterations;
       const double full = maxAbs(dz_);
       const double tolerance = options_.newtonTolerance * std::max(1.0, maxAbs(z_));
       double lambda = 1;

@@ -7,6 +7,7 @@
 
 #include "drivers.hpp"
 #include "phase/ode/implicit.hpp"
+#include "phase/ode/stepper.hpp"
 
 namespace phase {
 namespace {
@@ -65,28 +66,31 @@ std::string divergenceMessage(double t, std::uint64_t step) {
   return buffer;
 }
 
-IntegrateResult integrate(OdeSystem& system, double t0, double t1,
+IntegrateResult integrate(OdeSystem& system, Stepper& stepper, double t0, double t1,
                           const IntegrateOptions& options) {
   validate(t0, t1, options);
-  auto stepper = makeStepper(options.method);
-  const bool adaptive = isAdaptive(options.method) && options.adaptive;
-  auto* controlled = dynamic_cast<ErrorControlledStepper*>(stepper.get());
-  if (adaptive && controlled != nullptr) {
+  const std::string name(stepper.name());
+  auto* controlled = dynamic_cast<ErrorControlledStepper*>(&stepper);
+  if (options.adaptive && controlled != nullptr && controlled->hasErrorEstimate()) {
     if (!(options.dt >= 0) || !std::isfinite(options.dt)) {
       throw std::invalid_argument("integrate: dt must be 0 (automatic) or a positive first step");
     }
-    return withSolverWork(detail::integrateAdaptive(system, *controlled, t0, t1, options),
-                          *stepper);
+    return withSolverWork(detail::integrateAdaptive(system, *controlled, t0, t1, options), stepper);
   }
   if (!options.events.empty()) {
-    throw std::invalid_argument("integrate: events need an adaptive method ('" + options.method +
+    throw std::invalid_argument("integrate: events need an adaptive method ('" + name +
                                 "' takes fixed steps)");
   }
   if (!(options.dt > 0) || !std::isfinite(options.dt)) {
-    throw std::invalid_argument("integrate: method '" + options.method +
-                                "' takes a fixed step: set dt > 0");
+    throw std::invalid_argument("integrate: method '" + name + "' takes a fixed step: set dt > 0");
   }
-  return withSolverWork(detail::integrateFixed(system, *stepper, t0, t1, options), *stepper);
+  return withSolverWork(detail::integrateFixed(system, stepper, t0, t1, options), stepper);
+}
+
+IntegrateResult integrate(OdeSystem& system, double t0, double t1,
+                          const IntegrateOptions& options) {
+  auto stepper = makeStepper(options.method);
+  return integrate(system, *stepper, t0, t1, options);
 }
 
 }  // namespace phase

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "iteration_matrix.hpp"
+#include "phase/ode/number_format.hpp"
 #include "stepper_families.hpp"
 
 namespace phase {
@@ -83,9 +84,9 @@ class RosenbrockBase : public ErrorControlledStepper, public CountsSolverWork {
     }
     evaluations_ += matrix_.jacobianEvaluations() - before;
     if (!matrix_.factorize(alpha, beta)) {
-      throw NewtonFailure(std::string(name()) +
-                          ": the matrix I - gamma h J is singular at t = " + std::to_string(t) +
-                          " (h = " + std::to_string(1 / alpha) + "): try a smaller step");
+      throw StepFailure(std::string(name()) +
+                        ": the matrix I - gamma h J is singular at t = " + formatNumber(t) +
+                        " (h = " + formatNumber(1 / alpha) + "): try a smaller step");
     }
   }
   void evaluate(const OdeSystem& system, std::span<const double> x, double t,
@@ -95,8 +96,8 @@ class RosenbrockBase : public ErrorControlledStepper, public CountsSolverWork {
   }
   void solve(std::span<const double> b, std::span<double> x) {
     if (!matrix_.solve(b, x)) {
-      throw NewtonFailure(std::string(name()) + ": the linear solver did not converge at t = " +
-                          std::to_string(t0_) + ": use a direct linear solver");
+      throw StepFailure(std::string(name()) + ": the linear solver did not converge at t = " +
+                        formatNumber(t0_) + ": use a direct linear solver");
     }
   }
   /// Keeps f(x1, t1) for the next step's first stage.

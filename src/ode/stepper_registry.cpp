@@ -3,6 +3,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "phase/ode/number_format.hpp"
 #include "phase/ode/stepper.hpp"
 #include "stepper_families.hpp"
 
@@ -61,7 +62,7 @@ bool isAdaptive(std::string_view name) {
 
 void requireStepSize(double h) {
   if (!std::isfinite(h) || h == 0.0) {
-    throw std::invalid_argument("step size must be finite and non-zero, got " + std::to_string(h));
+    throw std::invalid_argument("step size must be finite and non-zero, got " + formatNumber(h));
   }
 }
 

@@ -4,13 +4,14 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include "phase/ode/number_format.hpp"
 
 namespace phase {
 
 std::size_t ParticleSystem::addParticle(const Particle& p) {
   if (!(p.mass > 0) || !std::isfinite(p.mass)) {
     throw std::invalid_argument("particle mass must be positive and finite, got " +
-                                std::to_string(p.mass));
+                                formatNumber(p.mass));
   }
   if (!p.position.allFinite() || !p.velocity.allFinite()) {
     throw std::invalid_argument("particle position and velocity must be finite");

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "phase/ode/number_format.hpp"
 #include "phase/particles/particle_state.hpp"
 
 namespace phase::detail {
@@ -66,7 +67,7 @@ inline void checkSpringConstants(double ks, double kd, double rest, const char* 
   }
   if (!(rest >= 0) || !std::isfinite(rest)) {
     throw std::invalid_argument(std::string(what) + ": rest length must be >= 0, got " +
-                                std::to_string(rest));
+                                formatNumber(rest));
   }
 }
 

@@ -3,13 +3,13 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include "phase/ode/number_format.hpp"
 
 namespace phase {
 
 ViscousDrag::ViscousDrag(double coefficient) : kd_(coefficient) {
   if (!(coefficient >= 0) || !std::isfinite(coefficient)) {
-    throw std::invalid_argument("drag: coefficient must be >= 0, got " +
-                                std::to_string(coefficient));
+    throw std::invalid_argument("drag: coefficient must be >= 0, got " + formatNumber(coefficient));
   }
 }
 

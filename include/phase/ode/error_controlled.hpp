@@ -16,6 +16,10 @@ namespace phase {
 
 class ErrorControlledStepper : public Stepper {
  public:
+  /// False for a method that runs on the same engine without an error estimate (rk4 is an
+  /// ExplicitRungeKutta too): integrate() then takes fixed steps with it.
+  virtual bool hasErrorEstimate() const { return true; }
+
   /// The exponent the controller uses: the lower of the orders of the solution and of the
   /// embedded solution (an error estimate of order q shrinks as h^(q+1)).
   virtual int errorOrder() const = 0;

@@ -36,6 +36,7 @@ class ExplicitRungeKutta final : public ErrorControlledStepper {
   std::span<const double> stage(int i) const;
 
   // ErrorControlledStepper (the tableau must have bEmbedded; std::logic_error otherwise).
+  bool hasErrorEstimate() const override { return !tableau_.bEmbedded.empty(); }
   int errorOrder() const override;
   /// The tableau's ButcherTableau::controller.
   ControllerSettings controllerDefaults() const override { return tableau_.controller; }

@@ -20,11 +20,11 @@
 
 namespace phase {
 
-/// Thrown by step() when Newton's method does not converge; the system keeps its state from
-/// before the step. phase::integrate turns it into a failed result with this message.
-class NewtonFailure : public std::runtime_error {
+/// The StepFailure of an implicit method whose Newton iteration does not converge; the system
+/// keeps its state from before the step.
+class NewtonFailure : public StepFailure {
  public:
-  using std::runtime_error::runtime_error;
+  using StepFailure::StepFailure;
 };
 
 /// Work counters of methods that use Jacobians and linear systems.
@@ -33,7 +33,6 @@ struct SolverCounters {
   std::uint64_t factorizations = 0;    ///< iteration matrices factorised (or prepared, for CG)
   std::uint64_t linearSolves = 0;      ///< linear solves
   std::uint64_t linearIterations = 0;  ///< CG iterations (one per solve for a direct solver)
-  std::uint64_t newtonIterations = 0;  ///< Newton iterations (implicit methods)
 };
 
 /// Implemented by every stepper that has SolverCounters.

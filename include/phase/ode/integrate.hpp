@@ -83,6 +83,28 @@ struct IntegrateOptions {
   Observer observer;
   /// Event functions (adaptive methods only), see Event.
   std::vector<Event> events;
+  /// Called after every accepted step, with the step's start and end, once the new state is in
+  /// the system and the output up to the step's end (exclusive) was given. It may change the
+  /// system: move particles (colliders), add or remove them (emitters). It returns true when it
+  /// changed anything: the driver then reads the state (and dimension) again and resets the
+  /// stepper, whose history no longer fits. Output at the step's end shows the changed state.
+  std::function<bool(double tBegin, double tEnd)> betweenSteps;
+  /// Fixed steps only. false: steps of exactly dt from t0 (the last one shortened to end on
+  /// t1), output between them interpolated. true: each interval between consecutive output
+  /// times is filled with whole steps of equal length, at most dt, so every output time is a
+  /// step's end and is never interpolated (what betweenSteps that changes the state needs).
+  bool stepsEndOnOutputTimes = false;
+};
+
+/// Why a run failed (IntegrateResult::failure); r.message says it in words.
+enum class IntegrateFailure {
+  none,          ///< the run did not fail
+  diverged,      ///< the state became non-finite (fixed steps); the last good state is kept
+  stepTooSmall,  ///< an adaptive step fell below the resolution of t: a stiff problem, or a
+                 ///< singularity
+  tooManySteps,  ///< maxSteps steps were taken without reaching t1
+  solverFailed,  ///< the method could not complete a step (a StepFailure: Newton did not
+                 ///< converge), or the run could not go on (tolerances that no longer fit)
 };
 
 enum class IntegrateStatus {
@@ -108,14 +130,15 @@ struct IntegrateStats {
 struct IntegrateResult {
   double t = 0;  ///< where the integration stopped
   IntegrateStatus status = IntegrateStatus::finished;
-  std::string message;  ///< why it failed; empty otherwise
+  IntegrateFailure failure = IntegrateFailure::none;  ///< set when status is failed
+  std::string message;                                ///< why it failed; empty otherwise
   IntegrateStats stats;
   std::vector<EventHit> events;  ///< every event that happened, in time order
   bool ok() const { return status != IntegrateStatus::failed; }
 };
 
 /// "diverged at t = ..., step ...: try a smaller step or another integrator": the one wording
-/// every driver (the scene runner too) uses when the state stops being finite.
+/// used wherever a state stops being finite (integrate, and so the scene runner and viewer).
 std::string divergenceMessage(double t, std::uint64_t step);
 
 class Stepper;
@@ -123,6 +146,12 @@ class Stepper;
 /// iterations; see CountsSolverWork) into `stats`, for drivers that step by hand (the scene
 /// runner); integrate() does it itself. A stepper that counts nothing leaves them as they are.
 void recordSolverWork(const Stepper& stepper, IntegrateStats& stats);
+
+/// Advances `system` from t0 to t1 (t1 >= t0) with `stepper`, which keeps what it carries
+/// between calls (a caller that steps on, like the viewer, keeps its history);
+/// options.method is not used. Otherwise as the overload below.
+IntegrateResult integrate(OdeSystem& system, Stepper& stepper, double t0, double t1,
+                          const IntegrateOptions& options);
 
 /// Advances `system` from t0 to t1 (t1 >= t0) with `options.method`. The final state is in the
 /// system. Bad options (unknown method, dt <= 0 for a fixed-step method, tolerances <= 0 or

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -13,13 +14,24 @@
 
 namespace phase {
 
+/// Thrown by Stepper::step when the method cannot complete the step: Newton's iteration did not
+/// converge, a linear solve failed. The system keeps the state it had before the step, so the
+/// caller may stop there or retry with a smaller step; phase::integrate does one or the other
+/// (IntegrateFailure::solverFailed, or a rejected step for an adaptive method). The message
+/// says which method failed, where, and what to try.
+class StepFailure : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 class Stepper {
  public:
   virtual ~Stepper() = default;
 
   /// Advances `system` from time t to t + h: getState, the method's stages, setState.
-  /// h must be finite and non-zero (std::invalid_argument otherwise). A stepper allocates only
-  /// when the system's dimension differs from the previous step's.
+  /// h must be finite and non-zero (std::invalid_argument otherwise). Throws StepFailure when
+  /// the method cannot complete the step (the state is then unchanged). A stepper allocates
+  /// only when the system's dimension differs from the previous step's.
   virtual void step(OdeSystem& system, double t, double h) = 0;
 
   /// The name makeStepper knows this method by.

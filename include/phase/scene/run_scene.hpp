@@ -2,12 +2,12 @@
 /// \file
 /// Running a scene from t = 0 to its duration, with a frame observer.
 ///
-/// A scene where nothing acts between steps goes through phase::integrate (any method, frames
-/// interpolated; an adaptive method runs at the scene's rtol/atol and ignores dt). A scene with
-/// colliders or emitters runs step by step: after each step the colliders push particles back out
-/// and respond, emitters add particles and expired ones are removed; the step is rounded down so
-/// that a whole number of steps fills each frame, and the method runs at that fixed step (an
-/// adaptive method too).
+/// Every scene goes through phase::integrate. Where nothing acts between steps, frames are
+/// interpolated and an adaptive method runs at the scene's rtol/atol, ignoring dt. A scene with
+/// colliders or emitters passes actBetweenSteps as integrate's between-steps hook: after each
+/// step the colliders push particles back out and respond, emitters add particles and expired
+/// ones are removed; the step is rounded down so that a whole number of steps fills each frame,
+/// and the method runs at that fixed step (an adaptive method too).
 
 #include <functional>
 #include <span>
@@ -26,6 +26,8 @@ struct SceneRunStats {
   std::uint64_t contacts = 0;  ///< collider contacts resolved
   std::uint64_t born = 0;      ///< particles emitted
   std::uint64_t expired = 0;   ///< particles removed at the end of their lifetime
+  /// Anything acted (the state changed from outside the method).
+  bool acted() const { return contacts + born + expired > 0; }
 };
 
 struct SceneRunResult : IntegrateResult {
@@ -40,11 +42,14 @@ struct SceneStep {
   SceneRunStats scene;  ///< what acted after the step
 };
 
-/// One step of the step-by-step loop, shared by runScene and the viewer: `stepper` advances
-/// `scene.system` from t0 to t1; then, if the state is finite, the colliders push particles
+/// What acts on a scene between the steps t0 -> t1 and the next: the colliders push particles
 /// back out at t1, the emitters add those born in (t0, t1], and particles that expired by t1
-/// are removed; any of that resets the stepper (it invalidates a multistep history). Throws
-/// what the stepper throws (NewtonFailure from an implicit method: the state is unchanged).
+/// are removed. runScene and the viewer pass it to integrate() as the between-steps hook.
+SceneRunStats actBetweenSteps(Scene& scene, double t0, double t1);
+
+/// One step by hand: `stepper` advances `scene.system` from t0 to t1, then, if the state is
+/// finite, actBetweenSteps; anything that acted resets the stepper (it invalidates a multistep
+/// history). Throws what the stepper throws (StepFailure: the state is unchanged).
 SceneStep stepScene(Scene& scene, Stepper& stepper, double t0, double t1);
 
 /// 0, 1/fps, 2/fps, ... up to the duration, the duration itself always the last.

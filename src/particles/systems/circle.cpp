@@ -3,12 +3,13 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include "phase/ode/number_format.hpp"
 
 namespace phase {
 
 CircleSystem::CircleSystem(double radius) : radius_(radius), state_{radius, 0, 0} {
   if (!(radius > 0) || !std::isfinite(radius)) {
-    throw std::invalid_argument("circle: radius must be positive, got " + std::to_string(radius));
+    throw std::invalid_argument("circle: radius must be positive, got " + formatNumber(radius));
   }
 }
 

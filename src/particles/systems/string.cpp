@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "phase/ode/number_format.hpp"
 #include "phase/particles/forces/gravity.hpp"
 #include "phase/particles/forces/springs.hpp"
 #include "phase/particles/forces/viscous_drag.hpp"
@@ -18,7 +19,7 @@ std::size_t addString(ParticleSystem& system, const StringOptions& o, const Vec3
                                 std::to_string(o.particles));
   }
   if (!(o.length > 0) || !std::isfinite(o.length)) {
-    throw std::invalid_argument("string: length must be positive, got " + std::to_string(o.length));
+    throw std::invalid_argument("string: length must be positive, got " + formatNumber(o.length));
   }
   if (!std::isfinite(o.angle)) throw std::invalid_argument("string: angle must be finite");
   const double segment = o.length / (o.particles - 1);

@@ -371,6 +371,7 @@ ButcherTableau dop853() {
   t.bEmbedded2[0] = 0.244094488188976377952755905512;
   t.bEmbedded2[8] = 0.733846688281611857341361741547;
   t.bEmbedded2[11] = 0.220588235294117647058823529412e-1;
+  t.embeddedOrder2 = 3;
   t.fsal = true;
   t.extraStages = 3;
   t.cDense.assign(cAll.begin() + s, cAll.end());

@@ -30,6 +30,7 @@ struct ButcherTableau {
   /// A second embedded solution for a combined error estimate (dop853's third-order one, see
   /// ExplicitRungeKutta::errorNorm); empty if none.
   std::vector<double> bEmbedded2;
+  int embeddedOrder2 = 0;  ///< order of bEmbedded2; 0 if none
 
   /// Stages evaluated only for dense output, after a step is accepted (dop853's three):
   /// k_{s+m} = f(X + h * sum_j aDense[m][j] k_j, t + cDense[m] h) with j < s + m; aDense is

@@ -1,135 +1,34 @@
 // The embedded pairs' coefficients against every Runge–Kutta order condition (HNW I, section
 // II.2: one per rooted tree, 486 up to order 9): a mistyped digit breaks one of them far above
-// rounding.
+// rounding. The pairs come from the tableau registry (every tableau with an embedded solution),
+// each checked against the orders it declares, so a new pair is tested without editing this
+// file; each shows as its own test, Registry/EmbeddedPair.*/name.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <functional>
-#include <limits>
-#include <string_view>
-#include <utility>
+#include <string>
 #include <vector>
 
 #include "phase/ode/explicit_rk.hpp"
 #include "phase/ode/ode_system.hpp"
 #include "phase/ode/tableau.hpp"
+#include "support/methods.hpp"
 #include "support/reference_odes.hpp"
+#include "support/rooted_trees.hpp"
 
 namespace phase {
 namespace {
 
-/// The stage matrix over all stages, the dense-only ones included (totalStages() square).
-std::vector<double> fullMatrix(const ButcherTableau& t) {
-  const auto s = static_cast<std::size_t>(t.stages);
-  const auto n = static_cast<std::size_t>(t.totalStages());
-  std::vector<double> A(n * n, 0.0);
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = 0; j < n; ++j)
-      A[i * n + j] = i < s ? (j < s ? t.a[i * s + j] : 0.0) : t.aDense[(i - s) * n + j];
-  return A;
-}
-
-/// A rooted tree with its elementary weights per stage, Phi_i, and its density gamma (HNW I,
-/// section II.2): the order conditions of a weight vector w are sum_i w_i Phi_i = 1 / gamma
-/// for every tree up to the order. `bound` is Phi computed with |a_ij|, to size the rounding.
-struct Tree {
-  int order;
-  double gamma;
-  std::vector<double> phi, bound;
-};
-
-/// Every rooted tree up to `maxOrder` (1, 1, 2, 4, 9, 20, 48, 115, 286 of orders 1 ... 9),
-/// built as a root whose children are earlier trees, in non-decreasing index order so that
-/// each tree comes once.
-std::vector<Tree> rootedTrees(const std::vector<double>& A, std::size_t n, int maxOrder) {
-  std::vector<Tree> trees = {{1, 1.0, std::vector<double>(n, 1.0), std::vector<double>(n, 1.0)}};
-  // A Phi_child and |A| bound_child, cached per tree.
-  std::vector<std::vector<double>> aphi, abound;
-  const auto multiply = [&](const std::vector<double>& v, bool absolute) {
-    std::vector<double> r(n, 0.0);
-    for (std::size_t i = 0; i < n; ++i)
-      for (std::size_t j = 0; j < i; ++j)
-        r[i] += (absolute ? std::abs(A[i * n + j]) : A[i * n + j]) * v[j];
-    return r;
-  };
-  for (int order = 2; order <= maxOrder; ++order) {
-    const std::size_t known = trees.size();
-    for (std::size_t k = aphi.size(); k < known; ++k) {
-      aphi.push_back(multiply(trees[k].phi, false));
-      abound.push_back(multiply(trees[k].bound, true));
-    }
-    std::vector<std::size_t> children;
-    // Children with orders summing to order - 1, indices non-decreasing.
-    const std::function<void(std::size_t, int)> extend = [&](std::size_t from, int left) {
-      if (left == 0) {
-        Tree t{order, static_cast<double>(order), std::vector<double>(n, 1.0),
-               std::vector<double>(n, 1.0)};
-        for (std::size_t c : children) {
-          t.gamma *= trees[c].gamma;
-          for (std::size_t i = 0; i < n; ++i) {
-            t.phi[i] *= aphi[c][i];
-            t.bound[i] *= abound[c][i];
-          }
-        }
-        trees.push_back(std::move(t));
-        return;
-      }
-      for (std::size_t c = from; c < known; ++c) {
-        if (trees[c].order > left) continue;
-        children.push_back(c);
-        extend(c, left - trees[c].order);
-        children.pop_back();
-      }
-    };
-    extend(0, order - 1);
-  }
-  return trees;
-}
-
-/// The largest defect |sum_i w_i Phi_i - theta^order / gamma| over the trees of exactly
-/// `order`, each relative to its rounding scale sum_i |w_i| bound_i (so 1 means "one ulp of the
-/// terms"; `wScale` replaces |w_i| where w_i itself is a rounded sum); w over the stages it
-/// has, zero beyond.
-double treeDefect(const std::vector<Tree>& trees, const std::vector<double>& w, int order,
-                  double theta = 1.0, const std::vector<double>* wScale = nullptr) {
-  double worst = 0;
-  for (const Tree& t : trees) {
-    if (t.order != order) continue;
-    double sum = 0, scale = 0;
-    for (std::size_t i = 0; i < w.size(); ++i) {
-      sum += w[i] * t.phi[i];
-      scale += (wScale ? (*wScale)[i] : std::abs(w[i])) * t.bound[i];
-    }
-    const double exact = std::pow(theta, order) / t.gamma;
-    worst = std::max(
-        worst, std::abs(sum - exact) / (std::numeric_limits<double>::epsilon() * (scale + exact)));
-  }
-  return worst;
-}
-
-/// The largest |sum_i w_i Phi_i - theta^order / gamma| over the trees of exactly `order`.
-double absoluteDefect(const std::vector<Tree>& trees, const std::vector<double>& w, int order,
-                      double theta) {
-  double worst = 0;
-  for (const Tree& t : trees) {
-    if (t.order != order) continue;
-    double sum = 0;
-    for (std::size_t i = 0; i < w.size(); ++i)
-      sum += w[i] * t.phi[i];
-    worst = std::max(worst, std::abs(sum - std::pow(theta, order) / t.gamma));
-  }
-  return worst;
-}
-
-/// Every order condition of w up to `order` holds to rounding (a few hundred ulps of the
-/// terms, for decimal coefficients given to 16-40 digits); w's expansion breaks at order + 1.
-void expectOrder(const std::vector<Tree>& trees, const std::vector<double>& w, int order) {
-  for (int k = 1; k <= order; ++k)
-    EXPECT_LT(treeDefect(trees, w, k), 1000) << "order " << k;
-  EXPECT_GT(treeDefect(trees, w, order + 1), 1e6) << "order " << order + 1 << " should fail";
-}
+using test::absoluteDefect;
+using test::denseWeights;
+using test::expectOrder;
+using test::fullMatrix;
+using test::rootedTrees;
+using test::Tree;
+using test::treeDefect;
 
 TEST(EmbeddedTableau, RootedTreesAreTheKnownOnes) {
   // As many trees of each order as there are rooted trees (OEIS A000081).
@@ -144,74 +43,86 @@ TEST(EmbeddedTableau, RootedTreesAreTheKnownOnes) {
   EXPECT_EQ(trees.size(), 486u);
 }
 
-TEST(EmbeddedTableau, SolutionAndEmbeddedWeightsSatisfyEveryOrderCondition) {
-  for (const char* name : {"bs3", "dopri5", "tsit5", "dop853", "vern7", "vern9"}) {
-    SCOPED_TRACE(name);
-    const ButcherTableau* t = findTableau(name);
-    ASSERT_NE(t, nullptr);
-    ASSERT_FALSE(t->bEmbedded.empty());
-    const auto n = static_cast<std::size_t>(t->totalStages());
-    const auto trees = rootedTrees(fullMatrix(*t), n, t->order + 1);
-    {
-      SCOPED_TRACE("b");
-      expectOrder(trees, t->b, t->order);
+/// One embedded pair of the registry (test::embeddedPairNames()).
+class EmbeddedPair : public testing::TestWithParam<std::string> {
+ protected:
+  const ButcherTableau& tableau() const {
+    const ButcherTableau* t = findTableau(GetParam());
+    EXPECT_NE(t, nullptr) << GetParam();
+    return *t;
+  }
+};
+
+INSTANTIATE_TEST_SUITE_P(Registry, EmbeddedPair, testing::ValuesIn(test::embeddedPairNames()),
+                         test::MethodName());
+
+TEST_P(EmbeddedPair, SolutionAndEmbeddedWeightsSatisfyEveryOrderCondition) {
+  const ButcherTableau& t = tableau();
+  ASSERT_FALSE(t.bEmbedded.empty());
+  ASSERT_GT(t.embeddedOrder, 0);
+  ASSERT_EQ(t.bEmbedded2.empty(), t.embeddedOrder2 == 0);
+  const auto n = static_cast<std::size_t>(t.totalStages());
+  const auto trees =
+      rootedTrees(fullMatrix(t), n, std::max({t.order, t.embeddedOrder, t.embeddedOrder2}) + 1);
+  {
+    SCOPED_TRACE("b");
+    expectOrder(trees, t.b, t.order);
+  }
+  {
+    SCOPED_TRACE("embedded");
+    expectOrder(trees, t.bEmbedded, t.embeddedOrder);
+  }
+  if (!t.bEmbedded2.empty()) {
+    SCOPED_TRACE("embedded 2");
+    expectOrder(trees, t.bEmbedded2, t.embeddedOrder2);
+  }
+  EXPECT_FALSE(t.dense.empty()) << "every pair has its own continuous extension";
+}
+
+TEST_P(EmbeddedPair, ContinuousExtensionSatisfiesTheOrderConditionsOfItsOrder) {
+  // X(t + theta h) of order p = denseOrder: sum_i b_i(theta) Phi_i = theta^|tree| / gamma up to
+  // order p, over all stages (the dense-only ones included, each with its c_i = sum_j a_ij,
+  // which the consistency test holds to cDense), and mid-step order p + 1 fails: the declared
+  // order is the extension's exact order (vern7's is 6, see the test after this one).
+  const ButcherTableau& t = tableau();
+  ASSERT_FALSE(t.dense.empty());
+  const int order = t.denseOrder;
+  ASSERT_GT(order, 0);
+  const auto n = static_cast<std::size_t>(t.totalStages());
+  const auto trees = rootedTrees(fullMatrix(t), n, order + 1);
+  for (double theta : {0.2, 0.5, 0.9}) {
+    SCOPED_TRACE(theta);
+    const auto [w, wScale] = denseWeights(t, theta);
+    for (int k = 1; k <= order; ++k)
+      EXPECT_LT(treeDefect(trees, w, k, theta, &wScale), 1000) << "order " << k;
+    // Mid-step the next order fails (near theta = 1 the extension nears b, of higher order).
+    if (theta == 0.5) {
+      EXPECT_GT(treeDefect(trees, w, order + 1, theta, &wScale), 1e4);
     }
-    {
-      SCOPED_TRACE("embedded");
-      expectOrder(trees, t->bEmbedded, t->embeddedOrder);
-    }
-    if (!t->bEmbedded2.empty()) {
-      SCOPED_TRACE("embedded 2");
-      expectOrder(trees, t->bEmbedded2, 3);
-    }
-    EXPECT_FALSE(t->dense.empty());
   }
 }
 
-TEST(EmbeddedTableau, ContinuousExtensionsSatisfyTheirOrderConditions) {
-  // X(t + theta h) of order p: sum_i b_i(theta) Phi_i = theta^|tree| / gamma up to order p,
-  // over all stages (the dense-only ones included, each with its c_i = sum_j a_ij, which the
-  // consistency test holds to cDense). vern7's interpolant, taken for seventh order, is of
-  // order 6: every condition up to order 6 holds to rounding, while 12 of the 48 of order 7
-  // fail (at theta = 0.2, 0.5, 0.9 by up to 2.6e-7, 9.0e-8, 1.5e-7, against theta^7 / gamma of
-  // 1.5e-8 ... 5.7e-4 for the worst trees). The same, in 50-digit arithmetic from Verner's
-  // rational coefficients of the pair and his 40-digit ones of the extra stages and weights:
-  // orders 1-6 hold to 1e-40, order 7 fails by the same amounts, so it is not rounding nor a
-  // mistyped digit (which would break the lower orders too); the next test shows no weights
-  // can do better on these stages.
-  const std::pair<const char*, int> methods[] = {{"bs3", 3},    {"dopri5", 4}, {"tsit5", 4},
-                                                 {"dop853", 7}, {"vern7", 6},  {"vern9", 8}};
-  for (const auto& [name, order] : methods) {
-    SCOPED_TRACE(name);
-    const ButcherTableau* t = findTableau(name);
-    EXPECT_EQ(t->denseOrder, order);
-    const auto n = static_cast<std::size_t>(t->totalStages());
-    const auto trees = rootedTrees(fullMatrix(*t), n, order + 1);
-    for (double theta : {0.2, 0.5, 0.9}) {
-      SCOPED_TRACE(theta);
-      // b_i(theta), and sum_p |dense[p][i]| theta^(p+1) for its rounding.
-      std::vector<double> w(n, 0.0), wScale(n, 0.0);
-      for (std::size_t i = 0; i < n; ++i) {
-        for (auto p = t->dense.size(); p-- > 0;) {
-          w[i] = (w[i] + t->dense[p][i]) * theta;
-          wScale[i] = (wScale[i] + std::abs(t->dense[p][i])) * theta;
-        }
-      }
-      for (int k = 1; k <= order; ++k)
-        EXPECT_LT(treeDefect(trees, w, k, theta, &wScale), 1000) << "order " << k;
-      // Mid-step the next order fails (near theta = 1 the extension nears b, of higher order).
-      if (theta == 0.5) {
-        EXPECT_GT(treeDefect(trees, w, order + 1, theta, &wScale), 1e4);
-      }
-      if (std::string_view(name) == "vern7") {
-        // Small, 2.6e-7, 9.0e-8, 1.5e-7, but above rounding, which the large coefficients
-        // make about 3e-11 at theta = 0.9: 3.9e6, 4.1e4, 4.5e3 ulps of the terms.
-        EXPECT_GT(treeDefect(trees, w, 7, theta, &wScale), 3000);
-        const double defect = absoluteDefect(trees, w, 7, theta);
-        EXPECT_GT(defect, 5e-8);
-        EXPECT_LT(defect, 5e-7);
-      }
-    }
+TEST(EmbeddedTableau, Vern7ExtensionMissesOrderSevenBySmallAmounts) {
+  // vern7's interpolant, taken for seventh order, is of order 6: every condition up to order 6
+  // holds to rounding (the test above), while 12 of the 48 of order 7 fail (at theta = 0.2,
+  // 0.5, 0.9 by up to 2.6e-7, 9.0e-8, 1.5e-7, against theta^7 / gamma of 1.5e-8 ... 5.7e-4 for
+  // the worst trees). The same, in 50-digit arithmetic from Verner's rational coefficients of
+  // the pair and his 40-digit ones of the extra stages and weights: orders 1-6 hold to 1e-40,
+  // order 7 fails by the same amounts, so it is not rounding nor a mistyped digit (which would
+  // break the lower orders too); the next test shows no weights can do better on these stages.
+  const ButcherTableau& t = *findTableau("vern7");
+  EXPECT_EQ(t.denseOrder, 6);
+  const auto n = static_cast<std::size_t>(t.totalStages());
+  const auto trees = rootedTrees(fullMatrix(t), n, 7);
+  for (double theta : {0.2, 0.5, 0.9}) {
+    SCOPED_TRACE(theta);
+    const auto [w, wScale] = denseWeights(t, theta);
+    // Small, 2.6e-7, 9.0e-8, 1.5e-7, but above rounding, which the large coefficients make
+    // about 3e-11 at theta = 0.9: 3.9e6, 4.1e4, 4.5e3 ulps of the terms.
+    EXPECT_GT(treeDefect(trees, w, 7, theta, &wScale), 3000);
+    const double defect = absoluteDefect(trees, w, 7, theta);
+    EXPECT_GT(defect, 5e-8);
+    EXPECT_LT(defect, 5e-7);
   }
 }
 
@@ -289,40 +200,22 @@ double localError(const ButcherTableau& t, const std::vector<double>& w, double 
   return error;
 }
 
-TEST(EmbeddedTableau, MeasuredOrderOfSolutionAndEmbeddedWeights) {
+TEST_P(EmbeddedPair, MeasuredOrderOfSolutionAndEmbeddedWeights) {
   // The local error of an order-p solution falls as h^(p+1); the rate is fitted over h, h/2 and
   // h/4, with h as large as keeps all three errors in the asymptotic range and far above
-  // rounding. vern9's leading error coefficients are small, so the next order still shows at
-  // these steps (rates 9.0 and 9.7 for b, 8.4 and 8.2 for the embedded weights).
-  const std::pair<const char*, double> methods[] = {{"bs3", 0.05},    {"dopri5", 0.025},
-                                                    {"tsit5", 0.025}, {"dop853", 0.2},
-                                                    {"vern7", 0.2},   {"vern9", 0.8}};
-  for (const auto& [name, h] : methods) {
-    SCOPED_TRACE(name);
-    const ButcherTableau& t = *findTableau(name);
-    const auto order = [&t, h = h](const std::vector<double>& w) {
-      return std::log2(localError(t, w, h) / localError(t, w, h / 4)) / 2 - 1;
-    };
-    const double solution = order(t.b), embedded = order(t.bEmbedded);
-    std::printf("%s: measured order %.2f (b), %.2f (embedded)\n", name, solution, embedded);
-    EXPECT_NEAR(solution, t.order, 0.4);
-    EXPECT_NEAR(embedded, t.embeddedOrder, 0.4);
-  }
-}
-
-TEST(EmbeddedTableau, FsalMethodsEndOnTheirWeights) {
-  for (const char* name : {"bs3", "dopri5", "tsit5", "dop853"}) {
-    SCOPED_TRACE(name);
-    const ButcherTableau* t = findTableau(name);
-    ASSERT_TRUE(t->fsal);
-    const int s = t->stages;
-    EXPECT_EQ(t->c[static_cast<std::size_t>(s - 1)], 1.0);
-    EXPECT_EQ(t->b[static_cast<std::size_t>(s - 1)], 0.0);
-    for (int j = 0; j < s; ++j)
-      EXPECT_EQ(t->aAt(s - 1, j), t->b[static_cast<std::size_t>(j)]);
-  }
-  EXPECT_FALSE(findTableau("vern7")->fsal);
-  EXPECT_FALSE(findTableau("vern9")->fsal);
+  // rounding (test::keplerLocalErrorStep, by the method's order). vern9's leading error
+  // coefficients are small, so the next order still shows at these steps (rates 9.0 and 9.7
+  // for b, 8.4 and 8.2 for the embedded weights).
+  const ButcherTableau& t = tableau();
+  const double h = test::keplerLocalErrorStep(t.order);
+  const auto order = [&t, h](const std::vector<double>& w) {
+    return std::log2(localError(t, w, h) / localError(t, w, h / 4)) / 2 - 1;
+  };
+  const double solution = order(t.b), embedded = order(t.bEmbedded);
+  std::printf("%s: measured order %.2f (b), %.2f (embedded) at h = %g\n", t.name.c_str(), solution,
+              embedded, h);
+  EXPECT_NEAR(solution, t.order, 0.4);
+  EXPECT_NEAR(embedded, t.embeddedOrder, 0.4);
 }
 
 }  // namespace

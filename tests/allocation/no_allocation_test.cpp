@@ -7,6 +7,7 @@
 #include <new>
 
 #include "phase/phase.hpp"
+#include "support/methods.hpp"
 
 namespace {
 std::atomic<long> allocations{0};
@@ -97,25 +98,34 @@ TEST(NoAllocation, ResizesOnceWhenTheDimensionChanges) {
 namespace phase {
 namespace {
 
-TEST(NoAllocation, AdaptiveIntegrateAfterTheFirstStep) {
+/// Every adaptive method of the registry (StepperInfo::adaptive): the embedded pairs and the
+/// Rosenbrock methods.
+std::vector<std::string> adaptiveMethods() {
+  return test::stepperNamesWhere([](const StepperInfo& info) { return info.adaptive; });
+}
+
+class NoAllocationPerAdaptiveMethod : public testing::TestWithParam<std::string> {};
+
+INSTANTIATE_TEST_SUITE_P(Registry, NoAllocationPerAdaptiveMethod,
+                         testing::ValuesIn(adaptiveMethods()), test::MethodName());
+
+TEST_P(NoAllocationPerAdaptiveMethod, AdaptiveIntegrateAfterTheFirstStep) {
   // The observer at every step sees the run; the count starts after its first call at t > 0.
-  for (const char* method : {"bs3", "dopri5", "tsit5", "dop853", "vern7", "vern9"}) {
-    SCOPED_TRACE(method);
-    auto system = makeString({.particles = 8});
-    IntegrateOptions options;
-    options.method = method;
-    options.rtol = options.atol = 1e-7;
-    for (int k = 0; k <= 40; ++k)
-      options.outputTimes.push_back(k * 0.005);  // dense output inside the steps
-    long atFirstStep = -1;
-    options.observer = [&](double t, std::span<const double>) {
-      if (t > 0 && atFirstStep < 0) atFirstStep = allocations.load();
-    };
-    const auto r = integrate(*system, 0.0, 0.2, options);
-    ASSERT_TRUE(r.ok());
-    ASSERT_GT(r.stats.steps, 5u);
-    EXPECT_EQ(allocations.load() - atFirstStep, 0);
-  }
+  const std::string& method = GetParam();
+  auto system = makeString({.particles = 8});
+  IntegrateOptions options;
+  options.method = method;
+  options.rtol = options.atol = 1e-7;
+  for (int k = 0; k <= 40; ++k)
+    options.outputTimes.push_back(k * 0.005);  // dense output inside the steps
+  long atFirstStep = -1;
+  options.observer = [&](double t, std::span<const double>) {
+    if (t > 0 && atFirstStep < 0) atFirstStep = allocations.load();
+  };
+  const auto r = integrate(*system, 0.0, 0.2, options);
+  ASSERT_TRUE(r.ok());
+  ASSERT_GT(r.stats.steps, 5u);
+  EXPECT_EQ(allocations.load() - atFirstStep, 0);
 }
 
 }  // namespace

@@ -6,6 +6,8 @@
 
 #include "phase/ode/integrate.hpp"
 #include "phase/ode/ode_system.hpp"
+#include "phase/ode/tableau.hpp"
+#include "support/methods.hpp"
 #include "support/reference.hpp"
 
 namespace phase {
@@ -28,34 +30,38 @@ Event bounce() {
   return e;
 }
 
-TEST(Events, BouncingBallImpactTimesMatchTheClosedForm) {
+/// Each embedded pair of the tableau registry (test::embeddedPairNames()).
+class EventsPerPair : public testing::TestWithParam<std::string> {};
+
+INSTANTIATE_TEST_SUITE_P(Registry, EventsPerPair, testing::ValuesIn(test::embeddedPairNames()),
+                         test::MethodName());
+
+TEST_P(EventsPerPair, BouncingBallImpactTimesMatchTheClosedForm) {
   const auto impacts = reference::numbers({"bouncing", "impacts"});
   ASSERT_EQ(impacts.size(), 4u);
-  // Methods with their own continuous extension locate each impact to 1e-9; bs3, whose dense
-  // output is the cubic Hermite one, to what a third-order interpolant allows.
-  for (const char* method : {"bs3", "dopri5", "tsit5", "dop853", "vern7", "vern9"}) {
-    SCOPED_TRACE(method);
-    const bool hermite = std::string(method) == "bs3";
-    auto system = bouncing();
-    IntegrateOptions o;
-    o.method = method;
-    o.rtol = o.atol = 1e-12;
-    o.events = {bounce()};
-    // Output before and after each impact follows |sin(t + 1.2)|.
-    for (int k = 0; k <= 120; ++k)
-      o.outputTimes.push_back(k * 0.1);
-    double worst = 0;
-    o.observer = [&](double t, std::span<const double> X) {
-      worst = std::max(worst, std::abs(X[0] - std::abs(std::sin(t + 1.2))));
-    };
-    const auto r = integrate(system, 0.0, 12.0, o);
-    ASSERT_TRUE(r.ok()) << r.message;
-    ASSERT_EQ(r.events.size(), impacts.size());
-    for (std::size_t k = 0; k < impacts.size(); ++k)
-      EXPECT_NEAR(r.events[k].t, impacts[k], hermite ? 1e-7 : 1e-9) << "impact " << k;
-    EXPECT_LT(worst, hermite ? 1e-6 : 1e-9);
-    EXPECT_NEAR(system.state()[0], std::abs(std::sin(12.0 + 1.2)), hermite ? 1e-6 : 1e-8);
-  }
+  // Methods whose continuous extension is of order 4 or more locate each impact to 1e-9; one
+  // of order 3 (bs3's cubic Hermite) to what a third-order interpolant allows.
+  const std::string& method = GetParam();
+  const bool thirdOrder = findTableau(method)->denseOrder <= 3;
+  auto system = bouncing();
+  IntegrateOptions o;
+  o.method = method;
+  o.rtol = o.atol = 1e-12;
+  o.events = {bounce()};
+  // Output before and after each impact follows |sin(t + 1.2)|.
+  for (int k = 0; k <= 120; ++k)
+    o.outputTimes.push_back(k * 0.1);
+  double worst = 0;
+  o.observer = [&](double t, std::span<const double> X) {
+    worst = std::max(worst, std::abs(X[0] - std::abs(std::sin(t + 1.2))));
+  };
+  const auto r = integrate(system, 0.0, 12.0, o);
+  ASSERT_TRUE(r.ok()) << r.message;
+  ASSERT_EQ(r.events.size(), impacts.size());
+  for (std::size_t k = 0; k < impacts.size(); ++k)
+    EXPECT_NEAR(r.events[k].t, impacts[k], thirdOrder ? 1e-7 : 1e-9) << "impact " << k;
+  EXPECT_LT(worst, thirdOrder ? 1e-6 : 1e-9);
+  EXPECT_NEAR(system.state()[0], std::abs(std::sin(12.0 + 1.2)), thirdOrder ? 1e-6 : 1e-8);
 }
 
 auto sine() {  // x = sin t, v = cos t

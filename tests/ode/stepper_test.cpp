@@ -1,9 +1,13 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "phase/ode/ode_system.hpp"
 #include "phase/ode/stepper.hpp"
+#include "support/methods.hpp"
 
 namespace phase {
 namespace {
@@ -78,6 +82,36 @@ TEST(Stepper, CountsEvaluations) {
     EXPECT_GE(perStep, static_cast<std::uint64_t>(std::max(1, stepper->order() - 0))) << name;
     stepper->resetEvaluations();
     EXPECT_EQ(stepper->evaluations(), 0u);
+  }
+}
+
+/// Every registered method that needs more than an OdeSystem (StepperInfo::needs): the
+/// splittings ("second-order system") and baraff_witkin ("mechanical system").
+std::vector<std::string> methodsWithNeeds() {
+  return test::stepperNamesWhere([](const StepperInfo& info) { return !info.needs.empty(); });
+}
+
+class MethodWithNeeds : public testing::TestWithParam<std::string> {};
+
+INSTANTIATE_TEST_SUITE_P(Registry, MethodWithNeeds, testing::ValuesIn(methodsWithNeeds()),
+                         test::MethodName());
+
+TEST_P(MethodWithNeeds, FirstOrderSystemsAreRefusedWithTheReason) {
+  // The message names the method and what it needs, as StepperInfo::needs says it.
+  const std::string& name = GetParam();
+  const auto& infos = stepperInfos();
+  const auto info = std::find_if(infos.begin(), infos.end(),
+                                 [&name](const StepperInfo& i) { return i.name == name; });
+  ASSERT_NE(info, infos.end());
+  auto system = makeOdeSystem(
+      [](std::span<const double> y, double, std::span<double> f) { f[0] = -y[0]; }, {1.0});
+  try {
+    makeStepper(name)->step(system, 0.0, 0.1);
+    FAIL() << name << ": no exception";
+  } catch (const std::invalid_argument& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find(name), std::string::npos) << message;
+    EXPECT_NE(message.find(info->needs), std::string::npos) << message;
   }
 }
 

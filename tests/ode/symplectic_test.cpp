@@ -1,13 +1,17 @@
 // Symplectic splittings on the Kepler problem (DETEST D, e = 0.5): orders against the closed
-// form values of problems.json, bounded energy error over a million Verlet steps where rk4
-// drifts, and the error for first-order systems.
+// form values of problems.json (each splitting of symplecticMethods() as its own test), bounded
+// energy error over a million Verlet steps where rk4 drifts, and the registry entries that make
+// first-order systems refused with the reason (stepper_test.cpp).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "phase/ode/integrate.hpp"
 #include "phase/ode/second_order_system.hpp"
 #include "phase/ode/stepper.hpp"
+#include "phase/ode/symplectic.hpp"
+#include "support/methods.hpp"
 #include "support/reference.hpp"
 
 namespace phase {
@@ -52,12 +56,33 @@ double keplerError(const std::string& method, double h) {
   return error;
 }
 
-TEST(Symplectic, MeasuredOrdersOnKepler) {
-  for (const auto& [name, order, h] : std::vector<std::tuple<std::string, int, double>>{
-           {"symplectic_euler", 1, 0.0005}, {"verlet", 2, 0.005}, {"forest_ruth", 4, 0.01}}) {
-    const double p = std::log2(keplerError(name, h) / keplerError(name, h / 2));
-    EXPECT_NEAR(p, order, 0.2) << name;
-  }
+/// Each splitting method of the registry (symplecticMethods()).
+std::vector<std::string> splittingNames() {
+  std::vector<std::string> names;
+  for (const auto& m : symplecticMethods())
+    names.push_back(m.name);
+  return names;
+}
+
+class SymplecticMethod : public testing::TestWithParam<std::string> {};
+
+INSTANTIATE_TEST_SUITE_P(Registry, SymplecticMethod, testing::ValuesIn(splittingNames()),
+                         test::MethodName());
+
+TEST_P(SymplecticMethod, MeasuredOrderOnKepler) {
+  // The global error at t = 20 against the closed form, at h and h/2, with h by the method's
+  // declared order: large enough for the error to stay far above rounding, small enough for
+  // the asymptotic range (chosen for symplectic_euler, verlet and forest_ruth: 0.0005, 0.005,
+  // 0.01; an order 3 or above 4 takes forest_ruth's).
+  const std::string& name = GetParam();
+  const auto& methods = symplecticMethods();
+  const auto method = std::find_if(methods.begin(), methods.end(),
+                                   [&name](const SplittingMethod& m) { return m.name == name; });
+  ASSERT_NE(method, methods.end());
+  const int order = method->order;
+  const double h = order <= 1 ? 0.0005 : order <= 2 ? 0.005 : 0.01;
+  const double p = std::log2(keplerError(name, h) / keplerError(name, h / 2));
+  EXPECT_NEAR(p, order, 0.2) << name;
 }
 
 /// Largest |E - E0| over the first and over the last tenth of `steps` steps of size h.
@@ -108,18 +133,16 @@ TEST(Symplectic, VerletEnergyBoundedOverAHundredThousandSteps) {
   expectVerletBoundedWhereRk4Drifts(100'000);
 }
 
-TEST(Symplectic, FirstOrderSystemsAreRefusedWithTheReason) {
-  auto system = makeOdeSystem(
-      [](std::span<const double> y, double, std::span<double> f) { f[0] = -y[0]; }, {1.0});
-  for (const char* name : {"symplectic_euler", "verlet", "forest_ruth"}) {
-    try {
-      makeStepper(name)->step(system, 0.0, 0.1);
-      FAIL() << name << ": no exception";
-    } catch (const std::invalid_argument& e) {
-      const std::string message = e.what();
-      EXPECT_NE(message.find(name), std::string::npos) << message;
-      EXPECT_NE(message.find("second-order system"), std::string::npos) << message;
-    }
+TEST(Symplectic, SplittingsAreTheMethodsThatNeedASecondOrderSystem) {
+  // Every splitting is registered as needing a second-order system, with its order, so
+  // MethodWithNeeds.FirstOrderSystemsAreRefusedWithTheReason (stepper_test.cpp) covers it.
+  for (const auto& m : symplecticMethods()) {
+    const auto& infos = stepperInfos();
+    const auto info = std::find_if(infos.begin(), infos.end(),
+                                   [&m](const StepperInfo& i) { return i.name == m.name; });
+    ASSERT_NE(info, infos.end()) << m.name;
+    EXPECT_EQ(info->needs, "second-order system") << m.name;
+    EXPECT_EQ(info->order, m.order) << m.name;
   }
 }
 

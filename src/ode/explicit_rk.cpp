@@ -101,16 +101,6 @@ void ExplicitRungeKutta::evaluateStages(const OdeSystem& system, std::span<const
   evaluations_ += static_cast<std::uint64_t>(last - first);
 }
 
-void ExplicitRungeKutta::advance(const OdeSystem& system, std::span<const double> x, double t,
-                                 double h, std::span<double> xOut) {
-  requireStepSize(h);
-  resize(x.size());
-  requireSize(xOut.size(), n_, "ExplicitRungeKutta::advance (xOut)");
-  evaluateStages(system, x, t, h, 0, tableau_.stages);
-  linearCombination(xOut.data(), x.data(), scaledTerms(weights_, h), n_);
-  fsalValid_ = false;
-}
-
 void ExplicitRungeKutta::step(OdeSystem& system, double t, double h) {
   requireStepSize(h);
   resize(system.dimension());

@@ -35,7 +35,6 @@ struct JacobianEvaluator::Impl {
   std::size_t n = std::numeric_limits<std::size_t>::max();
   Sparse J;  // the result: the source's structure plus the diagonal
   std::uint64_t evaluations = 0;
-  std::uint64_t count = 0;
 
   // Analytic, from a JacobianProvider: its own matrix and where each entry goes in J.
   const JacobianProvider* provider = nullptr;
@@ -269,7 +268,6 @@ const Eigen::SparseMatrix<double>& JacobianEvaluator::evaluate(const OdeSystem& 
   if (m.system != &system || m.n != system.dimension()) m.setUp(system);
   requireSize(X.size(), m.n, "JacobianEvaluator::evaluate (X)");
   requireSize(f0.size(), m.n, "JacobianEvaluator::evaluate (f0)");
-  ++m.count;
   double* values = m.J.valuePtr();
   if (m.fromProvider) {
     m.provider->jacobian(X, t, m.Jsystem);
@@ -303,9 +301,6 @@ JacobianSource JacobianEvaluator::source() const {
 }
 std::uint64_t JacobianEvaluator::evaluations() const {
   return impl_->evaluations;
-}
-std::uint64_t JacobianEvaluator::count() const {
-  return impl_->count;
 }
 std::size_t JacobianEvaluator::colours() const {
   return impl_->groupStart.empty() ? 0 : impl_->groupStart.size() - 1;

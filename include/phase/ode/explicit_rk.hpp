@@ -24,12 +24,6 @@ class ExplicitRungeKutta final : public ErrorControlledStepper {
   int order() const override { return tableau_.order; }
   void reset() override;
 
-  /// Evaluates the stages of one step of size h from state x at time t into the stage
-  /// buffers, then writes the new state into xOut (which may be x). `system` is only
-  /// evaluated, never changed. For drivers that keep the state themselves.
-  void advance(const OdeSystem& system, std::span<const double> x, double t, double h,
-               std::span<double> xOut);
-
   const ButcherTableau& tableau() const { return tableau_; }
 
   /// Stage derivative k_i of the last step (dimension() doubles).

@@ -70,8 +70,6 @@ class JacobianEvaluator {
   JacobianSource source() const;
   /// Evaluations of f made by finite differences since construction.
   std::uint64_t evaluations() const;
-  /// Number of evaluate() calls.
-  std::uint64_t count() const;
   /// Colours (f evaluations per Jacobian) of the coloured-difference scheme; 0 if unused.
   std::size_t colours() const;
 

@@ -25,9 +25,9 @@ enum class BaraffWitkinPreconditioner {
   blockDiagonal,  ///< P = the w x w diagonal blocks of A (one per particle), inverted
   /// P = (D + L) D^-1 (D + L^T), block symmetric Gauss–Seidel (SSOR with omega = 1; D the
   /// diagonal blocks, L the blocks below them), run in Eisenstat's form: an iteration costs one
-  /// forward and one backward sweep (about 1.4 times a blockDiagonal iteration) and cloth needs
-  /// about 2.5 times fewer (64x64: 17.1 against 44.8 per step). Falls back to blockDiagonal for a
-  /// step whose diagonal blocks are not positive definite.
+  /// forward and one backward sweep, more than a blockDiagonal iteration, and cloth needs fewer
+  /// of them (measured in docs/stiff.md and docs/benchmarks.md). Falls back to blockDiagonal
+  /// for a step whose diagonal blocks are not positive definite.
   symmetricGaussSeidel,
 };
 
@@ -36,7 +36,8 @@ struct BaraffWitkinOptions {
   /// measured in the preconditioner's norm, relative to the right-hand side.
   double cgTolerance = 1e-3;
   /// CG stops after this many iterations (the step is then taken with the last iterate, and
-  /// the stepper counts it in cgLimitHits()); 0: the number of degrees of freedom.
+  /// the stepper counts it in cgLimitHits()); 0: the number of degrees of freedom
+  /// (dimension() / 2), but at least 10.
   int cgMaxIterations = 0;
   /// Default symmetricGaussSeidel.
   BaraffWitkinPreconditioner preconditioner = BaraffWitkinPreconditioner::symmetricGaussSeidel;

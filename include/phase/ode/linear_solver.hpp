@@ -28,7 +28,8 @@ struct LinearSolverOptions {
   std::size_t denseLimit = 200;
   /// CG stops when ||r|| <= tolerance ||b|| (2-norms).
   double cgTolerance = 1e-10;
-  /// CG gives up (solve() returns false) after this many iterations; 0: the dimension.
+  /// CG gives up (solve() returns false) after this many iterations; 0: the dimension, but at
+  /// least 10.
   int cgMaxIterations = 0;
 };
 

@@ -25,6 +25,10 @@ target_compile_definitions(phase_scene_tests PRIVATE
   PHASE_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes"
   PHASE_SCENE_ERRORS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scene/errors")
 
+# The umbrella header <phase/phase.hpp>, against phase::phase.
+file(GLOB API_TESTS CONFIGURE_DEPENDS api/*_test.cpp)
+phase_test_program(phase_api_tests phase::phase ${API_TESTS})
+
 # Replaces the global operator new to count allocations, so it is a program of its own.
 phase_test_program(phase_allocation_tests phase::phase allocation/no_allocation_test.cpp)
 

@@ -28,8 +28,8 @@ int runCli(int argc, const char* const* argv, std::ostream& out, std::ostream& e
 
   // compare's defaults for built-in systems: a step and a span that show the lesson quickly.
   SimulationSettings compareSettings;
-  compareSettings.values.dt = 0.01;
-  compareSettings.values.duration = 3;
+  compareSettings.builtinDefaults.dt = 0.01;
+  compareSettings.builtinDefaults.duration = 3;
   CLI::App* compare =
       app.add_subcommand("compare", "run every integrator on one system and step, side by side");
   SimulationOptions compareOptions(*compare, compareSettings);
@@ -47,8 +47,6 @@ int runCli(int argc, const char* const* argv, std::ostream& out, std::ostream& e
     err << "phase: error: " << e.what() << " (see 'phase --help')\n";
     return kExitUsage;
   }
-  runOptions.collect();
-  compareOptions.collect();
 
   try {
     if (run->parsed()) return runCommand(runSettings, out, formats);

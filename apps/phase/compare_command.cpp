@@ -27,8 +27,7 @@ struct Trajectory {
 
 Trajectory simulate(const SimulationSettings& settings, const std::string& method, double dt,
                     double rtol = 0, double atol = 0) {
-  Scene scene = loadSimulation(settings);
-  scene.settings.integrator = method;
+  Scene scene = loadSimulationFor(settings, method);
   scene.settings.dt = dt;
   if (rtol > 0) scene.settings.rtol = rtol;
   if (atol > 0) scene.settings.atol = atol;
@@ -47,7 +46,7 @@ Trajectory simulate(const SimulationSettings& settings, const std::string& metho
 /// scenes stepped at a fixed step (colliders, emitters) rk4 at a 32 times smaller step (its
 /// error about 10^6 times smaller than rk4's own).
 Trajectory reference(const SimulationSettings& settings, std::string& label) {
-  Scene scene = loadSimulation(settings);
+  Scene scene = loadSimulationFor(settings, std::string(kDefaultIntegrator));
   std::vector<double> X(scene.system->dimension());
   if (!scene.actsBetweenSteps() && scene.system->exactState(0, X)) {
     label = "exact solution";
@@ -97,7 +96,8 @@ double maxError(const Trajectory& t, const Trajectory& ref) {
 
 int compareCommand(const SimulationSettings& settings, std::ostream& out,
                    const std::string& plotsDir) {
-  const Scene scene = loadSimulation(settings);  // report a bad input before any work
+  const Scene scene = loadSimulationFor(
+      settings, std::string(kDefaultIntegrator));  // report a bad input before any work
   const ComparePlots plots(settings, plotsDir);
 
   std::string referenceLabel;

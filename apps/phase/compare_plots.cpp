@@ -30,8 +30,7 @@ struct Run {
 
 /// Runs the scene with `method` at step dt (adaptive methods at the scene's tolerances).
 Run simulate(const SimulationSettings& settings, const std::string& method, double dt) {
-  Scene scene = loadSimulation(settings);
-  scene.settings.integrator = method;
+  Scene scene = loadSimulationFor(settings, method);
   scene.settings.dt = dt;
   Run run;
   SceneRunResult result;
@@ -53,7 +52,7 @@ Run simulate(const SimulationSettings& settings, const std::string& method, doub
 /// The state at the end: exact where the system knows it, else rk4 at a step 32 times below
 /// the smallest one measured.
 std::vector<double> referenceFinal(const SimulationSettings& settings) {
-  const Scene scene = loadSimulation(settings);
+  const Scene scene = loadSimulationFor(settings, std::string(kDefaultIntegrator));
   std::vector<double> X(scene.system->dimension());
   if (scene.system->exactState(scene.settings.duration, X)) return X;
   const double dt = scene.settings.dt / std::pow(2.0, kHalvings) / 32;
@@ -113,7 +112,7 @@ ComparePlots::ComparePlots(const SimulationSettings& settings, std::string folde
 void ComparePlots::write(std::ostream& out) const {
   if (folder_.empty()) return;
   prepareOutputFolder(folder_);
-  const Scene base = loadSimulation(settings_);
+  const Scene base = loadSimulationFor(settings_, std::string(kDefaultIntegrator));
   const SceneSettings& scene = base.settings;
   const std::vector<double> times = frameTimes(scene.duration, scene.fps);
   const auto& infos = stepperInfos();

@@ -54,7 +54,6 @@ RenderCommand::RenderCommand(CLI::App& app) {
 }
 
 int RenderCommand::run(std::ostream& out) {
-  options_->collect();
   validate(render_);
   Scene scene = loadSimulation(simulation_);
   const std::filesystem::path target(render_.out);

@@ -1,39 +1,14 @@
 #include "settings.hpp"
 
-#include <cmath>
 #include <filesystem>
 #include <stdexcept>
 
 #include "errors.hpp"
-#include "phase/ode/number_format.hpp"
 #include "phase/ode/stepper.hpp"
 #include "phase/scene/load_scene.hpp"
+#include "phase/scene/scene.hpp"
 
 namespace phase::cli {
-namespace {
-
-void requirePositive(double value, const char* flag, const char* what) {
-  if (!std::isfinite(value) || value <= 0) {
-    throw UsageError(std::string(flag) + " must be " + what + ", got " + formatNumber(value));
-  }
-}
-
-void check(const SceneSettings& s) {
-  requirePositive(s.dt, "--dt", "a positive finite step in seconds");
-  if (!std::isfinite(s.duration) || s.duration < 0) {
-    throw UsageError("--duration must be finite and not negative, got " + formatNumber(s.duration));
-  }
-  requirePositive(s.fps, "--fps", "positive and finite");
-  requirePositive(s.rtol, "--rtol", "a positive finite tolerance");
-  requirePositive(s.atol, "--atol", "a positive finite tolerance");
-  try {
-    (void)makeStepper(s.integrator);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(e.what());
-  }
-}
-
-}  // namespace
 
 std::string exportName(const std::string& system) {
   return isSceneFile(system) ? std::filesystem::path(system).stem().string() : system;
@@ -43,15 +18,22 @@ bool isSceneFile(const std::string& system) {
   return system.ends_with(".toml") || system.find('/') != std::string::npos;
 }
 
-Parameters parseAssignments(const std::vector<std::string>& assignments) {
-  Parameters parameters;
+std::vector<std::pair<std::string, std::string>> splitAssignments(
+    const std::vector<std::string>& assignments, const std::string& flag) {
+  std::vector<std::pair<std::string, std::string>> pairs;
   for (const auto& a : assignments) {
     const auto eq = a.find('=');
     if (eq == std::string::npos || eq == 0) {
-      throw UsageError("--set expects name=value, got '" + a + "'");
+      throw UsageError(flag + " expects name=value, got '" + a + "'");
     }
-    const std::string name = a.substr(0, eq);
-    const std::string text = a.substr(eq + 1);
+    pairs.emplace_back(a.substr(0, eq), a.substr(eq + 1));
+  }
+  return pairs;
+}
+
+Parameters parseAssignments(const std::vector<std::string>& assignments) {
+  Parameters parameters;
+  for (const auto& [name, text] : splitAssignments(assignments, "--set")) {
     std::size_t used = 0;
     double value = 0;
     try {
@@ -68,8 +50,6 @@ Parameters parseAssignments(const std::vector<std::string>& assignments) {
 }
 
 Scene loadSimulation(const SimulationSettings& settings) {
-  // Numbers given on the command line are checked first, whatever the scene says.
-  check(settings.values);
   Scene scene;
   if (isSceneFile(settings.system)) {
     if (!settings.assignments.empty()) {
@@ -84,27 +64,40 @@ Scene loadSimulation(const SimulationSettings& settings) {
   } else {
     try {
       scene = builtinScene(settings.system, parseAssignments(settings.assignments));
+      applyOverrides(scene.settings, settings.builtinDefaults);
     } catch (const std::invalid_argument& e) {
       throw UsageError(e.what());
     }
-    // A built-in system takes every run setting from the command line, defaults included.
-    scene.settings = settings.values;
   }
-  SceneSettings& s = scene.settings;
-  const SceneSettings& v = settings.values;
-  auto given = [&](const char* key) { return settings.given.count(key) > 0; };
-  if (given("integrator")) s.integrator = v.integrator;
-  if (given("dt")) s.dt = v.dt;
-  if (given("rtol")) s.rtol = v.rtol;
-  if (given("atol")) s.atol = v.atol;
-  if (given("duration")) s.duration = v.duration;
-  if (given("fps")) s.fps = v.fps;
-  if (given("output")) s.output = v.output;
   try {
-    check(s);
-  } catch (const UsageError& e) {
+    applyOverrides(scene.settings, settings.overrides);
+  } catch (const SettingError& e) {
+    // A bad value here came from the command line (a file's are checked where they stand).
+    throw UsageError(scene.source + ": --" + std::string(e.what()));
+  } catch (const std::invalid_argument& e) {
     throw UsageError(scene.source + ": " + e.what());
   }
+  return scene;
+}
+
+Scene loadSimulationFor(const SimulationSettings& settings, const std::string& method) {
+  const MethodOptions& given = settings.overrides.options;
+  for (const auto& entry : given.values) {
+    bool known = false;
+    for (const auto& info : stepperInfos()) {
+      for (const auto& spec : info.options)
+        known = known || spec.name == entry.first;
+    }
+    if (!known) throw UsageError("--option " + entry.first + ": no integrator has this option");
+  }
+  SimulationSettings forMethod = settings;
+  forMethod.overrides.options = {};
+  forMethod.overrides.integrator.reset();
+  Scene scene = loadSimulation(forMethod);
+  MethodOptions all = scene.settings.options;
+  all.merge(given);
+  scene.settings.integrator = method;
+  scene.settings.options = all.only(stepperInfo(method).options);
   return scene;
 }
 

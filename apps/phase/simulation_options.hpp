@@ -1,10 +1,8 @@
 #pragma once
 // The options every simulating subcommand (run, compare, render, view) shares, bound to a
-// SimulationSettings, and the record of which ones the user gave: a given option overrides the
-// scene file's own value.
+// SimulationSettings: each given option sets its field of the overrides, so it wins over the
+// scene file's own value, and an option not given leaves the scene's.
 #include <CLI/CLI.hpp>
-#include <utility>
-#include <vector>
 
 #include "settings.hpp"
 
@@ -12,19 +10,15 @@ namespace phase::cli {
 
 class SimulationOptions {
  public:
-  /// Adds system, --integrator, --dt, --rtol, --atol, --duration, --fps and --set to `command`.
+  /// Adds system, --integrator, --dt, --rtol, --atol, --duration, --fps, --option and --set to
+  /// `command`.
   SimulationOptions(CLI::App& command, SimulationSettings& settings);
 
   /// Adds --out (the output folder).
   void addOutput(CLI::App& command);
 
-  /// After parsing: records in settings.given which options were on the command line.
-  void collect();
-
  private:
-  void track(const char* key, CLI::Option* option);
   SimulationSettings& settings_;
-  std::vector<std::pair<const char*, CLI::Option*>> options_;
 };
 
 }  // namespace phase::cli

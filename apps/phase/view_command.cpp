@@ -19,7 +19,6 @@ ViewCommand::ViewCommand(CLI::App& app) {
 }
 
 int ViewCommand::run(std::ostream& out) {
-  options_->collect();
   // A bad system, scene file or parameter is reported before any window opens.
   const Scene scene = loadSimulation(simulation_);
   if (width_ < 64 || height_ < 64) throw UsageError("--width and --height must be >= 64");
@@ -36,6 +35,7 @@ int ViewCommand::run(std::ostream& out) {
   options.build = [settings] { return loadSimulation(settings); };
   options.systemName = scene.source;
   options.integrator = scene.settings.integrator;
+  options.methodOptions = scene.settings.options;
   options.dt = scene.settings.dt;
   options.rtol = scene.settings.rtol;
   options.atol = scene.settings.atol;

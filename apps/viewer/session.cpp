@@ -69,7 +69,8 @@ void Session::reset() {
 }
 
 void Session::setIntegrator(const std::string& name) {
-  auto stepper = makeStepper(name);  // throws before anything changes
+  // Throws before anything changes.
+  auto stepper = makeStepper(name, settings_.options.only(stepperInfo(name).options));
   if (stepper_) evaluations_ += stepper_->evaluations();
   stepper_ = std::move(stepper);
   settings_.integrator = name;

@@ -28,10 +28,12 @@ struct EnergySample {
 
 /// How the session advances: the settings the panel changes.
 struct SessionSettings {
-  std::string integrator = "rk4";
+  std::string integrator{kDefaultIntegrator};
   double dt = 1e-3;
   double rtol = 1e-6;
   double atol = 1e-9;
+  /// For every integrator chosen: those of these settings it has (see StepperInfo::options).
+  MethodOptions options;
 };
 
 class Session {

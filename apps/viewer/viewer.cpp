@@ -139,7 +139,8 @@ class ViewerLoop {
         out_(out),
         window_(options.width, options.height, "phase view: " + options.systemName),
         gui_(window_.handle),
-        session_(options.build, {options.integrator, options.dt, options.rtol, options.atol}),
+        session_(options.build, {options.integrator, options.dt, options.rtol, options.atol,
+                                 options.methodOptions}),
         script_(parseViewScript(options.script)) {
     render::Scene first = render::sceneOf(session_.system(), session_.state());
     render::addColliders(session_.scene(), 0, first);

@@ -8,13 +8,18 @@
 
 #include "phase/scene/scene.hpp"
 
+#include "phase/ode/stepper.hpp"
+
 namespace phase::viewer {
 
 struct ViewerOptions {
   /// Makes the scene afresh: at the start and on every reset.
   std::function<Scene()> build;
   std::string systemName;
-  std::string integrator = "rk4";
+  std::string integrator{kDefaultIntegrator};
+  /// Settings for the integrators (--option, [simulation.options]); each integrator chosen in
+  /// the window takes those it has.
+  MethodOptions methodOptions;
   double dt = 1e-3;
   double rtol = 1e-6;  ///< tolerances of adaptive methods
   double atol = 1e-9;

@@ -15,6 +15,8 @@
 #include "phase/ode/integrate.hpp"
 #include "phase/ode/jacobian.hpp"
 #include "phase/ode/linear_solver.hpp"
+#include "phase/ode/method_options.hpp"
+#include "phase/ode/number_format.hpp"
 #include "phase/ode/ode_system.hpp"
 #include "phase/ode/rosenbrock.hpp"
 #include "phase/ode/second_order_system.hpp"

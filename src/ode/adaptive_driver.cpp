@@ -45,7 +45,7 @@ class AdaptiveRun {
         stepper_(stepper),
         o_(o),
         output_(o),
-        controller_(makeController(controllerSettings(stepper.controllerDefaults(), o))),
+        controller_(makeController(controllerSettings(stepper.controller(), o))),
         q_(stepper.errorOrder()),
         gOld_(o.events.size()),
         gNew_(o.events.size()),

@@ -8,6 +8,7 @@
 
 #include "block_jacobi.hpp"
 #include "block_sweeps.hpp"
+#include "option_reader.hpp"
 #include "phase/ode/block_sparse_matrix.hpp"
 #include "phase/ode/second_order_system.hpp"
 #include "stepper_families.hpp"
@@ -295,13 +296,38 @@ int BaraffWitkin::solveEisenstat() {
 
 namespace detail {
 
+constexpr std::array<Choice<BaraffWitkinPreconditioner>, 3> kPreconditioners = {
+    {{"diagonal", BaraffWitkinPreconditioner::diagonal},
+     {"block_diagonal", BaraffWitkinPreconditioner::blockDiagonal},
+     {"symmetric_gauss_seidel", BaraffWitkinPreconditioner::symmetricGaussSeidel}}};
+
 void addBaraffWitkinSteppers(std::vector<StepperEntry>& registry) {
+  const BaraffWitkinOptions d;
+  std::vector<MethodOptionSpec> specs = {
+      {"cg_tolerance", formatNumber(d.cgTolerance),
+       "CG stops when the residual, in the preconditioner's norm, is this fraction of the "
+       "right-hand side's; > 0"},
+      {"cg_iterations", std::to_string(d.cgMaxIterations),
+       "CG iteration cap per step (0: the number of degrees of freedom, at least 10)"},
+      {"preconditioner", choiceName(d.preconditioner, kPreconditioners),
+       "CG preconditioner: " + choiceList(kPreconditioners)},
+      {"warm_start", d.warmStart ? "true" : "false",
+       "start CG from the previous step's velocity change: true or false"},
+  };
   registry.push_back(
       {{"baraff_witkin", 1,
         "Baraff-Witkin linearised backward Euler on velocities, filtered PCG, order 1, "
         "mechanical systems (cloth at frame-sized steps)",
-        false, "mechanical system"},
-       [] { return std::make_unique<BaraffWitkin>(); }});
+        false, "mechanical system", std::move(specs)},
+       [](const MethodOptions& given) {
+         const OptionReader r("baraff_witkin", given);
+         BaraffWitkinOptions o;
+         o.cgTolerance = r.number("cg_tolerance", o.cgTolerance, 0, false);
+         o.cgMaxIterations = r.whole("cg_iterations", o.cgMaxIterations, 0);
+         o.preconditioner = r.choice("preconditioner", o.preconditioner, kPreconditioners);
+         o.warmStart = r.boolean("warm_start", o.warmStart);
+         return std::make_unique<BaraffWitkin>(o);
+       }});
 }
 
 }  // namespace detail

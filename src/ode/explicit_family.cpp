@@ -14,8 +14,10 @@ void addExplicitSteppers(std::vector<StepperEntry>& registry) {
     if (!t.bEmbedded.empty()) {
       description += ", embedded order " + std::to_string(t.embeddedOrder);
     }
-    registry.push_back({{t.name, t.order, description, !t.bEmbedded.empty(), ""},
-                        [tableau] { return std::make_unique<ExplicitRungeKutta>(*tableau); }});
+    registry.push_back({{t.name, t.order, description, !t.bEmbedded.empty(), "", {}},
+                        [tableau](const MethodOptions&) {
+                          return std::make_unique<ExplicitRungeKutta>(*tableau);
+                        }});
   }
 }
 

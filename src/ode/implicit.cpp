@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "common_options.hpp"
 #include "iteration_matrix.hpp"
 #include "stepper_families.hpp"
 
@@ -250,11 +251,27 @@ std::unique_ptr<Stepper> makeImplicitStepper(std::string_view name,
 namespace detail {
 
 void addImplicitSteppers(std::vector<StepperEntry>& registry) {
+  const ImplicitOptions d;
+  const auto specs =
+      joined(linearAlgebraOptionSpecs(d.jacobian, d.linear),
+             {{"newton_iterations", std::to_string(d.maxNewtonIterations),
+               "Newton gives up after this many iterations in one step, >= 1"},
+              {"newton_tolerance", formatNumber(d.newtonTolerance),
+               "Newton stops when max |dZ| <= this times max(1, max |Z|), > 0"},
+              {"refresh_jacobian", d.refreshJacobian ? "true" : "false",
+               "re-evaluate J within a step when Newton converges slowly: true or false"}});
   for (const auto& m : kMethods) {
     const MethodInfo* info = &m;
-    registry.push_back({{m.name, m.order, m.description, false, ""}, [info] {
-                          return std::make_unique<ImplicitStepper>(*info, ImplicitOptions{});
-                        }});
+    registry.push_back(
+        {{m.name, m.order, m.description, false, "", specs}, [info](const MethodOptions& given) {
+           const OptionReader r(info->name, given);
+           ImplicitOptions o;
+           readLinearAlgebra(r, o.jacobian, o.linear);
+           o.maxNewtonIterations = r.whole("newton_iterations", o.maxNewtonIterations, 1);
+           o.newtonTolerance = r.number("newton_tolerance", o.newtonTolerance, 0, false);
+           o.refreshJacobian = r.boolean("refresh_jacobian", o.refreshJacobian);
+           return std::make_unique<ImplicitStepper>(*info, o);
+         }});
   }
 }
 

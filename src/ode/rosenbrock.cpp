@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "common_options.hpp"
 #include "iteration_matrix.hpp"
 #include "phase/ode/number_format.hpp"
 #include "stepper_families.hpp"
@@ -314,16 +315,27 @@ std::unique_ptr<ErrorControlledStepper> makeRosenbrockStepper(std::string_view n
 namespace detail {
 
 void addRosenbrockSteppers(std::vector<StepperEntry>& registry) {
+  const RosenbrockOptions defaults;
+  const auto specs = linearAlgebraOptionSpecs(defaults.jacobian, defaults.linear);
+  const auto read = [](std::string_view name, const MethodOptions& given) {
+    RosenbrockOptions o;
+    readLinearAlgebra(OptionReader(name, given), o.jacobian, o.linear);
+    return o;
+  };
   registry.push_back({{"rosenbrock23", 2,
                        "Rosenbrock (Shampine's ode23s), order 2, error order 3, L-stable, "
                        "linearly implicit: stiff problems at loose tolerances",
-                       true, ""},
-                      [] { return std::make_unique<Rosenbrock23>(RosenbrockOptions{}); }});
+                       true, "", specs},
+                      [read](const MethodOptions& given) {
+                        return std::make_unique<Rosenbrock23>(read("rosenbrock23", given));
+                      }});
   registry.push_back({{"rodas4", 4,
                        "Rosenbrock RODAS (Hairer-Wanner), order 4, embedded order 3, "
                        "L-stable, stiffly accurate: stiff problems at tight tolerances",
-                       true, ""},
-                      [] { return std::make_unique<Rodas4>(RosenbrockOptions{}); }});
+                       true, "", specs},
+                      [read](const MethodOptions& given) {
+                        return std::make_unique<Rodas4>(read("rodas4", given));
+                      }});
 }
 
 }  // namespace detail

@@ -4,13 +4,17 @@
 #include <memory>
 #include <vector>
 
+#include "phase/ode/method_options.hpp"
 #include "phase/ode/stepper.hpp"
 
 namespace phase::detail {
 
+/// A method: what the registry knows of it (info.options: the family's own settings; the
+/// registry adds the controller's to every error-controlled method), and how to build it from
+/// options whose names have been checked against info.options.
 struct StepperEntry {
   StepperInfo info;
-  std::function<std::unique_ptr<Stepper>()> make;
+  std::function<std::unique_ptr<Stepper>(const MethodOptions&)> make;
 };
 
 /// Every ButcherTableau of explicitTableaux(), run by ExplicitRungeKutta.
@@ -19,7 +23,7 @@ void addExplicitSteppers(std::vector<StepperEntry>& registry);
 /// symplecticMethods(), run by SymplecticStepper (second-order systems only).
 void addSymplecticSteppers(std::vector<StepperEntry>& registry);
 
-/// backward_euler, implicit_midpoint, crank_nicolson, bdf2 with default ImplicitOptions.
+/// backward_euler, implicit_midpoint, crank_nicolson, bdf2 (ImplicitOptions as options).
 void addImplicitSteppers(std::vector<StepperEntry>& registry);
 
 /// rosenbrock23 and rodas4.

@@ -3,6 +3,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "common_options.hpp"
+#include "phase/ode/error_controlled.hpp"
 #include "phase/ode/number_format.hpp"
 #include "phase/ode/stepper.hpp"
 #include "stepper_families.hpp"
@@ -18,22 +20,56 @@ const std::vector<detail::StepperEntry>& registry() {
     detail::addImplicitSteppers(all);
     detail::addRosenbrockSteppers(all);
     detail::addBaraffWitkinSteppers(all);
+    // Every error-controlled method takes the controller's settings, its own as defaults.
+    for (auto& e : all) {
+      if (!e.info.adaptive) continue;
+      const auto method = e.make({});
+      const auto& controlled = dynamic_cast<const ErrorControlledStepper&>(*method);
+      e.info.options = detail::joined(std::move(e.info.options),
+                                      detail::controllerOptionSpecs(controlled.controller()));
+    }
     return all;
   }();
   return entries;
 }
 
-}  // namespace
-
-std::unique_ptr<Stepper> makeStepper(std::string_view name) {
+const detail::StepperEntry& entry(std::string_view name) {
   for (const auto& e : registry()) {
-    if (e.info.name == name) return e.make();
+    if (e.info.name == name) return e;
   }
   std::string valid;
   for (const auto& e : registry())
     valid += (valid.empty() ? "" : ", ") + e.info.name;
   throw std::invalid_argument("unknown integrator '" + std::string(name) +
                               "'; valid integrators: " + valid);
+}
+
+}  // namespace
+
+const StepperInfo& stepperInfo(std::string_view name) {
+  return entry(name).info;
+}
+
+std::unique_ptr<Stepper> makeStepper(std::string_view name, const MethodOptions& options) {
+  const detail::StepperEntry& e = entry(name);
+  for (const auto& [key, value] : options.values) {
+    bool known = false;
+    for (const auto& spec : e.info.options)
+      known = known || spec.name == key;
+    if (!known) {
+      throw std::invalid_argument("integrator '" + e.info.name + "' has no option '" + key +
+                                  "'; its options: " + describeOptions(e.info.options));
+    }
+  }
+  auto stepper = e.make(options);
+  if (auto* controlled = dynamic_cast<ErrorControlledStepper*>(stepper.get());
+      controlled != nullptr && e.info.adaptive) {
+    const detail::OptionReader r(e.info.name, options);
+    const ControllerSettings chosen = detail::readController(r, controlled->controller());
+    if (!options.only(detail::controllerOptionSpecs(chosen)).empty())
+      controlled->setController(chosen);
+  }
+  return stepper;
 }
 
 std::vector<std::string> stepperNames() {

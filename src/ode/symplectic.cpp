@@ -89,8 +89,9 @@ namespace detail {
 void addSymplecticSteppers(std::vector<StepperEntry>& registry) {
   for (const auto& m : symplecticMethods()) {
     const SplittingMethod* method = &m;
-    registry.push_back({{m.name, m.order, m.description, false, "second-order system"},
-                        [method] { return std::make_unique<SymplecticStepper>(*method); }});
+    registry.push_back(
+        {{m.name, m.order, m.description, false, "second-order system", {}},
+         [method](const MethodOptions&) { return std::make_unique<SymplecticStepper>(*method); }});
   }
 }
 

@@ -5,6 +5,8 @@
 #include <toml++/toml.h>
 #include <numbers>
 
+#include "phase/ode/number_format.hpp"
+#include "phase/ode/stepper.hpp"
 #include "phase/particles/colliders/plane_collider.hpp"
 #include "phase/particles/colliders/sphere_collider.hpp"
 #include "phase/particles/forces/aerodynamics.hpp"
@@ -64,6 +66,30 @@ void readSimulation(TableReader& root, Scene& scene) {
   s.atol = r.number("atol", s.atol, Range::positive);
   s.duration = r.number("duration", s.duration, Range::nonNegative);
   s.fps = r.number("fps", s.fps, Range::positive);
+  if (const toml::table* options = r.table("options")) {
+    // The integrator's own settings: any value as text, checked by makeStepper, which knows
+    // the method's names and ranges.
+    for (const auto& [key, value] : *options) {
+      std::string text;
+      if (const auto* v = value.as_string()) {
+        text = v->get();
+      } else if (const auto* i = value.as_integer()) {
+        text = std::to_string(i->get());
+      } else if (const auto* f = value.as_floating_point()) {
+        text = formatNumber(f->get());
+      } else if (const auto* b = value.as_boolean()) {
+        text = b->get() ? "true" : "false";
+      } else {
+        r.fail(value, "options." + std::string(key.str()) + ": expected a number, text or boolean");
+      }
+      s.options.set(std::string(key.str()), text);
+    }
+    try {
+      (void)makeStepper(s.integrator, s.options);
+    } catch (const std::invalid_argument& e) {
+      r.fail(*options, std::string("options: ") + e.what());
+    }
+  }
   r.finish();
 }
 

@@ -7,21 +7,6 @@
 #include "phase/ode/stepper.hpp"
 
 namespace phase {
-namespace {
-
-void validate(const SceneSettings& s) {
-  if (!(s.dt > 0) || !std::isfinite(s.dt)) {
-    throw std::invalid_argument("the step dt must be positive and finite");
-  }
-  if (!(s.duration >= 0) || !std::isfinite(s.duration)) {
-    throw std::invalid_argument("the duration must be finite and not negative");
-  }
-  if (!(s.fps > 0) || !std::isfinite(s.fps)) {
-    throw std::invalid_argument("fps must be positive and finite");
-  }
-}
-
-}  // namespace
 
 SceneRunStats actBetweenSteps(Scene& scene, double t0, double t1) {
   SceneRunStats acted;
@@ -64,8 +49,8 @@ std::vector<double> frameTimes(double duration, double fps) {
 }
 
 SceneRunResult runScene(Scene& scene, const FrameObserver& frame) {
-  validate(scene.settings);
-  auto stepper = makeStepper(scene.settings.integrator);  // an unknown name fails before any work
+  checkSettings(scene.settings);
+  auto stepper = makeStepper(scene.settings.integrator, scene.settings.options);
   IntegrateOptions options;
   options.rtol = scene.settings.rtol;
   options.atol = scene.settings.atol;

@@ -15,7 +15,7 @@ Session::Factory sceneFile(const std::string& name) {
 }
 
 TEST(Session, TheClothSettlesOnTheBallInsteadOfFallingThrough) {
-  Session session(sceneFile("cloth-on-sphere.toml"), {"rk4", 2e-3, 1e-6, 1e-9});
+  Session session(sceneFile("cloth-on-sphere.toml"), {"rk4", 2e-3, 1e-6, 1e-9, {}});
   EXPECT_FALSE(session.errorControlled());
   session.advance(1.0, 100000);
   ASSERT_TRUE(session.divergence.empty()) << session.divergence;
@@ -28,7 +28,7 @@ TEST(Session, TheClothSettlesOnTheBallInsteadOfFallingThrough) {
 }
 
 TEST(Session, TheWindSwitchActsOnTheScenesOwnWind) {
-  Session session(sceneFile("flag.toml"), {"rk4", 1e-3, 1e-6, 1e-9});
+  Session session(sceneFile("flag.toml"), {"rk4", 1e-3, 1e-6, 1e-9, {}});
   const auto& forces = session.scene().particles->forces();
   const auto* air = dynamic_cast<const Aerodynamics*>(forces[forces.size() - 2].get());
   ASSERT_NE(air, nullptr) << "no viewer wind is added beside the scene's: the cursor comes last";
@@ -44,7 +44,7 @@ TEST(Session, AdaptiveMethodsFollowTheirTolerancesWhereNothingActsBetweenSteps) 
   const auto string = [] { return builtinScene("string"); };
   std::uint64_t steps[2];
   for (int k = 0; k < 2; ++k) {
-    Session session(string, {"dopri5", 1e-3, k == 0 ? 1e-3 : 1e-8, 1e-8});
+    Session session(string, {"dopri5", 1e-3, k == 0 ? 1e-3 : 1e-8, 1e-8, {}});
     EXPECT_TRUE(session.errorControlled());
     for (int frame = 0; frame < 30; ++frame)
       session.advance(1.0 / 60, 20000);
@@ -52,7 +52,7 @@ TEST(Session, AdaptiveMethodsFollowTheirTolerancesWhereNothingActsBetweenSteps) 
     steps[k] = session.steps;
   }
   EXPECT_GT(steps[1], 3 * steps[0]);
-  Session withColliders(sceneFile("cloth-on-sphere.toml"), {"dopri5", 5e-3, 1e-3, 1e-3});
+  Session withColliders(sceneFile("cloth-on-sphere.toml"), {"dopri5", 5e-3, 1e-3, 1e-3, {}});
   EXPECT_FALSE(withColliders.errorControlled());
   withColliders.advance(0.1, 1000);
   EXPECT_EQ(withColliders.steps, 20u);  // fixed steps of dt

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <optional>
 #include <span>
 
 #include "phase/ode/controller.hpp"
@@ -27,6 +28,14 @@ class ErrorControlledStepper : public Stepper {
   /// The controller this method runs with unless IntegrateOptions says otherwise (its
   /// reference code's defaults). Default: Hairer's DOPRI5 settings.
   virtual ControllerSettings controllerDefaults() const { return {}; }
+
+  /// The controller integrate() runs this method with unless IntegrateOptions says otherwise:
+  /// the one set by setController (makeStepper does, from the controller options), else
+  /// controllerDefaults().
+  ControllerSettings controller() const {
+    return controller_ ? *controller_ : controllerDefaults();
+  }
+  void setController(const ControllerSettings& settings) { controller_ = settings; }
 
   /// One trial step of size h from state x at time t: writes the candidate state at t + h to
   /// xNew and the local error estimate (solution minus embedded solution) to error. Only
@@ -61,6 +70,9 @@ class ErrorControlledStepper : public Stepper {
   /// The state at time tau inside the last accepted step, from the method's own continuous
   /// extension (or a cubic Hermite one where the method has none).
   virtual void interpolate(double tau, std::span<double> out) const = 0;
+
+ private:
+  std::optional<ControllerSettings> controller_;
 };
 
 }  // namespace phase

@@ -12,6 +12,7 @@
 
 #include "phase/ode/controller.hpp"
 #include "phase/ode/ode_system.hpp"
+#include "phase/ode/stepper.hpp"
 
 namespace phase {
 
@@ -52,7 +53,7 @@ struct EventHit {
 struct IntegrateOptions {
   /// The method, by a name from stepperNames(). An adaptive one (StepperInfo::adaptive)
   /// controls its step size unless `adaptive` is false.
-  std::string method = "dopri5";
+  std::string method{kDefaultIntegrator};
   /// Fixed-step methods (or adaptive ones with adaptive = false): the step, required, > 0.
   /// Adaptive methods: the first step; 0 = chosen automatically (Hairer's algorithm).
   double dt = 0;

@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "phase/ode/method_options.hpp"
 #include "phase/ode/ode_system.hpp"
 
 namespace phase {
@@ -63,11 +64,22 @@ struct StepperInfo {
   /// "mechanical system" (see second_order_system.hpp). step() on a system without it throws
   /// std::invalid_argument.
   std::string needs;
+  /// The settings makeStepper(name, options) accepts for it, with their defaults: the
+  /// family's own (Newton, linear solver, CG) and, for adaptive methods, the controller's.
+  std::vector<MethodOptionSpec> options;
 };
 
-/// The stepper called `name` (see stepperNames()). Throws std::invalid_argument whose message
-/// lists the valid names when the name is unknown.
-std::unique_ptr<Stepper> makeStepper(std::string_view name);
+/// The method every default names: integrate()'s, a scene's, the command line's, the viewer's.
+inline constexpr std::string_view kDefaultIntegrator = "dopri5";
+
+/// The stepper called `name` (see stepperNames()), configured by `options` (see
+/// StepperInfo::options). Throws std::invalid_argument whose message lists the valid names when
+/// the name is unknown, the method's options with their defaults when an option is not one of
+/// them, and the option, what it expects and what it got for a bad value.
+std::unique_ptr<Stepper> makeStepper(std::string_view name, const MethodOptions& options = {});
+
+/// The StepperInfo of `name`; std::invalid_argument listing the valid names for another.
+const StepperInfo& stepperInfo(std::string_view name);
 
 /// Names makeStepper accepts, in a stable order.
 std::vector<std::string> stepperNames();

@@ -5,9 +5,13 @@
 /// (builtin_scenes.hpp), through one code path.
 
 #include <memory>
+#include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "phase/ode/method_options.hpp"
+#include "phase/ode/stepper.hpp"
 #include "phase/particles/collider.hpp"
 #include "phase/particles/emitter.hpp"
 #include "phase/particles/particle_system.hpp"
@@ -15,18 +19,54 @@
 
 namespace phase {
 
-/// How to run a scene. Every field has a default; the command line overrides any of them.
+/// How to run a scene: from the scene file ([simulation], [output]) or a built-in system's
+/// defaults, with the command line's SettingsOverrides applied over them, checked by
+/// checkSettings, and read by runScene and the viewer. Every field has a default.
 struct SceneSettings {
-  std::string integrator = "rk4";  ///< a name from stepperNames()
-  double dt = 1e-3;                ///< s, the step (> 0)
-  double rtol = 1e-6;              ///< relative tolerance of adaptive methods (> 0)
-  double atol = 1e-9;              ///< absolute tolerance of adaptive methods (> 0)
-  double duration = 5;             ///< s of simulated time (>= 0)
-  double fps = 30;                 ///< frames written per simulated second (> 0)
-  std::string output;              ///< output folder; empty: the command line's default
+  std::string integrator{kDefaultIntegrator};  ///< a name from stepperNames()
+  /// The integrator's own settings ([simulation.options], --option NAME=VALUE); see
+  /// StepperInfo::options.
+  MethodOptions options;
+  double dt = 1e-3;     ///< s, the step (> 0)
+  double rtol = 1e-6;   ///< relative tolerance of adaptive methods (> 0)
+  double atol = 1e-9;   ///< absolute tolerance of adaptive methods (> 0)
+  double duration = 5;  ///< s of simulated time (>= 0)
+  double fps = 30;      ///< frames written per simulated second (> 0)
+  std::string output;   ///< output folder; empty: the command line's default
   /// Frame files written besides states.csv and energy.csv: "vtk" (ParaView), "obj".
   std::vector<std::string> formats;
 };
+
+/// What the command line gives over a scene's own settings: each field set only when the user
+/// gave it.
+struct SettingsOverrides {
+  std::optional<std::string> integrator;
+  std::optional<double> dt, rtol, atol, duration, fps;
+  std::optional<std::string> output;
+  /// --option NAME=VALUE, applied over the scene file's options for the same integrator.
+  MethodOptions options;
+};
+
+/// A bad run setting: what() is "dt must be a positive finite step in seconds, got 0";
+/// setting() names it ("dt", "integrator", ...) so that the command line can name its flag.
+class SettingError : public std::invalid_argument {
+ public:
+  SettingError(std::string setting, const std::string& problem)
+      : std::invalid_argument(setting + " " + problem), setting_(std::move(setting)) {}
+  const std::string& setting() const { return setting_; }
+
+ private:
+  std::string setting_;
+};
+
+/// Throws SettingError for the first bad setting: dt, rtol or atol not positive and finite, a
+/// negative or non-finite duration, fps not positive; and std::invalid_argument (makeStepper's
+/// message) for an unknown integrator or an option it does not have.
+void checkSettings(const SceneSettings& settings);
+
+/// `overrides` over `settings`, then checkSettings. A new integrator drops the scene file's
+/// options, which were written for the old one; the overrides' options then apply.
+void applyOverrides(SceneSettings& settings, const SettingsOverrides& overrides);
 
 struct Scene {
   std::string source;  ///< the file it came from, or "built-in NAME"

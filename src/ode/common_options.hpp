@@ -1,0 +1,44 @@
+#pragma once
+// Private to src/ode: the settings several families share, declared and read once.
+//   controller, beta, safety, min_factor, max_factor   every error-controlled method
+//   jacobian, linear_solver                             implicit and Rosenbrock methods
+#include <vector>
+
+#include "option_reader.hpp"
+#include "phase/ode/controller.hpp"
+#include "phase/ode/jacobian.hpp"
+#include "phase/ode/linear_solver.hpp"
+
+namespace phase::detail {
+
+inline constexpr std::array<Choice<ControllerKind>, 3> kControllerKinds = {
+    {{"i", ControllerKind::i}, {"pi", ControllerKind::pi}, {"pid", ControllerKind::pid}}};
+
+inline constexpr std::array<Choice<JacobianSource>, 4> kJacobianSources = {
+    {{"automatic", JacobianSource::automatic},
+     {"analytic", JacobianSource::analytic},
+     {"coloured_differences", JacobianSource::colouredDifferences},
+     {"dense_differences", JacobianSource::denseDifferences}}};
+
+inline constexpr std::array<Choice<LinearSolverKind>, 5> kLinearSolvers = {
+    {{"automatic", LinearSolverKind::automatic},
+     {"dense_lu", LinearSolverKind::denseLU},
+     {"sparse_lu", LinearSolverKind::sparseLU},
+     {"cg_diagonal", LinearSolverKind::conjugateGradientDiagonal},
+     {"cg_incomplete_cholesky", LinearSolverKind::conjugateGradientIncompleteCholesky}}};
+
+/// The step-size controller's settings, with this method's own as defaults.
+std::vector<MethodOptionSpec> controllerOptionSpecs(const ControllerSettings& defaults);
+ControllerSettings readController(const OptionReader& r, ControllerSettings defaults);
+
+/// Where the Jacobian comes from and how the iteration matrix is solved.
+std::vector<MethodOptionSpec> linearAlgebraOptionSpecs(JacobianSource jacobian,
+                                                       const LinearSolverOptions& linear);
+void readLinearAlgebra(const OptionReader& r, JacobianSource& jacobian,
+                       LinearSolverOptions& linear);
+
+/// `a` followed by `b`.
+std::vector<MethodOptionSpec> joined(std::vector<MethodOptionSpec> a,
+                                     const std::vector<MethodOptionSpec>& b);
+
+}  // namespace phase::detail

@@ -1,0 +1,46 @@
+// The one check of a scene's run settings, and the command line's overrides applied over them.
+#include <cmath>
+#include <stdexcept>
+
+#include "phase/ode/number_format.hpp"
+#include "phase/scene/scene.hpp"
+
+namespace phase {
+namespace {
+
+void requirePositive(double value, const char* name, const char* what) {
+  if (!std::isfinite(value) || value <= 0) {
+    throw SettingError(name, std::string("must be ") + what + ", got " + formatNumber(value));
+  }
+}
+
+}  // namespace
+
+void checkSettings(const SceneSettings& s) {
+  requirePositive(s.dt, "dt", "a positive finite step in seconds");
+  if (!std::isfinite(s.duration) || s.duration < 0) {
+    throw SettingError("duration",
+                       "must be finite and not negative, got " + formatNumber(s.duration));
+  }
+  requirePositive(s.fps, "fps", "positive and finite");
+  requirePositive(s.rtol, "rtol", "a positive finite tolerance");
+  requirePositive(s.atol, "atol", "a positive finite tolerance");
+  (void)makeStepper(s.integrator, s.options);  // the name, and the options it has
+}
+
+void applyOverrides(SceneSettings& s, const SettingsOverrides& o) {
+  if (o.integrator && *o.integrator != s.integrator) {
+    s.integrator = *o.integrator;
+    s.options = {};
+  }
+  s.options.merge(o.options);
+  if (o.dt) s.dt = *o.dt;
+  if (o.rtol) s.rtol = *o.rtol;
+  if (o.atol) s.atol = *o.atol;
+  if (o.duration) s.duration = *o.duration;
+  if (o.fps) s.fps = *o.fps;
+  if (o.output) s.output = *o.output;
+  checkSettings(s);
+}
+
+}  // namespace phase

@@ -1,4 +1,5 @@
-// `phase systems`: the built-in systems, their parameters with defaults, and the integrators.
+// `phase systems`: the built-in systems, their parameters with defaults, and the integrators
+// with their settings and defaults.
 #include <fmt/format.h>
 #include <fmt/ostream.h>
 
@@ -16,9 +17,13 @@ int systemsCommand(std::ostream& out) {
       fmt::print(out, "    {:<10} = {:<8} {}\n", p.name, p.defaultValue, p.description);
     }
   }
-  fmt::print(out, "\nIntegrators (--integrator NAME):\n");
+  fmt::print(out, "\nIntegrators (--integrator NAME; settings --option NAME=VALUE, default {}):\n",
+             kDefaultIntegrator);
   for (const StepperInfo& info : stepperInfos()) {
-    fmt::print(out, "  {:<12} {}\n", info.name, info.description);
+    fmt::print(out, "  {:<12} {}{}\n", info.name, info.description,
+               info.name == kDefaultIntegrator ? " (default)" : "");
+    for (const MethodOptionSpec& o : info.options)
+      fmt::print(out, "    {:<18} = {:<10} {}\n", o.name, o.defaultValue, o.description);
   }
   return 0;
 }

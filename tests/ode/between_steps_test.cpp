@@ -8,22 +8,15 @@
 #include <utility>
 #include <vector>
 
-#include "phase/ode/implicit.hpp"
 #include "phase/ode/integrate.hpp"
 #include "phase/ode/ode_system.hpp"
 #include "phase/ode/stepper.hpp"
+#include "support/reference_odes.hpp"
 
 namespace phase {
 namespace {
 
-auto oscillator() {  // x' = v, v' = -x: x = cos t, v = -sin t
-  return makeOdeSystem(
-      [](std::span<const double> X, double, std::span<double> dX) {
-        dX[0] = X[1];
-        dX[1] = -X[0];
-      },
-      {1.0, 0.0});
-}
+using reference::oscillator;
 
 TEST(BetweenSteps, TheHookRunsAfterEveryStepWithItsTimes) {
   auto system = oscillator();
@@ -157,17 +150,6 @@ TEST(IntegrateFailures, EachFailureSaysWhichItIs) {
   EXPECT_EQ(r.failure, IntegrateFailure::solverFailed);
   EXPECT_EQ(r.status, IntegrateStatus::failed);
   EXPECT_EQ(noRoot.state()[0], 1.0);
-}
-
-TEST(IntegrateFailures, NewtonFailureIsTheStepFailureOfStepsContract) {
-  ImplicitOptions oneIteration;
-  oneIteration.maxNewtonIterations = 1;
-  auto stepper = makeImplicitStepper("backward_euler", oneIteration);
-  auto hard = makeOdeSystem(
-      [](std::span<const double> y, double, std::span<double> f) { f[0] = -std::sinh(5 * y[0]); },
-      {2.0});
-  EXPECT_THROW(stepper->step(hard, 0.0, 1.0), StepFailure);
-  EXPECT_EQ(hard.state()[0], 2.0);
 }
 
 }  // namespace

@@ -4,18 +4,12 @@
 
 #include "phase/ode/integrate.hpp"
 #include "phase/ode/ode_system.hpp"
+#include "support/reference_odes.hpp"
 
 namespace phase {
 namespace {
 
-auto oscillator() {  // x' = v, v' = -x: x = cos t, v = -sin t
-  return makeOdeSystem(
-      [](std::span<const double> X, double, std::span<double> dX) {
-        dX[0] = X[1];
-        dX[1] = -X[0];
-      },
-      {1.0, 0.0});
-}
+using reference::oscillator;
 
 TEST(Integrate, EndsExactlyOnT1WithAShortenedLastStep) {
   auto system = oscillator();

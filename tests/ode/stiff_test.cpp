@@ -5,6 +5,7 @@
 #include <Eigen/Dense>
 #include <cmath>
 #include <cstdio>
+#include <type_traits>
 
 #include "phase/ode/implicit.hpp"
 #include "phase/ode/integrate.hpp"
@@ -241,6 +242,8 @@ TEST(StiffMethods, NewtonFailureSaysWhatWhereAndWhatToTry) {
       [](std::span<const double> y, double, std::span<double> f) { f[0] = -std::sinh(5 * y[0]); },
       {2.0});
   EXPECT_THROW(stepper->step(hard, 0.0, 1.0), NewtonFailure);
+  EXPECT_EQ(hard.state()[0], 2.0);  // a StepFailure leaves the state as it was
+  static_assert(std::is_base_of_v<StepFailure, NewtonFailure>, "part of Stepper::step's contract");
 }
 
 TEST(LinearSolvers, EveryKindSolvesASymmetricPositiveDefiniteSystem) {

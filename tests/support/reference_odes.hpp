@@ -1,6 +1,7 @@
 #pragma once
 // Right-hand sides of the non-stiff reference problems in tests/data, written once
-// for the tests and the work-precision bench, and the closed-form Kepler orbit.
+// for the tests and the work-precision bench, the closed-form Kepler orbit, and the harmonic
+// oscillator.
 #include <cmath>
 #include <span>
 #include <vector>
@@ -8,6 +9,16 @@
 #include "phase/ode/ode_system.hpp"
 
 namespace phase::reference {
+
+/// x' = v, v' = -x from (1, 0): x = cos t, v = -sin t.
+inline auto oscillator() {
+  return makeOdeSystem(
+      [](std::span<const double> X, double, std::span<double> dX) {
+        dX[0] = X[1];
+        dX[1] = -X[0];
+      },
+      {1.0, 0.0});
+}
 
 /// The two-body problem with mu = 1: y = (q1, q2, p1, p2).
 inline void kepler(const double* y, double* dy) {

@@ -64,6 +64,7 @@ void Session::reset() {
   stepper_->reset();
   stepper_->resetEvaluations();
   divergence.clear();
+  refused_ = false;
   history.clear();
   record();
 }
@@ -75,6 +76,10 @@ void Session::setIntegrator(const std::string& name) {
   stepper_ = std::move(stepper);
   settings_.integrator = name;
   adaptive_ = isAdaptive(name);
+  if (refused_) {  // the last method refused to start: the next one may run from here
+    divergence.clear();
+    refused_ = false;
+  }
 }
 
 void Session::setTolerances(double rtol, double atol) {
@@ -89,7 +94,17 @@ int Session::advance(double simulated, int maxSteps) {
   // Towards a target rather than by `simulated` from t: a step that overshoots one frame's end
   // is taken off the next frame, so the simulated time keeps pace with the frames.
   target_ = std::max(target_ + simulated, t);
-  const int taken = errorControlled() ? integrateInterval(maxSteps) : stepByStep(maxSteps);
+  int taken = 0;
+  try {
+    taken = errorControlled() ? integrateInterval(maxSteps) : stepByStep(maxSteps);
+  } catch (const std::invalid_argument& e) {
+    // A method that cannot run on this system (baraff_witkin on a force without a Jacobian, a
+    // symplectic one on a first-order system) refuses before its first step: the state is as
+    // it was, and the window stays, saying why, for another choice or a reset.
+    divergence = settings_.integrator + ": " + e.what();
+    refused_ = true;
+    target_ = t;
+  }
   // A frame that ran out of steps drops the rest of its interval instead of owing it.
   if (taken >= maxSteps) target_ = t;
   record();

@@ -44,7 +44,8 @@ class Session {
 
   /// Advances until the simulated time has grown by `simulated` seconds (at most `maxSteps`
   /// steps; the rest of the interval is dropped, so a tiny dt slows the motion rather than the
-  /// window); returns the steps taken. Does nothing once diverged.
+  /// window); returns the steps taken. Does nothing once diverged. A method that cannot run on
+  /// the system stops the run the same way, with its reason in `divergence`.
   int advance(double simulated, int maxSteps);
   /// One step of dt; error-controlled, one adaptive step at most dt long.
   void singleStep() { advance(settings_.dt, 1); }
@@ -93,7 +94,9 @@ class Session {
   Scene scene_;
   std::unique_ptr<Stepper> stepper_;
   bool adaptive_ = false;
-  double target_ = 0;              // the simulated time the frames so far ask for
+  double target_ = 0;
+  bool refused_ = false;  // `divergence` says a method refused this system; the state is good //
+                          // the simulated time the frames so far ask for
   std::uint64_t evaluations_ = 0;  // not counted by the current stepper
   std::vector<double> X_;
   std::vector<Aerodynamics*> aerodynamics_;

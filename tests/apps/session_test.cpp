@@ -3,6 +3,9 @@
 // between steps.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <vector>
+
 #include "phase/scene/builtin_scenes.hpp"
 #include "phase/scene/load_scene.hpp"
 #include "session.hpp"
@@ -25,6 +28,25 @@ TEST(Session, TheClothSettlesOnTheBallInsteadOfFallingThrough) {
   const ParticleState state(session.state(), session.scene().particles->masses());
   EXPECT_GT(state.position(centre).y(), 0.95);
   EXPECT_LT(state.position(centre).y(), 1.05);
+}
+
+TEST(Session, AMethodThatCannotRunHereStopsTheRunNotTheWindow) {
+  // The viewer adds a cursor spring without a force Jacobian, so baraff_witkin refuses every
+  // scene; the session says why, keeps its state, and runs on with the next method chosen.
+  Session session(sceneFile("cloth-on-sphere.toml"), {"rk4", 2e-3, 1e-6, 1e-9, {}});
+  session.advance(0.1, 1000);
+  const std::vector<double> before(session.state().begin(), session.state().end());
+  const double t = session.t;
+  session.setIntegrator("baraff_witkin");
+  EXPECT_EQ(session.advance(0.1, 1000), 0);
+  EXPECT_NE(session.divergence.find("baraff_witkin: "), std::string::npos) << session.divergence;
+  EXPECT_NE(session.divergence.find("mechanical system"), std::string::npos) << session.divergence;
+  EXPECT_EQ(session.t, t);
+  EXPECT_TRUE(std::equal(before.begin(), before.end(), session.state().begin()));
+  session.setIntegrator("rk4");
+  EXPECT_TRUE(session.divergence.empty()) << session.divergence;
+  EXPECT_EQ(session.advance(0.1, 1000), 50);
+  EXPECT_NEAR(session.t, t + 0.1, 1e-9);
 }
 
 TEST(Session, TheWindSwitchActsOnTheScenesOwnWind) {

@@ -29,18 +29,19 @@ using detail::TableReader;
 
 constexpr double kDegrees = std::numbers::pi / 180;
 
-/// Calls `each` with a reader for every table of the array of tables `key` ([[key]]).
+/// Calls `each` with a reader and the index (from 1) of every table of the array of tables
+/// `key` ([[key]]).
 template <class F>
 void forEachTable(TableReader& root, std::string_view key, F each) {
   const toml::array* list = root.array(key);
   if (!list) return;
-  int index = 0;
+  unsigned index = 0;
   for (const toml::node& node : *list) {
     const std::string context = "[[" + std::string(key) + "]] #" + std::to_string(++index);
     if (!node.is_table())
       root.fail(node, std::string(key) + ": expected [[" + std::string(key) + "]] tables");
     TableReader reader(*node.as_table(), context, root.source());
-    each(reader);
+    each(reader, index);
     reader.finish();
   }
 }
@@ -287,56 +288,87 @@ void readCollider(TableReader& r, Scene& scene) {
   }
 }
 
+// Forces, one reader per table. The table of readers is the one list of force tables: the
+// loader reads them from it, and a [circle] (no particles) refuses every one of them.
+void readGravity(TableReader& r, ParticleSystem& system) {
+  const Vec3 g = r.vector("acceleration", Vec3(0, -9.81, 0));
+  if (r.boolean("enabled", true)) system.addForce(std::make_unique<Gravity>(g));
+}
+
+void readDrag(TableReader& r, ParticleSystem& system) {
+  const double c = r.number("coefficient", 0, Range::nonNegative);
+  if (c > 0) system.addForce(std::make_unique<ViscousDrag>(c));
+}
+
+void readBuoyancy(TableReader& r, ParticleSystem& system) {
+  const Vec3 lift = r.requiredVector("acceleration");
+  system.addForce(std::make_unique<Gravity>(lift, "buoyancy"));
+}
+
+void readTurbulence(TableReader& r, ParticleSystem& system) {
+  const double speed = r.requiredNumber("speed", Range::nonNegative);
+  const double scale = r.number("scale", 0.5, Range::positive);
+  const double coefficient = r.number("coefficient", 0.01, Range::nonNegative);
+  const int modes = r.whole("modes", 8, 1, 256);
+  const double period = r.number("period", 2, Range::positive);
+  const int seed = r.whole("seed", 1, 0);
+  system.addForce(std::make_unique<Turbulence>(
+      CurlNoise(speed, scale, modes, period, static_cast<unsigned>(seed)), coefficient));
+}
+
+void readWind(TableReader& r, ParticleSystem& system) {
+  WindField wind;
+  wind.velocity = r.vector("velocity", wind.velocity);
+  wind.gustAmplitude = r.number("gust_amplitude", wind.gustAmplitude, Range::nonNegative);
+  wind.gustPeriod = r.number("gust_period", wind.gustPeriod, Range::positive);
+  wind.gustWavelength = r.number("gust_wavelength", wind.gustWavelength, Range::positive);
+  Aerodynamics::Coefficients c;
+  c.density = r.number("density", c.density, Range::positive);
+  c.drag = r.number("drag_coefficient", c.drag, Range::nonNegative);
+  c.lift = r.number("lift_coefficient", c.lift, Range::nonNegative);
+  if (system.triangles().empty()) {
+    r.failHere("acts on cloth triangles, but the scene has no [[cloth]]");
+  }
+  system.addForce(std::make_unique<Aerodynamics>(system.triangles(), wind, c));
+}
+
+/// What the arrays of tables ([[string]], ..., [[collider]]) add, in the order they are read;
+/// `index` counts the tables of one array from 1 (an emitter's default seed).
+struct BodyReader {
+  const char* table;
+  void (*read)(TableReader&, Scene&, ParticleSystem&, unsigned index);
+};
+
+constexpr BodyReader kBodyReaders[] = {
+    {"string", [](TableReader& r, Scene&, ParticleSystem& p, unsigned) { readString(r, p); }},
+    {"pendulum", [](TableReader& r, Scene&, ParticleSystem& p, unsigned) { readPendulum(r, p); }},
+    {"cloth", [](TableReader& r, Scene&, ParticleSystem& p, unsigned) { readCloth(r, p); }},
+    {"points", [](TableReader& r, Scene&, ParticleSystem& p, unsigned) { readPoints(r, p); }},
+    {"emitter",
+     [](TableReader& r, Scene& s, ParticleSystem&, unsigned i) { readEmitter(r, s, i); }},
+    {"collider", [](TableReader& r, Scene& s, ParticleSystem&, unsigned) { readCollider(r, s); }},
+};
+
+struct ForceReader {
+  const char* table;
+  void (*read)(TableReader&, ParticleSystem&);
+};
+
+/// In the order the forces are added. Gravity is on unless [gravity] says otherwise.
+constexpr ForceReader kForceReaders[] = {
+    {"gravity", readGravity},       {"drag", readDrag}, {"buoyancy", readBuoyancy},
+    {"turbulence", readTurbulence}, {"wind", readWind},
+};
+
 void readForces(TableReader& root, ParticleSystem& system) {
-  Vec3 g(0, -9.81, 0);
-  bool gravity = true;
-  if (const toml::table* t = root.table("gravity")) {
-    TableReader r(*t, "[gravity]", root.source());
-    g = r.vector("acceleration", g);
-    gravity = r.boolean("enabled", true);
-    r.finish();
-  }
-  if (gravity) system.addForce(std::make_unique<Gravity>(g));
-  if (const toml::table* t = root.table("drag")) {
-    TableReader r(*t, "[drag]", root.source());
-    const double c = r.number("coefficient", 0, Range::nonNegative);
-    r.finish();
-    if (c > 0) system.addForce(std::make_unique<ViscousDrag>(c));
-  }
-  if (const toml::table* t = root.table("buoyancy")) {
-    TableReader r(*t, "[buoyancy]", root.source());
-    const Vec3 lift = r.requiredVector("acceleration");
-    r.finish();
-    system.addForce(std::make_unique<Gravity>(lift, "buoyancy"));
-  }
-  if (const toml::table* t = root.table("turbulence")) {
-    TableReader r(*t, "[turbulence]", root.source());
-    const double speed = r.requiredNumber("speed", Range::nonNegative);
-    const double scale = r.number("scale", 0.5, Range::positive);
-    const double coefficient = r.number("coefficient", 0.01, Range::nonNegative);
-    const int modes = r.whole("modes", 8, 1, 256);
-    const double period = r.number("period", 2, Range::positive);
-    const int seed = r.whole("seed", 1, 0);
-    r.finish();
-    system.addForce(std::make_unique<Turbulence>(
-        CurlNoise(speed, scale, modes, period, static_cast<unsigned>(seed)), coefficient));
-  }
-  if (const toml::table* t = root.table("wind")) {
-    TableReader r(*t, "[wind]", root.source());
-    WindField wind;
-    wind.velocity = r.vector("velocity", wind.velocity);
-    wind.gustAmplitude = r.number("gust_amplitude", wind.gustAmplitude, Range::nonNegative);
-    wind.gustPeriod = r.number("gust_period", wind.gustPeriod, Range::positive);
-    wind.gustWavelength = r.number("gust_wavelength", wind.gustWavelength, Range::positive);
-    Aerodynamics::Coefficients c;
-    c.density = r.number("density", c.density, Range::positive);
-    c.drag = r.number("drag_coefficient", c.drag, Range::nonNegative);
-    c.lift = r.number("lift_coefficient", c.lift, Range::nonNegative);
-    r.finish();
-    if (system.triangles().empty()) {
-      r.failHere("acts on cloth triangles, but the scene has no [[cloth]]");
+  for (const ForceReader& force : kForceReaders) {
+    if (const toml::table* t = root.table(force.table)) {
+      TableReader r(*t, std::string("[").append(force.table).append("]"), root.source());
+      force.read(r, system);
+      r.finish();
+    } else if (std::string_view(force.table) == "gravity") {
+      system.addForce(std::make_unique<Gravity>(Vec3(0, -9.81, 0)));
     }
-    system.addForce(std::make_unique<Aerodynamics>(system.triangles(), wind, c));
   }
 }
 
@@ -351,11 +383,15 @@ Scene build(const toml::table& document, const std::string& source) {
     TableReader r(*t, "[circle]", source);
     const double radius = r.number("radius", 1, Range::positive);
     r.finish();
-    for (const char* other : {"string", "pendulum", "cloth", "points", "emitter", "collider",
-                              "gravity", "drag", "wind", "buoyancy", "turbulence"}) {
+    std::vector<std::string_view> others;
+    for (const BodyReader& body : kBodyReaders)
+      others.push_back(body.table);
+    for (const ForceReader& force : kForceReaders)
+      others.push_back(force.table);
+    for (std::string_view other : others) {
       if (root.has(other)) {
         root.fail(*document.get(other),
-                  std::string("[circle] is not a particle system: it cannot have [") + other + "]");
+                  "[circle] is not a particle system: it cannot have [" + std::string(other) + "]");
       }
     }
     scene.system = std::make_unique<CircleSystem>(radius);
@@ -364,13 +400,10 @@ Scene build(const toml::table& document, const std::string& source) {
   }
 
   auto particles = std::make_unique<ParticleSystem>();
-  forEachTable(root, "string", [&](TableReader& r) { readString(r, *particles); });
-  forEachTable(root, "pendulum", [&](TableReader& r) { readPendulum(r, *particles); });
-  forEachTable(root, "cloth", [&](TableReader& r) { readCloth(r, *particles); });
-  forEachTable(root, "points", [&](TableReader& r) { readPoints(r, *particles); });
-  unsigned emitters = 0;
-  forEachTable(root, "emitter", [&](TableReader& r) { readEmitter(r, scene, ++emitters); });
-  forEachTable(root, "collider", [&](TableReader& r) { readCollider(r, scene); });
+  for (const BodyReader& body : kBodyReaders) {
+    forEachTable(root, body.table,
+                 [&](TableReader& r, unsigned index) { body.read(r, scene, *particles, index); });
+  }
   readForces(root, *particles);
   root.finish();
   if (particles->particleCount() == 0 && scene.emitters.empty()) {

@@ -157,10 +157,13 @@ IntegrateResult integrate(OdeSystem& system, Stepper& stepper, double t0, double
 /// Advances `system` from t0 to t1 (t1 >= t0) with `options.method`. The final state is in the
 /// system. Bad options (unknown method, dt <= 0 for a fixed-step method, tolerances <= 0 or
 /// NaN, output times out of order or outside [t0, t1], events with a fixed step) throw
-/// std::invalid_argument. A fixed-step state that becomes non-finite ends the run with status
-/// failed and the message "diverged at t = ..., step ...: try a smaller step or another
-/// integrator"; an adaptive run fails when its step falls below the resolution of t ("step
-/// size h = ... at t = ... is below the resolution of t: ...") or after maxSteps steps.
+/// std::invalid_argument. A failed run says why in r.failure and r.message: a fixed-step state
+/// that becomes non-finite (diverged: "diverged at t = ..., step ...: try a smaller step or
+/// another integrator"; the last good state is kept), an adaptive step below the resolution of
+/// t (stepTooSmall: "step size h = ... at t = ... is below the resolution of t: ..."), maxSteps
+/// steps (tooManySteps), a fixed step the method could not complete (solverFailed: the
+/// StepFailure's message). An adaptive method's StepFailure is a rejected step: it is retried
+/// with a smaller one.
 IntegrateResult integrate(OdeSystem& system, double t0, double t1, const IntegrateOptions& options);
 
 }  // namespace phase

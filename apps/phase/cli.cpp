@@ -46,6 +46,9 @@ int runCli(int argc, const char* const* argv, std::ostream& out, std::ostream& e
     if (e.get_exit_code() == 0) return app.exit(e, out, err);  // --help
     err << "phase: error: " << e.what() << " (see 'phase --help')\n";
     return kExitUsage;
+  } catch (const UsageError& e) {  // a malformed value an option's own callback refused
+    err << "phase: error: " << e.what() << '\n';
+    return kExitUsage;
   }
 
   try {

@@ -94,6 +94,13 @@ Scene loadSimulationFor(const SimulationSettings& settings, const std::string& m
   forMethod.overrides.options = {};
   forMethod.overrides.integrator.reset();
   Scene scene = loadSimulation(forMethod);
+  for (const auto& info : stepperInfos()) {  // every value, by each method that reads it
+    try {
+      (void)makeStepper(info.name, given.only(info.options));
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(scene.source + ": " + e.what());
+    }
+  }
   MethodOptions all = scene.settings.options;
   all.merge(given);
   scene.settings.integrator = method;

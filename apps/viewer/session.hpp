@@ -5,7 +5,8 @@
 //
 // Two ways to advance, chosen by the method and the scene:
 // - step by step (fixed-step methods, and every method on a scene with colliders or emitters):
-//   steps of dt through phase::stepScene, exactly as `phase run` does for such scenes;
+//   steps of dt through phase::integrate with actBetweenSteps as its between-steps hook, exactly
+//   as `phase run` does for such scenes;
 // - error-controlled (an adaptive method on a scene where nothing acts between steps): one
 //   phase::integrate per frame interval at rtol/atol, dt unused, as `phase run` does.
 #include <deque>

@@ -39,7 +39,7 @@ std::string failureMessage(const char* method, double t, double h, int iteration
   std::snprintf(buffer, sizeof buffer,
                 "%s: Newton's method did not converge at t = %.6g (step h = %.3g): %s after %d "
                 "iteration%s (last correction %.3g, tolerance %.3g); try a smaller step, an "
-                "analytic Jacobian, a larger maxNewtonIterations, or a method without Newton "
+                "analytic Jacobian, a larger newton_iterations, or a method without Newton "
                 "iterations (rosenbrock23, rodas4, baraff_witkin)",
                 method, t, h, what, iterations, iterations == 1 ? "" : "s", correction, tolerance);
   return buffer;

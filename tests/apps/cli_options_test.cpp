@@ -93,11 +93,8 @@ TEST_F(CliOptions, ABadValueNamesTheOptionAndTheValue) {
                    {"integrator 'dopri5', option safety: expected a number > 0 and <= 1, got '2'"});
 }
 
-// DISABLED: on 06db920 `phase run string --option newton_iterations` aborts (exit 134,
-// "terminate called after throwing an instance of 'phase::cli::UsageError'"): the --option
-// callback in apps/phase/simulation_options.cpp throws UsageError from inside app.parse(), and
-// runCli catches only CLI::ParseError there. Enable once fixed.
-TEST_F(CliOptions, DISABLED_AMalformedAssignmentIsAUsageError) {
+// A malformed --option is refused while the command line is parsed, as one line.
+TEST_F(CliOptions, AMalformedAssignmentIsAUsageError) {
   expectUsageError("run string --option newton_iterations", {"--option expects name=value"});
   expectUsageError("run string --option =3", {"--option expects name=value, got '=3'"});
 }
@@ -204,15 +201,8 @@ TEST_F(CliOptions, CompareRefusesAnOptionNoMethodHas) {
                    {"--option nosuch: no integrator has this option"}, false);
 }
 
-// Options for backward_euler that make it fail: one Newton iteration cannot converge on a stiff
-// string at this step (the default, 20, does). Whether a run fails shows whether they applied.
-// DISABLED: on 06db920 a bad value is not checked before compare runs. With
-// --option newton_iterations=0 the implicit methods' rows say "skipped: integrator
-// 'backward_euler', option newton_iterations: ..." and compare exits 0 (runScene's
-// std::invalid_argument is caught as "a method this system cannot run"); with --option safety=0
-// it exits 2 only because the reference run (dop853) throws, without the "built-in string: "
-// prefix. Enable once compare checks each method's options before any work.
-TEST_F(CliOptions, DISABLED_CompareRefusesABadValue) {
+// compare checks every value, by each method that reads it, before any run.
+TEST_F(CliOptions, CompareRefusesABadValue) {
   expectUsageError("compare string --option newton_iterations=0 --duration 0.2",
                    {"built-in string: integrator 'backward_euler', option newton_iterations: "
                     "expected a whole number >= 1, got '0'"},
@@ -221,6 +211,8 @@ TEST_F(CliOptions, DISABLED_CompareRefusesABadValue) {
                    {"option safety: expected a number > 0 and <= 1, got '0'"}, false);
 }
 
+// Options for backward_euler that make it fail: one Newton iteration cannot converge on a stiff
+// string at this step (the default, 20, does). Whether a run fails shows whether they applied.
 const char* kOneNewtonIteration = R"([simulation]
 integrator = "backward_euler"
 dt = 0.01

@@ -16,7 +16,8 @@ int main() {
   options.rtol = 1e-10;
   options.atol = 1e-12;
   const auto result = phase::integrate(circle, 0.0, 1.0, options);
-  const double error = std::hypot(circle.state()[0] - std::cos(1.0), circle.state()[1] - std::sin(1.0));
+  const double error =
+      std::hypot(circle.state()[0] - std::cos(1.0), circle.state()[1] - std::sin(1.0));
   std::printf("phase::ode alone: circle error %.3g after %llu steps\n", error,
               static_cast<unsigned long long>(result.stats.steps));
   return result.ok() && error < 1e-8 ? 0 : 1;

@@ -3,4 +3,6 @@
 #include <phase/ode/stepper.hpp>
 #include <phase/particles/particle_system.hpp>
 
-int layeringProbe() { return 0; }
+int layeringProbe() {
+  return 0;
+}

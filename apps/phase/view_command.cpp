@@ -34,11 +34,7 @@ int ViewCommand::run(std::ostream& out) {
   const SimulationSettings settings = simulation_;
   options.build = [settings] { return loadSimulation(settings); };
   options.systemName = scene.source;
-  options.integrator = scene.settings.integrator;
-  options.methodOptions = scene.settings.options;
-  options.dt = scene.settings.dt;
-  options.rtol = scene.settings.rtol;
-  options.atol = scene.settings.atol;
+  options.settings = scene.settings;
   options.width = width_;
   options.height = height_;
   options.frames = frames_;

@@ -27,15 +27,9 @@ struct EnergySample {
   float kinetic, potential, total;
 };
 
-/// How the session advances: the settings the panel changes.
-struct SessionSettings {
-  std::string integrator{kDefaultIntegrator};
-  double dt = 1e-3;
-  double rtol = 1e-6;
-  double atol = 1e-9;
-  /// For every integrator chosen: those of these settings it has (see StepperInfo::options).
-  MethodOptions options;
-};
+/// How the session advances: the scene's run settings (integrator, its options, dt, rtol, atol),
+/// which the panel changes; the same type as everywhere else, so nothing is copied field by field.
+using SessionSettings = SceneSettings;
 
 class Session {
  public:

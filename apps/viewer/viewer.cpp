@@ -139,8 +139,7 @@ class ViewerLoop {
         out_(out),
         window_(options.width, options.height, "phase view: " + options.systemName),
         gui_(window_.handle),
-        session_(options.build, {options.integrator, options.dt, options.rtol, options.atol,
-                                 options.methodOptions}),
+        session_(options.build, options.settings),
         script_(parseViewScript(options.script)) {
     render::Scene first = render::sceneOf(session_.system(), session_.state());
     render::addColliders(session_.scene(), 0, first);

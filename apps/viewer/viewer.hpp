@@ -16,13 +16,10 @@ struct ViewerOptions {
   /// Makes the scene afresh: at the start and on every reset.
   std::function<Scene()> build;
   std::string systemName;
-  std::string integrator{kDefaultIntegrator};
-  /// Settings for the integrators (--option, [simulation.options]); each integrator chosen in
-  /// the window takes those it has.
-  MethodOptions methodOptions;
-  double dt = 1e-3;
-  double rtol = 1e-6;  ///< tolerances of adaptive methods
-  double atol = 1e-9;
+  /// The run settings the window starts with (the scene's, with the command line's over them):
+  /// integrator, its options (each integrator chosen in the window takes those it has), dt,
+  /// rtol, atol.
+  SceneSettings settings;
   int width = 1280;
   int height = 720;
   /// Scripted mode: stop after this many frames (0: run until the window is closed), each

@@ -13,12 +13,21 @@
 namespace phase::viewer {
 namespace {
 
+SceneSettings runSettings(const std::string& integrator, double dt, double rtol, double atol) {
+  SceneSettings s;
+  s.integrator = integrator;
+  s.dt = dt;
+  s.rtol = rtol;
+  s.atol = atol;
+  return s;
+}
+
 Session::Factory sceneFile(const std::string& name) {
   return [name] { return loadScene(std::string(PHASE_SOURCE_DIR) + "/scenes/" + name); };
 }
 
 TEST(Session, TheClothSettlesOnTheBallInsteadOfFallingThrough) {
-  Session session(sceneFile("cloth-on-sphere.toml"), {"rk4", 2e-3, 1e-6, 1e-9, {}});
+  Session session(sceneFile("cloth-on-sphere.toml"), runSettings("rk4", 2e-3, 1e-6, 1e-9));
   EXPECT_FALSE(session.errorControlled());
   session.advance(1.0, 100000);
   ASSERT_TRUE(session.divergence.empty()) << session.divergence;
@@ -33,7 +42,7 @@ TEST(Session, TheClothSettlesOnTheBallInsteadOfFallingThrough) {
 TEST(Session, AMethodThatCannotRunHereStopsTheRunNotTheWindow) {
   // The viewer adds a cursor spring without a force Jacobian, so baraff_witkin refuses every
   // scene; the session says why, keeps its state, and runs on with the next method chosen.
-  Session session(sceneFile("cloth-on-sphere.toml"), {"rk4", 2e-3, 1e-6, 1e-9, {}});
+  Session session(sceneFile("cloth-on-sphere.toml"), runSettings("rk4", 2e-3, 1e-6, 1e-9));
   session.advance(0.1, 1000);
   const std::vector<double> before(session.state().begin(), session.state().end());
   const double t = session.t;
@@ -50,7 +59,7 @@ TEST(Session, AMethodThatCannotRunHereStopsTheRunNotTheWindow) {
 }
 
 TEST(Session, TheWindSwitchActsOnTheScenesOwnWind) {
-  Session session(sceneFile("flag.toml"), {"rk4", 1e-3, 1e-6, 1e-9, {}});
+  Session session(sceneFile("flag.toml"), runSettings("rk4", 1e-3, 1e-6, 1e-9));
   const auto& forces = session.scene().particles->forces();
   const auto* air = dynamic_cast<const Aerodynamics*>(forces[forces.size() - 2].get());
   ASSERT_NE(air, nullptr) << "no viewer wind is added beside the scene's: the cursor comes last";
@@ -66,7 +75,7 @@ TEST(Session, AdaptiveMethodsFollowTheirTolerancesWhereNothingActsBetweenSteps) 
   const auto string = [] { return builtinScene("string"); };
   std::uint64_t steps[2];
   for (int k = 0; k < 2; ++k) {
-    Session session(string, {"dopri5", 1e-3, k == 0 ? 1e-3 : 1e-8, 1e-8, {}});
+    Session session(string, runSettings("dopri5", 1e-3, k == 0 ? 1e-3 : 1e-8, 1e-8));
     EXPECT_TRUE(session.errorControlled());
     for (int frame = 0; frame < 30; ++frame)
       session.advance(1.0 / 60, 20000);
@@ -74,7 +83,7 @@ TEST(Session, AdaptiveMethodsFollowTheirTolerancesWhereNothingActsBetweenSteps) 
     steps[k] = session.steps;
   }
   EXPECT_GT(steps[1], 3 * steps[0]);
-  Session withColliders(sceneFile("cloth-on-sphere.toml"), {"dopri5", 5e-3, 1e-3, 1e-3, {}});
+  Session withColliders(sceneFile("cloth-on-sphere.toml"), runSettings("dopri5", 5e-3, 1e-3, 1e-3));
   EXPECT_FALSE(withColliders.errorControlled());
   withColliders.advance(0.1, 1000);
   EXPECT_EQ(withColliders.steps, 20u);  // fixed steps of dt

@@ -96,6 +96,10 @@ double maxError(const Trajectory& t, const Trajectory& ref) {
 
 int compareCommand(const SimulationSettings& settings, std::ostream& out,
                    const std::string& plotsDir) {
+  if (settings.overrides.integrator) {
+    throw UsageError(
+        "compare runs every integrator: --integrator does not apply (use 'phase run')");
+  }
   const Scene scene = loadSimulationFor(
       settings, std::string(kDefaultIntegrator));  // report a bad input before any work
   const ComparePlots plots(settings, plotsDir);

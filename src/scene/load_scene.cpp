@@ -68,8 +68,8 @@ void readSimulation(TableReader& root, Scene& scene) {
   s.duration = r.number("duration", s.duration, Range::nonNegative);
   s.fps = r.number("fps", s.fps, Range::positive);
   if (const toml::table* options = r.table("options")) {
-    // The integrator's own settings: any value as text, checked by makeStepper, which knows
-    // the method's names and ranges.
+    // The integrator's own settings: any value as text, each checked by makeStepper, which
+    // knows the method's names and ranges, so that an error points at its own line.
     for (const auto& [key, value] : *options) {
       std::string text;
       if (const auto* v = value.as_string()) {
@@ -83,12 +83,13 @@ void readSimulation(TableReader& root, Scene& scene) {
       } else {
         r.fail(value, "options." + std::string(key.str()) + ": expected a number, text or boolean");
       }
-      s.options.set(std::string(key.str()), text);
-    }
-    try {
-      (void)makeStepper(s.integrator, s.options);
-    } catch (const std::invalid_argument& e) {
-      r.fail(*options, std::string("options: ") + e.what());
+      const std::string name(key.str());
+      try {
+        (void)makeStepper(s.integrator, MethodOptions().set(name, text));
+      } catch (const std::invalid_argument& e) {
+        r.fail(value, "options." + name + ": " + e.what());
+      }
+      s.options.set(name, text);
     }
   }
   r.finish();

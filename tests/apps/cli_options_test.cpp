@@ -202,6 +202,11 @@ TEST_F(CliOptions, CompareRefusesAnOptionNoMethodHas) {
 }
 
 // compare checks every value, by each method that reads it, before any run.
+TEST_F(CliOptions, CompareRefusesAnIntegrator) {
+  expectUsageError("compare string --integrator rk4 --duration 0.2",
+                   {"compare runs every integrator: --integrator does not apply"}, false);
+}
+
 TEST_F(CliOptions, CompareRefusesABadValue) {
   expectUsageError("compare string --option newton_iterations=0 --duration 0.2",
                    {"built-in string: integrator 'backward_euler', option newton_iterations: "

@@ -147,50 +147,6 @@ TEST(MethodOptionsScene, OneNewtonIterationFailsWhereTheDefaultSucceeds) {
   EXPECT_LT(bad.t, good.t);
 }
 
-// The error files under tests/scene/errors that are about [simulation.options] (the command
-// line test runs every file there too).
-struct OptionErrorCase {
-  const char* file;
-  std::uint32_t line, column;
-  const char* message;
-};
-
-const OptionErrorCase kOptionErrors[] = {
-    {"unknown-option.toml", 5, 1,
-     "[simulation] options: integrator 'backward_euler' has no option 'newton_iteration'; its "
-     "options: "},
-    {"negative-newton-tolerance.toml", 4, 1,
-     "[simulation] options: integrator 'backward_euler', option newton_tolerance: expected a "
-     "number > 0, got '-1'"},
-    {"unknown-preconditioner.toml", 4, 1,
-     "[simulation] options: integrator 'baraff_witkin', option preconditioner: expected one of "
-     "diagonal, block_diagonal, symmetric_gauss_seidel, got 'bogus'"},
-    {"option-array.toml", 5, 18,
-     "[simulation] options.preconditioner: expected a number, text or boolean"},
-    {"option-for-another-integrator.toml", 4, 1,
-     "[simulation] options: integrator 'rk4' has no option 'newton_iterations'; its options: "
-     "none"},
-};
-
-TEST(MethodOptionsScene, EachMalformedOptionsFileIsALocatedError) {
-  for (const OptionErrorCase& c : kOptionErrors) {
-    SCOPED_TRACE(c.file);
-    const std::string path = std::string(PHASE_SCENE_ERRORS_DIR) + "/" + c.file;
-    try {
-      (void)loadScene(path);
-      ADD_FAILURE() << "no error";
-    } catch (const SceneError& e) {
-      EXPECT_EQ(e.source(), path);
-      EXPECT_EQ(e.line(), c.line);
-      EXPECT_EQ(e.column(), c.column);
-      const std::string prefix =
-          path + ":" + std::to_string(c.line) + ":" + std::to_string(c.column) + ": ";
-      EXPECT_EQ(std::string(e.what()).rfind(prefix, 0), 0u) << e.what();
-      EXPECT_TRUE(contains(e.what(), c.message)) << e.what();
-    }
-  }
-}
-
 TEST(MethodOptionsScene, AnUnknownOptionListsTheValidOnesWithTheirDefaults) {
   const std::string text =
       "[simulation]\nintegrator = \"backward_euler\"\n\n"
@@ -199,10 +155,10 @@ TEST(MethodOptionsScene, AnUnknownOptionListsTheValidOnesWithTheirDefaults) {
     (void)parseScene(text, "typo.toml");
     FAIL() << "no error";
   } catch (const SceneError& e) {
-    EXPECT_EQ(e.line(), 4u);  // the [simulation.options] header
-    EXPECT_EQ(e.column(), 1u);
+    EXPECT_EQ(e.line(), 5u);  // the misspelt option's value
+    EXPECT_EQ(e.column(), 20u);
     const std::string what = e.what();
-    EXPECT_EQ(what.rfind("typo.toml:4:1: ", 0), 0u) << what;
+    EXPECT_EQ(what.rfind("typo.toml:5:20: [simulation] options.newton_iteration: ", 0), 0u) << what;
     // Every option of the method, each with its default as the registry declares it.
     for (const MethodOptionSpec& spec : stepperInfo("backward_euler").options) {
       EXPECT_TRUE(contains(what, spec.name + " (default " + spec.defaultValue + ")"))
@@ -214,9 +170,9 @@ TEST(MethodOptionsScene, AnUnknownOptionListsTheValidOnesWithTheirDefaults) {
 }
 
 TEST(MethodOptionsScene, BadValuesAreLocatedErrors) {
-  // The options table starts on line 3; a value that is not a value is located itself (line 4).
+  // Every mistake is located at the option's value, on line 4.
   const auto problem = [](const std::string& integrator, const std::string& option,
-                          std::uint32_t line = 3) {
+                          std::uint32_t line = 4) {
     try {
       (void)parseScene("[simulation]\nintegrator = \"" + integrator + "\"\n[simulation.options]\n" +
                            option + "\n[[cloth]]\nrows = 3\n",
@@ -248,7 +204,7 @@ TEST(MethodOptionsScene, BadValuesAreLocatedErrors) {
   EXPECT_TRUE(
       contains(problem("dopri5", "controller = \"fuzzy\""), "option controller: expected one of"));
   // A table or an array is not a value.
-  EXPECT_TRUE(contains(problem("baraff_witkin", "preconditioner = { kind = \"diagonal\" }", 4),
+  EXPECT_TRUE(contains(problem("baraff_witkin", "preconditioner = { kind = \"diagonal\" }"),
                        "options.preconditioner: expected a number, text or boolean"));
 }
 

@@ -30,6 +30,21 @@ const Case kCases[] = {
     {"unknown-collider.toml", 1, 1, "type: expected \"plane\" or \"sphere\", got \"cube\""},
     {"short-vector.toml", 2, 10, "origin: expected an array of 3 numbers"},
     {"no-particles.toml", 0, 0, "the scene has no particles"},
+    // [simulation.options]: each value is checked by the integrator it is for, where it stands.
+    {"unknown-option.toml", 6, 20,
+     "[simulation] options.newton_iteration: integrator 'backward_euler' has no option "
+     "'newton_iteration'; its options: "},
+    {"negative-newton-tolerance.toml", 5, 20,
+     "[simulation] options.newton_tolerance: integrator 'backward_euler', option "
+     "newton_tolerance: expected a number > 0, got '-1'"},
+    {"unknown-preconditioner.toml", 5, 18,
+     "[simulation] options.preconditioner: integrator 'baraff_witkin', option preconditioner: "
+     "expected one of diagonal, block_diagonal, symmetric_gauss_seidel, got 'bogus'"},
+    {"option-array.toml", 5, 18,
+     "[simulation] options.preconditioner: expected a number, text or boolean"},
+    {"option-for-another-integrator.toml", 5, 21,
+     "[simulation] options.newton_iterations: integrator 'rk4' has no option "
+     "'newton_iterations'; its options: none"},
 };
 
 TEST(SceneErrors, EachMalformedFileNamesFileLineColumnAndProblem) {

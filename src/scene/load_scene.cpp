@@ -173,7 +173,8 @@ void readCloth(TableReader& r, ParticleSystem& system) {
   if (const toml::array* pins = r.array("pinned")) {
     const std::size_t count = static_cast<std::size_t>(o.rows * o.columns);
     for (const toml::node& n : *pins) {
-      const auto i = n.value<std::int64_t>();
+      // Only an integer is read as one: toml++ would convert a float, out of range for 1e39.
+      const auto i = n.is_integer() ? n.value<std::int64_t>() : std::nullopt;
       if (!n.is_integer() || !i || *i < 0 || static_cast<std::size_t>(*i) >= count) {
         r.fail(n, "pinned: index past the last particle (the cloth has " + std::to_string(count) +
                       " particles, indices 0.." + std::to_string(count - 1) + ")");
@@ -218,7 +219,8 @@ void readPoints(TableReader& r, ParticleSystem& system) {
   }
   if (const toml::array* pins = r.array("pinned")) {
     for (const toml::node& n : *pins) {
-      const auto i = n.value<std::int64_t>();
+      // Only an integer is read as one: toml++ would convert a float, out of range for 1e39.
+      const auto i = n.is_integer() ? n.value<std::int64_t>() : std::nullopt;
       if (!n.is_integer() || !i || *i < 0 || static_cast<std::size_t>(*i) >= positions->size()) {
         r.fail(n, "pinned: index past the last point (" + std::to_string(positions->size()) +
                       " points)");

@@ -100,8 +100,9 @@ double TableReader::requiredNumber(std::string_view key, Range range) {
 int TableReader::whole(std::string_view key, int fallback, int least, int most) {
   const toml::node* node = find(key);
   if (!node) return fallback;
-  const auto value = node->value<std::int64_t>();
-  if (!node->is_integer() || !value || *value < least || *value > most) {
+  // Only an integer is read as one: toml++ would convert a float, out of range for 1e39.
+  const auto value = node->is_integer() ? node->value<std::int64_t>() : std::nullopt;
+  if (!value || *value < least || *value > most) {
     fail(*node, std::string(key) + ": expected a whole number >= " + std::to_string(least) +
                     (most < 1'000'000 ? " and <= " + std::to_string(most) : std::string()) +
                     ", got " + show(*node));

@@ -30,6 +30,7 @@ const Case kCases[] = {
     {"unknown-collider.toml", 1, 1, "type: expected \"plane\" or \"sphere\", got \"cube\""},
     {"short-vector.toml", 2, 10, "origin: expected an array of 3 numbers"},
     {"no-particles.toml", 0, 0, "the scene has no particles"},
+    {"huge-float-count.toml", 4, 11, "columns: expected a whole number >= 2"},
     // [simulation.options]: each value is checked by the integrator it is for, where it stands.
     {"unknown-option.toml", 6, 20,
      "[simulation] options.newton_iteration: integrator 'backward_euler' has no option "

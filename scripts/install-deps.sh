@@ -2,7 +2,8 @@
 # Installs the Debian 12 packages that one purpose needs, skipping those already there:
 #
 #   install-deps.sh demo    build the library and the command line, run and render the demo
-#   install-deps.sh test    demo + what the tests add (GoogleTest, Xvfb, gnuplot, xmllint)
+#   install-deps.sh test    demo + what the tests add (GoogleTest, Xvfb, xdotool, gnuplot,
+#                           and the readers of our exports: xmllint, VTK, meshio, NumPy, OpenVDB)
 #   install-deps.sh bench   demo + the benchmarks and their peers (Google Benchmark,
 #                           Boost.Odeint, SUNDIALS: the peers pull in MPI, HDF5 and Fortran)
 #   install-deps.sh fuzz    demo + clang and its libFuzzer runtime
@@ -16,16 +17,21 @@ set -euo pipefail
 # Build and run: compiler, CMake, the library's own dependencies (Eigen; toml++ for scenes;
 # CLI11 and fmt for the command line), and what the command line links to see a simulation:
 # OpenGL through glvnd (libOpenGL and EGL) with Mesa's software rasteriser (no GPU, no display
-# needed), GLFW and Dear ImGui for the viewer, stb for PNG, ffmpeg for video.
+# needed), GLFW and Dear ImGui for the viewer, stb for PNG, ffmpeg for video, OpenVDB for
+# smoke volumes (`--format vdb`; the build leaves it out with a clear message when absent).
 demo=(
   build-essential cmake pkg-config
   libeigen3-dev libtomlplusplus-dev libcli11-dev libfmt-dev
   libgl-dev libopengl-dev libegl-dev libegl-mesa0 libgl1-mesa-dri
-  libglfw3-dev libimgui-dev libstb-dev ffmpeg
+  libglfw3-dev libimgui-dev libstb-dev ffmpeg libopenvdb-dev
 )
-# The tests: GoogleTest, an X server for the viewer test, gnuplot for the plot test, xmllint
-# for the VTK export test.
-test=(libgtest-dev libgmock-dev xvfb xauth gnuplot-nox libxml2-utils)
+# The tests: GoogleTest, an X server and xdotool for the viewer tests (the mouse drag), gnuplot
+# for the plot test, and the readers users open our files with: xmllint, VTK's Python reader,
+# meshio and NumPy for the mesh, VTK and npz exports, OpenVDB's Python module for the volumes.
+test=(
+  libgtest-dev libgmock-dev xvfb xauth xdotool gnuplot-nox libxml2-utils
+  python3 python3-numpy python3-vtk9 python3-meshio python3-openvdb
+)
 # The benchmarks: Google Benchmark, and the peers measured in the same binaries.
 bench=(libbenchmark-dev libboost-dev libsundials-dev gnuplot-nox)
 fuzz=(clang libclang-rt-14-dev)

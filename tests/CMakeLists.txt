@@ -64,3 +64,65 @@ add_test(NAME install_consumer
                  ${CMAKE_CURRENT_SOURCE_DIR}/consumer ${CMAKE_CURRENT_BINARY_DIR}/consumer-work
                  "${CONSUMER_FLAGS}")
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
+
+# `phase run --format obj --format vtk` read back with the tools a user has: VTK's own reader
+# and meshio (Debian: python3-vtk9, python3-meshio, python3-numpy), by readback/check_export.py.
+# Where they are missing the tests are skipped (exit 77), or fail with
+# PHASE_REQUIRE_EXPORT_READERS=ON, which is the default where the environment sets CI.
+if(PHASE_BUILD_APPS)
+  set(require_default OFF)
+  if(DEFINED ENV{CI})
+    set(require_default ON)
+  endif()
+  option(PHASE_REQUIRE_EXPORT_READERS "fail, not skip, the export read-back tests without vtk/meshio"
+         ${require_default})
+  find_package(Python3 COMPONENTS Interpreter)
+  # The first interpreter that has the readers: the one found, else Debian's (a pyenv or venv
+  # python3 on PATH usually lacks the Debian modules).
+  set(readback_python "")
+  foreach(candidate ${Python3_EXECUTABLE} /usr/bin/python3)
+    if(NOT readback_python AND EXISTS "${candidate}")
+      execute_process(COMMAND ${candidate} -c "import vtk, meshio, numpy"
+                      RESULT_VARIABLE missing OUTPUT_QUIET ERROR_QUIET)
+      if(missing EQUAL 0)
+        set(readback_python ${candidate})
+      endif()
+    endif()
+  endforeach()
+  if(NOT readback_python AND Python3_EXECUTABLE)
+    set(readback_python ${Python3_EXECUTABLE})  # the script says what is missing
+  endif()
+  if(NOT readback_python)
+    if(PHASE_REQUIRE_EXPORT_READERS)
+      message(FATAL_ERROR "the export read-back tests need python3 (PHASE_REQUIRE_EXPORT_READERS)")
+    endif()
+    message(STATUS "No python3: the export read-back tests are not registered")
+  else()
+    set(readback ${CMAKE_CURRENT_SOURCE_DIR}/apps/readback/check_export.py)
+    set(require_readers 0)
+    if(PHASE_REQUIRE_EXPORT_READERS)
+      set(require_readers 1)
+    endif()
+    set(scenes ${PROJECT_SOURCE_DIR}/scenes)
+    function(phase_readback_test name scene)
+      add_test(NAME export_readback_${name}
+               COMMAND ${readback_python} ${readback} $<TARGET_FILE:phase_cli> ${scene}
+                       ${CMAKE_CURRENT_BINARY_DIR}/readback-${name} ${ARGN})
+      set_tests_properties(export_readback_${name} PROPERTIES
+        SKIP_RETURN_CODE 77 TIMEOUT 300
+        ENVIRONMENT PHASE_REQUIRE_EXPORT_READERS=${require_readers})
+    endfunction()
+    # 20 x 20 cloth: 2 * 19 * 19 triangles, lying flat (normal +y), no free points or lines.
+    phase_readback_test(cloth_on_sphere ${scenes}/cloth-on-sphere.toml --run "--duration 0.5"
+                        --triangles 722 --free 0 --grid 20 20 --flat-normal 0 1 0)
+    # 24 x 16 hanging cloth (normal +z): 2 * 23 * 15 triangles.
+    phase_readback_test(flag ${scenes}/flag.toml --run "--duration 0.5" --triangles 690
+                        --free 0 --grid 24 16 --flat-normal 0 0 1)
+    # Emitted particles with an age (lifetime 3 s), born and expiring: the count changes.
+    phase_readback_test(smoke ${scenes}/smoke.toml --run "--duration 3.5 --fps 10" --lifetime 3)
+    # Points and springs only: 5 particles, 4 springs.
+    phase_readback_test(pendulum_chain ${scenes}/pendulum-chain.toml --run "--duration 0.5"
+                        --lines 4)
+    phase_readback_test(pendulum pendulum --run "--duration 0.5")
+  endif()
+endif()

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <span>
+
 namespace phase::cli {
 namespace {
 
@@ -13,13 +15,22 @@ void dataArray(std::string& out, const char* attributes, const Range& values, Fo
   out += "\n        </DataArray>\n";
 }
 
-const auto kTriple = [](const std::array<double, 3>& v) {
-  return fmt::format(" {:.17g} {:.17g} {:.17g}", v[0], v[1], v[2]);
-};
+std::string numbers(std::span<const double> v) {
+  std::string s;
+  for (double x : v)
+    s += fmt::format(" {}", x);
+  return s;
+}
+
+const auto kTriple = [](const std::array<double, 3>& v) { return numbers(v); };
+const auto kPair = [](const std::array<double, 2>& v) { return numbers(v); };
+const auto kNumber = [](double v) { return fmt::format(" {}", v); };
 
 /// A cell block (Verts, Lines, Polys): connectivity and the running end offset of each cell.
+/// An empty block is left out (VTK reads a missing block as no cells).
 template <std::size_t K>
 void cells(std::string& out, const char* name, const std::vector<std::array<std::uint32_t, K>>& c) {
+  if (c.empty()) return;
   out += fmt::format("      <{}>\n", name);
   dataArray(out, "type=\"Int64\" Name=\"connectivity\"", c, [](const auto& cell) {
     std::string s;
@@ -38,7 +49,13 @@ void cells(std::string& out, const char* name, const std::vector<std::array<std:
 }  // namespace
 
 std::string vtpText(const FrameData& frame) {
-  const std::size_t n = frame.positions.size();
+  std::vector<std::array<std::uint32_t, 1>> verts;
+  for (auto i : frame.freePoints)
+    verts.push_back({i});
+  std::vector<Index3> polys;
+  for (const FrameSurface& s : frame.surfaces)
+    polys.insert(polys.end(), s.triangles.begin(), s.triangles.end());
+
   std::string out =
       "<?xml version=\"1.0\"?>\n"
       "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" "
@@ -46,26 +63,29 @@ std::string vtpText(const FrameData& frame) {
   out += fmt::format(
       "    <Piece NumberOfPoints=\"{}\" NumberOfVerts=\"{}\" NumberOfLines=\"{}\" "
       "NumberOfStrips=\"0\" NumberOfPolys=\"{}\">\n",
-      n, n, frame.lines.size(), frame.triangles.size());
-  out += "      <PointData Vectors=\"velocity\">\n";
+      frame.positions.size(), verts.size(), frame.lines.size(), polys.size());
+  const bool surfaces = !frame.normals.empty();
+  out += fmt::format("      <PointData Vectors=\"velocity\"{}>\n",
+                     surfaces ? " Normals=\"Normals\" TCoords=\"uv\"" : "");
   dataArray(out, "type=\"Float64\" Name=\"velocity\" NumberOfComponents=\"3\"", frame.velocities,
             kTriple);
   if (!frame.masses.empty()) {
-    dataArray(out, "type=\"Float64\" Name=\"mass\"", frame.masses,
-              [](double m) { return fmt::format(" {:.17g}", m); });
+    dataArray(out, "type=\"Float64\" Name=\"mass\"", frame.masses, kNumber);
     dataArray(out, "type=\"UInt8\" Name=\"pinned\"", frame.pinned,
               [](std::uint8_t p) { return fmt::format(" {}", p); });
+  }
+  if (!frame.ages.empty()) dataArray(out, "type=\"Float64\" Name=\"age\"", frame.ages, kNumber);
+  if (surfaces) {
+    dataArray(out, "type=\"Float64\" Name=\"Normals\" NumberOfComponents=\"3\"", frame.normals,
+              kTriple);
+    dataArray(out, "type=\"Float64\" Name=\"uv\" NumberOfComponents=\"2\"", frame.uvs, kPair);
   }
   out += "      </PointData>\n      <Points>\n";
   dataArray(out, "type=\"Float64\" NumberOfComponents=\"3\"", frame.positions, kTriple);
   out += "      </Points>\n";
-  // Every point is also a vertex cell, so that ParaView shows particles without springs.
-  std::vector<std::array<std::uint32_t, 1>> verts(n);
-  for (std::size_t i = 0; i < n; ++i)
-    verts[i] = {static_cast<std::uint32_t>(i)};
   cells(out, "Verts", verts);
   cells(out, "Lines", frame.lines);
-  cells(out, "Polys", frame.triangles);
+  cells(out, "Polys", polys);
   out += "    </Piece>\n  </PolyData>\n</VTKFile>\n";
   return out;
 }
@@ -76,8 +96,8 @@ std::string pvdText(const std::vector<std::string>& files, const std::vector<dou
       "<VTKFile type=\"Collection\" version=\"1.0\" byte_order=\"LittleEndian\">\n"
       "  <Collection>\n";
   for (std::size_t k = 0; k < files.size(); ++k) {
-    out += fmt::format("    <DataSet timestep=\"{:.17g}\" part=\"0\" file=\"{}\"/>\n", times[k],
-                       files[k]);
+    out +=
+        fmt::format("    <DataSet timestep=\"{}\" part=\"0\" file=\"{}\"/>\n", times[k], files[k]);
   }
   out += "  </Collection>\n</VTKFile>\n";
   return out;

@@ -1,6 +1,8 @@
 #pragma once
-// VTK XML PolyData for ParaView: one .vtp per frame, ASCII, points with velocity, mass and
-// pinned as point data, springs as lines, triangles as polygons.
+// VTK XML PolyData for ParaView, one .vtp per frame (ASCII): every particle a point, in the
+// order of states.csv; free points as Verts, springs outside surfaces as Lines, the surfaces'
+// triangles as Polys; point data velocity, mass, pinned, age (emitted particles), and with
+// surfaces Normals and uv (texture coordinates). A .pvd collection lists the frames.
 #include <string>
 #include <vector>
 

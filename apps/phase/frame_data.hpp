@@ -1,26 +1,50 @@
 #pragma once
-// One frame of a system as the export formats see it: points with velocity, mass and pinned,
-// springs as lines, triangles as faces (none yet: no built-in system has a cloth).
+// One frame of a system as the export formats see it: every particle as a point with its
+// velocity, mass, pinned flag and (emitted particles) age; each surface (cloth) as a named
+// group of triangles with per-point area-weighted normals and grid uv; particles in no
+// triangle as free points; springs that do not join two particles of one surface as lines.
 #include <array>
 #include <cstdint>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "phase/particles/physical_system.hpp"
 
 namespace phase::cli {
 
+using Index3 = std::array<std::uint32_t, 3>;
+
+/// A surface of the frame: its name and its triangles (indices into FrameData::positions).
+struct FrameSurface {
+  std::string name;
+  std::vector<Index3> triangles;
+};
+
 struct FrameData {
-  std::vector<std::array<double, 3>> positions;
+  std::vector<std::array<double, 3>> positions;  ///< in the order of states.csv
   std::vector<std::array<double, 3>> velocities;
   std::vector<double> masses;        ///< empty when the system has no masses
   std::vector<std::uint8_t> pinned;  ///< empty when the system has no masses
+  /// Seconds since birth for emitted particles, t for the others (there since t = 0); empty
+  /// when no particle of the frame was emitted.
+  std::vector<double> ages;
+  std::vector<FrameSurface> surfaces;
+  /// Per point, when there are surfaces (else empty): the unit normal, the normalised sum of
+  /// the cross products (twice the area times the normal) of the triangles around it; zero
+  /// for a point in no triangle.
+  std::vector<std::array<double, 3>> normals;
+  /// Per point, when there are surfaces (else empty): its surface's uv, (0, 0) for others.
+  std::vector<std::array<double, 2>> uvs;
+  std::vector<std::uint32_t> freePoints;  ///< the points in no triangle
   std::vector<std::array<std::uint32_t, 2>> lines;
-  std::vector<std::array<std::uint32_t, 3>> triangles;
+
+  std::size_t triangleCount() const;
 };
 
-/// The frame of `system` at (t, X). A ParticleSystem gives its particles and its Springs; any
-/// other system gives a point per three coordinates, its velocity read from f(X, t).
+/// The frame of `system` at (t, X). A ParticleSystem gives its particles, surfaces (its
+/// triangles outside every Surface form one more, "mesh") and Springs; any other system gives a
+/// free point per three coordinates, its velocity read from f(X, t).
 FrameData frameData(const PhysicalSystem& system, double t, std::span<const double> X);
 
 }  // namespace phase::cli

@@ -4,32 +4,79 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <fstream>
 
 #include "errors.hpp"
 #include "export_obj.hpp"
 #include "export_vtk.hpp"
-#include "frame_data.hpp"
 
 namespace phase::cli {
 namespace fs = std::filesystem;
 namespace {
 
-void writeFile(const fs::path& path, const std::string& text) {
+/// A text file per frame, `PREFIX_00012.EXT`, and optionally an index of them at the end.
+class TextFrames final : public FrameWriter {
+ public:
+  using FrameText = std::string (*)(const FrameData&, double);
+  using IndexText = std::string (*)(const std::vector<std::string>&, const std::vector<double>&);
+  TextFrames(std::string prefix, std::string extension, FrameText text, IndexText index)
+      : prefix_(std::move(prefix)), extension_(std::move(extension)), text_(text), index_(index) {}
+
+  std::string frame(const FrameData& frame, double t, std::size_t index,
+                    const fs::path& folder) override {
+    const std::string file = fmt::format("{}_{:05d}.{}", prefix_, index, extension_);
+    writeTextFile(folder / file, text_(frame, t));
+    return file;
+  }
+  void finish(const fs::path& folder, const std::vector<std::string>& files,
+              const std::vector<double>& times) override {
+    if (index_ != nullptr) writeTextFile(folder / (prefix_ + ".pvd"), index_(files, times));
+  }
+
+ private:
+  std::string prefix_, extension_;
+  FrameText text_;
+  IndexText index_;
+};
+
+std::string vtpFrame(const FrameData& frame, double) {
+  return vtpText(frame);
+}
+
+}  // namespace
+
+void writeTextFile(const fs::path& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
   out << text;
   out.close();
   if (!out) throw RunFailure("cannot write " + path.string());
 }
 
-}  // namespace
+const std::vector<ExportFormat>& exportFormats() {
+  // A new format is a row here: its writer gets every frame's FrameData.
+  static const std::vector<ExportFormat> formats = {
+      {"vtk", "ParaView: a .vtp per frame and a .pvd collection",
+       [](const std::string& prefix) -> std::unique_ptr<FrameWriter> {
+         return std::make_unique<TextFrames>(prefix, "vtp", vtpFrame, pvdText);
+       }},
+      {"obj", "Blender, Houdini: an .obj per frame, an object per cloth",
+       [](const std::string& prefix) -> std::unique_ptr<FrameWriter> {
+         return std::make_unique<TextFrames>(prefix, "obj", objText, nullptr);
+       }},
+  };
+  return formats;
+}
 
 void addExportOptions(CLI::App& run, std::vector<std::string>& formats) {
-  run.add_option("--format", formats,
-                 "also write frames as vtk (ParaView .vtp + .pvd) or obj (OBJ sequence); "
-                 "csv is always written")
-      ->delimiter(',')
-      ->check(CLI::IsMember({"csv", "vtk", "obj"}));
+  std::vector<std::string> names = {"csv"};
+  std::string help = "also write frames as";
+  for (const ExportFormat& f : exportFormats()) {
+    names.push_back(f.name);
+    help += fmt::format(" {} ({}),", f.name, f.description);
+  }
+  help += " into DIR/FORMAT; csv is always written";
+  run.add_option("--format", formats, help)->delimiter(',')->check(CLI::IsMember(names));
 }
 
 FrameExport::FrameExport(const std::vector<std::string>& formats, const PhysicalSystem& system,
@@ -37,13 +84,18 @@ FrameExport::FrameExport(const std::vector<std::string>& formats, const Physical
     : system_(system), folder_(std::move(folder)), name_(std::move(name)) {
   for (const auto& format : formats) {
     if (format == "csv") continue;
-    if (format != "vtk" && format != "obj") throw UsageError("--format: unknown '" + format + "'");
+    const auto& table = exportFormats();
+    const auto row = std::find_if(table.begin(), table.end(),
+                                  [&](const ExportFormat& f) { return f.name == format; });
+    if (row == table.end()) throw UsageError("--format: unknown '" + format + "'");
     bool seen = false;
     for (const auto& s : sequences_)
       seen = seen || s.format == format;
     if (!seen) {
-      sequences_.push_back(
-          {format, folder_ / fmt::format(".{}.partial-{}", format, ::getpid()), {}});
+      sequences_.push_back({format,
+                            row->make(name_),
+                            folder_ / fmt::format(".{}.partial-{}", format, ::getpid()),
+                            {}});
     }
   }
 }
@@ -62,17 +114,14 @@ void FrameExport::frame(double t, std::span<const double> X) {
       fs::remove_all(s.staging);
       fs::create_directories(s.staging);
     }
-    const std::string file =
-        fmt::format("{}_{:05d}.{}", name_, times_.size(), s.format == "vtk" ? "vtp" : "obj");
-    writeFile(s.staging / file, s.format == "vtk" ? vtpText(data) : objText(data, t));
-    s.files.push_back(file);
+    s.files.push_back(s.writer->frame(data, t, times_.size(), s.staging));
   }
   times_.push_back(t);
 }
 
 void FrameExport::commit() {
   for (auto& s : sequences_) {
-    if (s.format == "vtk") writeFile(s.staging / (name_ + ".pvd"), pvdText(s.files, times_));
+    s.writer->finish(s.staging, s.files, times_);
     const fs::path target = folder_ / s.format;
     std::error_code error;
     fs::remove_all(target, error);  // the sequence of an earlier run

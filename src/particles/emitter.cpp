@@ -35,6 +35,7 @@ std::size_t Emitter::emit(ParticleSystem& system, double t0, double t1) {
     p.velocity = options_.velocity + randomInBall(options_.spread);
     p.mass = options_.mass;
     p.expiresAt = birth + options_.lifetime;
+    p.bornAt = birth;
     system.addParticle(p);
   }
   return count;

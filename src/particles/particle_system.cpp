@@ -1,6 +1,7 @@
 #include "phase/particles/particle_system.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -16,6 +17,7 @@ std::size_t ParticleSystem::addParticle(const Particle& p) {
   if (!p.position.allFinite() || !p.velocity.allFinite()) {
     throw std::invalid_argument("particle position and velocity must be finite");
   }
+  if (std::isinf(p.bornAt)) throw std::invalid_argument("particle bornAt must be finite or NaN");
   const Vec3 velocity = p.pinned ? Vec3::Zero() : p.velocity;
   state_.insert(state_.end(), {p.position.x(), p.position.y(), p.position.z(), velocity.x(),
                                velocity.y(), velocity.z()});
@@ -23,13 +25,14 @@ std::size_t ParticleSystem::addParticle(const Particle& p) {
   inverseMass_.push_back(1.0 / p.mass);
   pinned_.push_back(p.pinned ? 1 : 0);
   expiresAt_.push_back(p.expiresAt);
+  bornAt_.push_back(p.bornAt);
   return mass_.size() - 1;
 }
 
 Particle ParticleSystem::particle(std::size_t i) const {
   if (i >= particleCount()) throw std::out_of_range("particle index out of range");
   const ParticleState view(state_, mass_);
-  return {view.position(i), view.velocity(i), mass_[i], pinned_[i] != 0};
+  return {view.position(i), view.velocity(i), mass_[i], pinned_[i] != 0, expiresAt_[i], bornAt_[i]};
 }
 
 void ParticleSystem::setPinned(std::size_t i, bool pinned) {
@@ -75,6 +78,7 @@ void ParticleSystem::removeParticles(std::vector<std::size_t> indices) {
     inverseMass_[kept] = inverseMass_[i];
     pinned_[kept] = pinned_[i];
     expiresAt_[kept] = expiresAt_[i];
+    bornAt_[kept] = bornAt_[i];
     ++kept;
   }
   state_.resize(kParticleStride * kept);
@@ -82,10 +86,33 @@ void ParticleSystem::removeParticles(std::vector<std::size_t> indices) {
   inverseMass_.resize(kept);
   pinned_.resize(kept);
   expiresAt_.resize(kept);
+  bornAt_.resize(kept);
+  // survivorsBefore[k]: how many of the first k triangles remain, so that each surface's range
+  // moves with its triangles (the order of the survivors is kept).
+  std::vector<std::size_t> survivorsBefore(triangles_.size() + 1, 0);
+  for (std::size_t k = 0; k < triangles_.size(); ++k) {
+    const Triangle& tri = triangles_[k];
+    const bool gone = newIndex[tri[0]] == Force::kRemoved || newIndex[tri[1]] == Force::kRemoved ||
+                      newIndex[tri[2]] == Force::kRemoved;
+    survivorsBefore[k + 1] = survivorsBefore[k] + (gone ? 0 : 1);
+  }
   std::erase_if(triangles_, [&](const Triangle& tri) {
     return newIndex[tri[0]] == Force::kRemoved || newIndex[tri[1]] == Force::kRemoved ||
            newIndex[tri[2]] == Force::kRemoved;
   });
+  for (Surface& s : surfaces_) {
+    const std::size_t end = s.firstTriangle + s.triangleCount;
+    s.firstTriangle = survivorsBefore[s.firstTriangle];
+    s.triangleCount = survivorsBefore[end] - s.firstTriangle;
+    std::size_t k = 0;
+    for (std::size_t j = 0; j < s.particles.size(); ++j) {
+      if (newIndex[s.particles[j]] == Force::kRemoved) continue;
+      s.particles[k] = static_cast<std::uint32_t>(newIndex[s.particles[j]]);
+      s.uv[k++] = s.uv[j];
+    }
+    s.particles.resize(k);
+    s.uv.resize(k);
+  }
   for (Triangle& tri : triangles_) {
     for (auto& v : tri)
       v = static_cast<std::uint32_t>(newIndex[v]);
@@ -106,6 +133,51 @@ void ParticleSystem::addTriangle(const Triangle& triangle) {
     throw std::invalid_argument("triangle has a repeated corner");
   }
   triangles_.push_back(triangle);
+}
+
+void ParticleSystem::checkSurfaceName(const std::string& name) const {
+  const bool ok = !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+  });
+  // The name becomes an OBJ object's name, where a space or a newline would break the line.
+  if (!ok) {
+    throw std::invalid_argument("surface name '" + name +
+                                "': a name is letters, digits, '_', '-' and '.', and not empty");
+  }
+  for (const Surface& s : surfaces_) {
+    if (s.name == name) {
+      throw std::invalid_argument("surface name '" + name + "' is taken by another surface");
+    }
+  }
+}
+
+std::size_t ParticleSystem::addSurface(Surface surface) {
+  checkSurfaceName(surface.name);
+  const auto fail = [&](const std::string& what) {
+    throw std::invalid_argument("surface '" + surface.name + "': " + what);
+  };
+  if (surface.firstTriangle > triangles_.size() ||
+      surface.triangleCount > triangles_.size() - surface.firstTriangle) {
+    fail("triangles " + std::to_string(surface.firstTriangle) + ".." +
+         std::to_string(surface.firstTriangle + surface.triangleCount) + " are past the last (" +
+         std::to_string(triangles_.size()) + " triangles)");
+  }
+  if (surface.uv.size() != surface.particles.size()) {
+    fail("has " + std::to_string(surface.particles.size()) + " particles but " +
+         std::to_string(surface.uv.size()) + " uv pairs");
+  }
+  std::vector<bool> seen(particleCount(), false);
+  for (std::size_t k = 0; k < surface.particles.size(); ++k) {
+    const std::uint32_t i = surface.particles[k];
+    if (i >= particleCount()) fail("names particle " + std::to_string(i) + ", past the last");
+    if (seen[i]) fail("names particle " + std::to_string(i) + " twice");
+    seen[i] = true;
+    for (double c : surface.uv[k]) {
+      if (!(c >= 0 && c <= 1)) fail("uv " + formatNumber(c) + " is outside [0, 1]");
+    }
+  }
+  surfaces_.push_back(std::move(surface));
+  return surfaces_.size() - 1;
 }
 
 void ParticleSystem::addForceImpl(std::unique_ptr<Force> force) {

@@ -162,6 +162,7 @@ void readCloth(TableReader& r, ParticleSystem& system) {
     r.failHere("orientation: expected \"vertical\" or \"horizontal\", got \"" + o.orientation +
                "\"");
   }
+  o.name = r.text("name", o.name);  // its object in OBJ exports
   o.pin = r.text("pin", o.pin);
   if (o.pin != "none" && o.pin != "top-edge" && o.pin != "top-corners" && o.pin != "corners" &&
       o.pin != "left-edge") {

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "phase/ode/second_order_system.hpp"
@@ -29,10 +30,24 @@ struct Particle {
   bool pinned = false;           ///< a pinned particle never moves
   /// Simulated time (s) at which the particle is removed by removeExpired(); never by default.
   double expiresAt = std::numeric_limits<double>::infinity();
+  /// Simulated time (s) at which an emitter made the particle; NaN for one that was not
+  /// emitted (present from the start). Exports give emitted particles an age from it.
+  double bornAt = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Three particle indices of a surface triangle (cloth), counter-clockwise seen from its front.
 using Triangle = std::array<std::uint32_t, 3>;
+
+/// A named surface made of particles (a cloth), for exports that keep surfaces apart: its
+/// triangles are triangles()[firstTriangle, firstTriangle + triangleCount), and each of its
+/// particles has texture coordinates (u, v) in [0, 1] (a cloth's column and row, scaled).
+struct Surface {
+  std::string name;  ///< unique in the system; letters, digits, '_', '-', '.'
+  std::size_t firstTriangle = 0;
+  std::size_t triangleCount = 0;
+  std::vector<std::uint32_t> particles;   ///< the particles the surface is made of
+  std::vector<std::array<double, 2>> uv;  ///< uv[k] belongs to particles[k]
+};
 
 class ParticleSystem : public PhysicalSystem, public MechanicalSystem {
  public:
@@ -75,6 +90,20 @@ class ParticleSystem : public PhysicalSystem, public MechanicalSystem {
   void addTriangle(const Triangle& triangle);
   const std::vector<Triangle>& triangles() const { return triangles_; }
 
+  /// Names a range of triangles and their particles as one surface and returns its index.
+  /// Throws std::invalid_argument for a name that is empty, taken or has other characters than
+  /// letters, digits, '_', '-', '.', a triangle range past triangles(), a particle that does
+  /// not exist or appears twice, a uv outside [0, 1] or a uv list of another length.
+  std::size_t addSurface(Surface surface);
+  /// Throws addSurface's std::invalid_argument when `name` cannot name a new surface.
+  void checkSurfaceName(const std::string& name) const;
+  /// The surfaces in the order they were added. Removing particles drops them from their
+  /// surface with their uv, and the triangle ranges follow the triangles that remain.
+  const std::vector<Surface>& surfaces() const { return surfaces_; }
+
+  /// When an emitter made particle i (Particle::bornAt), NaN for one that was not emitted.
+  double bornAt(std::size_t i) const { return bornAt_[i]; }
+
   std::size_t dimension() const override { return state_.size(); }
   void getState(std::span<double> X) const override;
   void setState(std::span<const double> X) override;
@@ -106,7 +135,9 @@ class ParticleSystem : public PhysicalSystem, public MechanicalSystem {
   std::vector<double> inverseMass_;
   std::vector<std::uint8_t> pinned_;
   std::vector<double> expiresAt_;
+  std::vector<double> bornAt_;
   std::vector<Triangle> triangles_;
+  std::vector<Surface> surfaces_;
   std::vector<std::unique_ptr<Force>> forces_;
 };
 

@@ -43,6 +43,11 @@ std::size_t addCloth(ParticleSystem& system, const ClothOptions& o) {
   check(o.mass > 0 && std::isfinite(o.mass), "mass must be positive");
   check(o.orientation == "vertical" || o.orientation == "horizontal",
         "orientation must be \"vertical\" or \"horizontal\", got \"" + o.orientation + "\"");
+  const std::string name = !o.name.empty() ? o.name
+                           : system.surfaces().empty()
+                               ? std::string("cloth")
+                               : "cloth_" + std::to_string(system.surfaces().size() + 1);
+  system.checkSurfaceName(name);
   const std::size_t count = static_cast<std::size_t>(o.rows * o.columns);
   std::vector<bool> pinned(count, false);
   for (std::size_t i : clothPinSet(o))
@@ -88,6 +93,16 @@ std::size_t addCloth(ParticleSystem& system, const ClothOptions& o) {
   }
   system.addForce(std::move(springs));
 
+  Surface surface;
+  surface.name = name;
+  surface.firstTriangle = system.triangles().size();
+  for (int r = 0; r < o.rows; ++r) {
+    for (int c = 0; c < o.columns; ++c) {
+      surface.particles.push_back(static_cast<std::uint32_t>(first + clothIndex(o, r, c)));
+      surface.uv.push_back(
+          {static_cast<double>(c) / (o.columns - 1), static_cast<double>(r) / (o.rows - 1)});
+    }
+  }
   // Two triangles per grid cell, wound counter-clockwise seen from +z (vertical) / +y.
   for (int r = 0; r + 1 < o.rows; ++r) {
     for (int c = 0; c + 1 < o.columns; ++c) {
@@ -99,6 +114,8 @@ std::size_t addCloth(ParticleSystem& system, const ClothOptions& o) {
       system.addTriangle({a, e, b});
     }
   }
+  surface.triangleCount = system.triangles().size() - surface.firstTriangle;
+  system.addSurface(std::move(surface));
   return first;
 }
 

@@ -33,6 +33,9 @@ struct ClothOptions {
   /// A named pin set: "none", "top-edge", "top-corners", "corners", "left-edge".
   std::string pin = "none";
   std::vector<std::size_t> pinnedIndices;  ///< more pinned particles, grid indices
+  /// The cloth's surface name (an OBJ object, see ParticleSystem::addSurface); empty: "cloth"
+  /// for the system's first surface, "cloth_2", "cloth_3", ... for later ones.
+  std::string name;
 };
 
 /// Index of the particle at (row, column) within the cloth, counted from its first particle.
@@ -43,7 +46,8 @@ inline std::size_t clothIndex(const ClothOptions& o, int row, int column) {
 /// Grid indices of a named pin set; throws std::invalid_argument naming the valid sets.
 std::vector<std::size_t> clothPinSet(const ClothOptions& options);
 
-/// Adds the cloth's particles, springs (one Springs force) and triangles to `system` and
+/// Adds the cloth's particles, springs (one Springs force), triangles and its Surface (uv of
+/// the particle at (row, column): (column / (columns - 1), row / (rows - 1))) to `system` and
 /// returns the index of its first particle. Throws std::invalid_argument for values out of
 /// range (the message names the field).
 std::size_t addCloth(ParticleSystem& system, const ClothOptions& options);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <regex>
 
 #include "export_obj.hpp"
@@ -95,6 +96,39 @@ TEST_F(Export, AFailedRunLeavesNoFrames) {
 TEST_F(Export, AnUnknownFormatIsAUsageError) {
   const Outcome o = phase("run string --format stl --out " + (dir_ / "result").string());
   EXPECT_EQ(o.code, 2) << o.err;
+  EXPECT_FALSE(fs::exists(dir_ / "result"));
+}
+
+TEST_F(Export, EachClothOfASceneIsAnObjectNamedByTheScene) {
+  const fs::path scene = dir_ / "two.toml";
+  std::ofstream(scene) << "[simulation]\nintegrator = \"rk4\"\ndt = 0.01\nduration = 0.02\n"
+                          "fps = 50\n"
+                          "[[cloth]]\ncolumns = 2\nrows = 3\nname = \"sail\"\n"
+                          "[[cloth]]\ncolumns = 3\nrows = 2\norigin = [5, 0, 0]\n";
+  const fs::path out = dir_ / "result";
+  const Outcome o = phase("run " + scene.string() + " --format obj --out " + out.string());
+  ASSERT_EQ(o.code, 0) << o.err;
+  const std::string obj = slurp(out / "obj" / "two_00001.obj");
+  EXPECT_EQ(count(obj, "\nv "), 12u);
+  EXPECT_EQ(count(obj, "\nvt "), 12u);
+  EXPECT_EQ(count(obj, "\nf "), 8u);  // 4 + 4 triangles
+  // The first cloth's faces use particles 1..6, the second's 7..12.
+  const auto sail = obj.find("\no sail\n"), second = obj.find("\no cloth_2\n");
+  ASSERT_NE(sail, std::string::npos) << obj;
+  ASSERT_NE(second, std::string::npos) << obj;
+  EXPECT_EQ(obj.substr(sail, second - sail).find("7/7/7"), std::string::npos);
+  EXPECT_NE(obj.substr(second).find("f 7/7/7 10/10/10 11/11/11"), std::string::npos);
+  EXPECT_EQ(obj.find("\no particles\n"), std::string::npos);  // no free particles
+  EXPECT_EQ(obj.find("\nl "), std::string::npos);             // every spring is a cloth's
+}
+
+TEST_F(Export, AClothNameThatCannotNameAnObjectIsASceneError) {
+  const fs::path scene = dir_ / "bad.toml";
+  std::ofstream(scene) << "[[cloth]]\ncolumns = 2\nrows = 2\nname = \"my sail\"\n";
+  const Outcome o = phase("run " + scene.string() + " --out " + (dir_ / "result").string());
+  EXPECT_EQ(o.code, 2) << o.err;
+  EXPECT_NE(o.err.find("bad.toml:1:"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("'my sail'"), std::string::npos) << o.err;
   EXPECT_FALSE(fs::exists(dir_ / "result"));
 }
 

@@ -118,11 +118,17 @@ if(PHASE_BUILD_APPS)
     # 24 x 16 hanging cloth (normal +z): 2 * 23 * 15 triangles.
     phase_readback_test(flag ${scenes}/flag.toml --run "--duration 0.5" --triangles 690
                         --free 0 --grid 24 16 --flat-normal 0 0 1)
+    # A curtain hanging in the path of a swinging ball (a moving collider).
+    phase_readback_test(swinging_ball ${scenes}/swinging-ball.toml --run "--duration 0.3"
+                        --triangles 722 --free 0 --grid 20 20 --flat-normal 0 0 1)
     # Emitted particles with an age (lifetime 3 s), born and expiring: the count changes.
     phase_readback_test(smoke ${scenes}/smoke.toml --run "--duration 3.5 --fps 10" --lifetime 3)
     # Points and springs only: 5 particles, 4 springs.
     phase_readback_test(pendulum_chain ${scenes}/pendulum-chain.toml --run "--duration 0.5"
                         --lines 4)
+    phase_readback_test(string string --run "--set particles=5 --duration 0.5" --lines 4)
     phase_readback_test(pendulum pendulum --run "--duration 0.5")
+    # Not a particle system: a point per three coordinates, its velocity f(X).
+    phase_readback_test(circle circle --run "--duration 1" --circle)
   endif()
 endif()

@@ -89,17 +89,14 @@ void ParticleSystem::removeParticles(std::vector<std::size_t> indices) {
   bornAt_.resize(kept);
   // survivorsBefore[k]: how many of the first k triangles remain, so that each surface's range
   // moves with its triangles (the order of the survivors is kept).
-  std::vector<std::size_t> survivorsBefore(triangles_.size() + 1, 0);
-  for (std::size_t k = 0; k < triangles_.size(); ++k) {
-    const Triangle& tri = triangles_[k];
-    const bool gone = newIndex[tri[0]] == Force::kRemoved || newIndex[tri[1]] == Force::kRemoved ||
-                      newIndex[tri[2]] == Force::kRemoved;
-    survivorsBefore[k + 1] = survivorsBefore[k] + (gone ? 0 : 1);
-  }
-  std::erase_if(triangles_, [&](const Triangle& tri) {
+  const auto gone = [&](const Triangle& tri) {
     return newIndex[tri[0]] == Force::kRemoved || newIndex[tri[1]] == Force::kRemoved ||
            newIndex[tri[2]] == Force::kRemoved;
-  });
+  };
+  std::vector<std::size_t> survivorsBefore(triangles_.size() + 1, 0);
+  for (std::size_t k = 0; k < triangles_.size(); ++k)
+    survivorsBefore[k + 1] = survivorsBefore[k] + (gone(triangles_[k]) ? 0 : 1);
+  std::erase_if(triangles_, gone);
   for (Surface& s : surfaces_) {
     const std::size_t end = s.firstTriangle + s.triangleCount;
     s.firstTriangle = survivorsBefore[s.firstTriangle];

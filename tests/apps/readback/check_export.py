@@ -47,16 +47,18 @@ def close(a, b, what, rtol=RTOL, atol=1e-300):
         check(err <= 1, f"{what}: differs by {np.max(np.abs(a - b)):.3g} (over the bound x{err:.3g})")
 
 
-def read_states(path):
-    """The frames of states.csv: times and per-frame [x, v] blocks of the particles alive."""
+def read_states(path, stride):
+    """The frames of states.csv: times and per-frame blocks of `stride` numbers, [x, v] of each
+    particle alive (stride 6) or a point's x (stride 3, a system without particles)."""
     with open(path) as f:
         rows = list(csv.reader(f))[1:]
     times, states = [], []
     for row in rows:
         times.append(float(row[0]))
         values = [float(v) for v in row[1:] if v != ""]
-        check(len(values) % 6 == 0, f"states.csv row at t={row[0]}: {len(values)} values")
-        states.append(np.array(values).reshape(-1, 6))
+        if not check(len(values) % stride == 0, f"states.csv at t={row[0]}: {len(values)} values"):
+            values = values[:len(values) - len(values) % stride]
+        states.append(np.array(values).reshape(-1, stride))
     return np.array(times), states
 
 
@@ -149,6 +151,8 @@ def main():
     parser.add_argument("--cloth-name", default="cloth")
     parser.add_argument("--flat-normal", type=float, nargs=3)
     parser.add_argument("--lifetime", type=float, help="emitted particles: their lifetime")
+    parser.add_argument("--circle", action="store_true",
+                        help="the built-in circle: a point per 3 numbers, velocity (-y, x, 0)")
     args = parser.parse_args()
     args.run = [a for r in args.run for a in r.split()]  # "--duration 0.2" as one argument too
     args.cloth_points = args.grid[0] * args.grid[1] if args.grid else 0
@@ -160,7 +164,7 @@ def main():
     if run.returncode != 0:
         print(run.stdout, run.stderr)
         return 1
-    times, states = read_states(out / "states.csv")
+    times, states = read_states(out / "states.csv", 3 if args.circle else 6)
     counts = [len(s) for s in states]
 
     # The collection ParaView opens: a DataSet per row of states.csv, at its time.
@@ -186,10 +190,17 @@ def main():
         if n:
             points = vtk_to_numpy(poly.GetPoints().GetData()).astype(float)
             close(points, state[:, :3], f"{name}: points against states.csv")
-            close(point_array(poly, "velocity"), state[:, 3:], f"{name}: velocity against states.csv")
-            check(point_array(poly, "mass") is not None, f"{name}: no mass")
-            pinned = point_array(poly, "pinned")
-            check(pinned is not None and set(np.unique(pinned)) <= {0, 1}, f"{name}: pinned not 0/1")
+            velocity = point_array(poly, "velocity")
+            if args.circle:  # f(x, y, z) = (-y, x, 0), and no masses
+                close(velocity, np.stack([-state[:, 1], state[:, 0], 0 * state[:, 2]], axis=1),
+                      f"{name}: velocity against f(X) = (-y, x, 0)")
+                check(point_array(poly, "mass") is None, f"{name}: a mass without particles")
+            else:
+                close(velocity, state[:, 3:], f"{name}: velocity against states.csv")
+                check(point_array(poly, "mass") is not None, f"{name}: no mass")
+                pinned = point_array(poly, "pinned")
+                check(pinned is not None and set(np.unique(pinned)) <= {0, 1},
+                      f"{name}: pinned not 0/1")
             verts = [c[0] for c in cell_array(poly.GetVerts())]
             triangles = cell_array(poly.GetPolys())
             check(all(len(c) == 3 for c in triangles), f"{name}: a poly is not a triangle")

@@ -122,6 +122,37 @@ def read_obj_elements(path):
     return objects
 
 
+def check_with_vtk_filters(name, poly, args):
+    """VTK's own view of the cloth: its boundary is the grid's rim and no edge has more than two
+    triangles (vtkFeatureEdges); its normals (vtkPolyDataNormals, from the same winding but
+    averaged without area weights) point the same way as ours."""
+    cols, rows = args.grid
+    edges = vtk.vtkFeatureEdges()
+    edges.SetInputData(poly)
+    edges.FeatureEdgesOff()
+    edges.ManifoldEdgesOff()
+    edges.NonManifoldEdgesOff()
+    edges.BoundaryEdgesOn()
+    edges.Update()
+    boundary = edges.GetOutput().GetNumberOfLines()
+    check(boundary == 2 * (cols - 1 + rows - 1), f"{name}: {boundary} boundary edges")
+    edges.BoundaryEdgesOff()
+    edges.NonManifoldEdgesOn()
+    edges.Update()
+    check(edges.GetOutput().GetNumberOfLines() == 0, f"{name}: non-manifold edges")
+    normals = vtk.vtkPolyDataNormals()
+    normals.SetInputData(poly)
+    normals.ConsistencyOff()  # keep the file's winding
+    normals.AutoOrientNormalsOff()
+    normals.SplittingOff()
+    normals.Update()
+    theirs = vtk_to_numpy(normals.GetOutput().GetPointData().GetNormals())
+    dots = np.sum(theirs * point_array(poly, "Normals"), axis=1)[:args.cloth_points]
+    # The weights differ, so the directions differ a little at folds (0.85 at worst in the
+    # shipped scenes); a flipped normal would give -1.
+    check(np.all(dots > 0.5), f"{name}: a normal against vtkPolyDataNormals: dot {dots.min():.3g}")
+
+
 def check_cloth_frame(name, points, triangles, normals, uvs, args, t, first):
     close(normals[:args.cloth_points], area_weighted_normals(points, triangles)[:args.cloth_points],
           f"{name}: normals against the area-weighted sum", rtol=1e-9, atol=1e-12)
@@ -218,6 +249,7 @@ def main():
         elif args.lifetime is None:
             check(age is None, f"{name}: an age array, but nothing was emitted")
         if args.grid:
+            check_with_vtk_filters(name, poly, args)
             check_cloth_frame(name, points, np.array(triangles), point_array(poly, "Normals"),
                               point_array(poly, "uv"), args, t, k == 0)
 

@@ -69,12 +69,12 @@ std::string vtpText(const FrameData& frame) {
                      surfaces ? " Normals=\"Normals\" TCoords=\"uv\"" : "");
   dataArray(out, "type=\"Float64\" Name=\"velocity\" NumberOfComponents=\"3\"", frame.velocities,
             kTriple);
-  if (!frame.masses.empty()) {
+  if (frame.hasMasses) {
     dataArray(out, "type=\"Float64\" Name=\"mass\"", frame.masses, kNumber);
     dataArray(out, "type=\"UInt8\" Name=\"pinned\"", frame.pinned,
               [](std::uint8_t p) { return fmt::format(" {}", p); });
   }
-  if (!frame.ages.empty()) dataArray(out, "type=\"Float64\" Name=\"age\"", frame.ages, kNumber);
+  if (frame.hasAges) dataArray(out, "type=\"Float64\" Name=\"age\"", frame.ages, kNumber);
   if (surfaces) {
     dataArray(out, "type=\"Float64\" Name=\"Normals\" NumberOfComponents=\"3\"", frame.normals,
               kTriple);

@@ -92,6 +92,7 @@ FrameData frameData(const PhysicalSystem& system, double t, std::span<const doub
     return frame;
   }
   const std::size_t n = particles->particleCount();
+  frame.hasMasses = true;
   const ParticleState state(X, particles->masses());
   bool emitted = false;
   for (std::size_t i = 0; i < n; ++i) {
@@ -103,6 +104,7 @@ FrameData frameData(const PhysicalSystem& system, double t, std::span<const doub
     frame.pinned.push_back(particles->pinned(i) ? 1 : 0);
     emitted = emitted || !std::isnan(particles->bornAt(i));
   }
+  frame.hasAges = emitted || n == 0;
   if (emitted) {
     for (std::size_t i = 0; i < n; ++i) {
       const double born = particles->bornAt(i);

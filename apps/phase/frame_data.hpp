@@ -24,10 +24,15 @@ struct FrameSurface {
 struct FrameData {
   std::vector<std::array<double, 3>> positions;  ///< in the order of states.csv
   std::vector<std::array<double, 3>> velocities;
-  std::vector<double> masses;        ///< empty when the system has no masses
-  std::vector<std::uint8_t> pinned;  ///< empty when the system has no masses
-  /// Seconds since birth for emitted particles, t for the others (there since t = 0); empty
-  /// when no particle of the frame was emitted.
+  /// Whether the frame has masses and pinned flags (a ParticleSystem's, even with no particle
+  /// alive), and ages. Arrays are written whenever they are had, empty or not, so that
+  /// ParaView finds the same arrays in every frame of a smoke run that starts empty.
+  bool hasMasses = false;
+  bool hasAges = false;
+  std::vector<double> masses;
+  std::vector<std::uint8_t> pinned;
+  /// Seconds since birth for emitted particles, t for the others (there since t = 0); had
+  /// when some particle of the frame was emitted, or when none is alive.
   std::vector<double> ages;
   std::vector<FrameSurface> surfaces;
   /// Per point, when there are surfaces (else empty): the unit normal, the normalised sum of

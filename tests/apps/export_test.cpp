@@ -231,6 +231,7 @@ TEST(ExportText, EmittedParticlesHaveAnAgeAndOthersTheRunTime) {
   system.addParticle({.bornAt = 0.25});
   system.addParticle({.bornAt = 1.5});
   const auto frame = phase::cli::frameData(system, 2, system.state());
+  EXPECT_TRUE(frame.hasAges);
   EXPECT_EQ(frame.ages, (std::vector<double>{2, 1.75, 0.5}));
   const std::string vtp = phase::cli::vtpText(frame);
   EXPECT_NE(vtp.find("Name=\"age\" format=\"ascii\">\n          2 1.75 0.5\n"), std::string::npos);
@@ -240,6 +241,15 @@ TEST(ExportText, EmittedParticlesHaveAnAgeAndOthersTheRunTime) {
   EXPECT_EQ(linesStarting(obj, "p "), (std::vector<std::string>{"p 1 2 3"}));
   EXPECT_TRUE(linesStarting(obj, "vt ").empty());  // no cloth, no uv
   EXPECT_TRUE(linesStarting(obj, "vn ").empty());
+}
+
+TEST(ExportText, AFrameWithNoParticleAliveStillHasTheParticleArrays) {
+  const phase::ParticleSystem empty;  // smoke before its first particle is born
+  const std::string vtp = phase::cli::vtpText(phase::cli::frameData(empty, 0, empty.state()));
+  EXPECT_NE(vtp.find("NumberOfPoints=\"0\""), std::string::npos);
+  for (const char* name : {"Name=\"velocity\"", "Name=\"mass\"", "Name=\"pinned\"", "Name=\"age\""})
+    EXPECT_EQ(valuesAfter(vtp, name), 0u) << name;
+  EXPECT_NE(vtp.find("Name=\"age\""), std::string::npos);
 }
 
 TEST(ExportText, ManyFreePointsAreSplitOverPLines) {

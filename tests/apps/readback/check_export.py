@@ -239,9 +239,14 @@ def main():
             check(sorted(verts) == [i for i in range(n) if i not in in_triangle],
                   f"{name}: verts are not exactly the points outside triangles")
         age = point_array(poly, "age")
+        if not args.circle:  # every frame has the particle arrays, empty or not
+            check(point_array(poly, "mass") is not None, f"{name}: no mass")
+            check(point_array(poly, "pinned") is not None, f"{name}: no pinned")
+        if args.lifetime is not None:
+            check(age is not None, f"{name}: no age")
         if args.lifetime is not None and n:
             ages_seen = True
-            if check(age is not None, f"{name}: no age"):
+            if age is not None:
                 check(np.all((age >= 0) & (age <= min(t, args.lifetime) + 1e-9)),
                       f"{name}: age outside [0, min(t, lifetime)]: {age.min()}..{age.max()}")
                 # Particles are appended at birth and removed in order: the oldest come first.

@@ -15,13 +15,19 @@ namespace phase::cli {
 namespace fs = std::filesystem;
 namespace {
 
-/// A text file per frame, `PREFIX_00012.EXT`, and optionally an index of them at the end.
+/// A text file per frame, `PREFIX_00012.EXT`, and optionally an index of them at the end,
+/// `PREFIX.INDEX_EXT`.
 class TextFrames final : public FrameWriter {
  public:
   using FrameText = std::string (*)(const FrameData&, double);
   using IndexText = std::string (*)(const std::vector<std::string>&, const std::vector<double>&);
-  TextFrames(std::string prefix, std::string extension, FrameText text, IndexText index)
-      : prefix_(std::move(prefix)), extension_(std::move(extension)), text_(text), index_(index) {}
+  TextFrames(std::string prefix, std::string extension, FrameText text, IndexText index = nullptr,
+             std::string indexExtension = "")
+      : prefix_(std::move(prefix)),
+        extension_(std::move(extension)),
+        indexExtension_(std::move(indexExtension)),
+        text_(text),
+        index_(index) {}
 
   std::string frame(const FrameData& frame, double t, std::size_t index,
                     const fs::path& folder) override {
@@ -31,11 +37,13 @@ class TextFrames final : public FrameWriter {
   }
   void finish(const fs::path& folder, const std::vector<std::string>& files,
               const std::vector<double>& times) override {
-    if (index_ != nullptr) writeTextFile(folder / (prefix_ + ".pvd"), index_(files, times));
+    if (index_ != nullptr) {
+      writeTextFile(folder / (prefix_ + "." + indexExtension_), index_(files, times));
+    }
   }
 
  private:
-  std::string prefix_, extension_;
+  std::string prefix_, extension_, indexExtension_;
   FrameText text_;
   IndexText index_;
 };
@@ -58,11 +66,11 @@ const std::vector<ExportFormat>& exportFormats() {
   static const std::vector<ExportFormat> formats = {
       {"vtk", "ParaView: a .vtp per frame and a .pvd collection",
        [](const std::string& prefix) -> std::unique_ptr<FrameWriter> {
-         return std::make_unique<TextFrames>(prefix, "vtp", vtpFrame, pvdText);
+         return std::make_unique<TextFrames>(prefix, "vtp", vtpFrame, pvdText, "pvd");
        }},
       {"obj", "Blender, Houdini: an .obj per frame, an object per cloth",
        [](const std::string& prefix) -> std::unique_ptr<FrameWriter> {
-         return std::make_unique<TextFrames>(prefix, "obj", objText, nullptr);
+         return std::make_unique<TextFrames>(prefix, "obj", objText);
        }},
   };
   return formats;

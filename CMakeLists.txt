@@ -66,6 +66,7 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/phaseConfig.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/phase)
 
 if(PHASE_BUILD_APPS)
+  include(cmake/phase_openvdb.cmake)  # optional: phase run --format vdb
   add_subdirectory(apps)
 endif()
 if(PHASE_BUILD_TESTS)

@@ -40,6 +40,20 @@ if(PHASE_BUILD_APPS)
   target_compile_definitions(phase_app_tests PRIVATE PHASE_CLI="$<TARGET_FILE:phase_cli>"
                                                      PHASE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                      PHASE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/apps/data")
+  # --format vdb: read back with OpenVDB when phase has it (else the test checks the refusal),
+  # and with Debian's python3-openvdb where an interpreter imports it.
+  if(PHASE_HAVE_OPENVDB)
+    target_link_libraries(phase_app_tests PRIVATE phase_openvdb)
+    target_compile_definitions(phase_app_tests PRIVATE PHASE_HAVE_OPENVDB)
+    include(${PROJECT_SOURCE_DIR}/cmake/phase_pyopenvdb.cmake)
+    if(PHASE_PYOPENVDB_PYTHON)
+      add_test(NAME vdb_readback_python
+               COMMAND ${PHASE_PYOPENVDB_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/apps/readback_vdb.py
+                       --phase $<TARGET_FILE:phase_cli> --scene ${PROJECT_SOURCE_DIR}/scenes/smoke.toml
+                       --work ${CMAKE_CURRENT_BINARY_DIR}/vdb-readback)
+      set_tests_properties(vdb_readback_python PROPERTIES TIMEOUT 300)
+    endif()
+  endif()
 endif()
 
 # The layering is a property of the build: a solver-side source that includes a particle header

@@ -10,6 +10,14 @@ target_sources(phase_cli_lib PRIVATE render_command.cpp frame_sink.cpp subproces
 target_include_directories(phase_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(phase_cli_lib PUBLIC phase::phase CLI11::CLI11 fmt::fmt PRIVATE phase_render phase_viewer phase_options)
 
+# --format vdb: the OpenVDB writer when CMake found OpenVDB, else one that says how to get it.
+if(PHASE_HAVE_OPENVDB)
+  target_sources(phase_cli_lib PRIVATE export_vdb.cpp)
+  target_link_libraries(phase_cli_lib PRIVATE phase_openvdb)
+else()
+  target_sources(phase_cli_lib PRIVATE export_vdb_absent.cpp)
+endif()
+
 add_executable(phase_cli main.cpp)
 set_target_properties(phase_cli PROPERTIES OUTPUT_NAME phase)
 target_link_libraries(phase_cli PRIVATE phase_cli_lib phase_options)

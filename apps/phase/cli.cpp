@@ -25,6 +25,10 @@ int runCli(int argc, const char* const* argv, std::ostream& out, std::ostream& e
   runOptions.addOutput(*run);
   std::vector<std::string> formats;
   addExportOptions(*run, formats);
+  run->add_option_function<double>(
+      "--voxel-size", [&runSettings](double v) { runSettings.overrides.voxelSize = v; },
+      "voxel edge in metres of --format vdb's density volumes (> 0; default: the scene's "
+      "[output] voxel_size, else 0.02)");
 
   // compare's defaults for built-in systems: a step and a span that show the lesson quickly.
   SimulationSettings compareSettings;

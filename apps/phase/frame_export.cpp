@@ -8,6 +8,7 @@
 
 #include "errors.hpp"
 #include "export_obj.hpp"
+#include "export_vdb.hpp"
 #include "export_vtk.hpp"
 #include "frame_data.hpp"
 
@@ -26,18 +27,20 @@ void writeFile(const fs::path& path, const std::string& text) {
 
 void addExportOptions(CLI::App& run, std::vector<std::string>& formats) {
   run.add_option("--format", formats,
-                 "also write frames as vtk (ParaView .vtp + .pvd) or obj (OBJ sequence); "
-                 "csv is always written")
+                 "also write frames as vtk (ParaView .vtp + .pvd), obj (OBJ sequence) or vdb "
+                 "(OpenVDB density volumes); csv is always written")
       ->delimiter(',')
-      ->check(CLI::IsMember({"csv", "vtk", "obj"}));
+      ->check(CLI::IsMember({"csv", "vtk", "obj", "vdb"}));
 }
 
 FrameExport::FrameExport(const std::vector<std::string>& formats, const PhysicalSystem& system,
-                         fs::path folder, std::string name)
-    : system_(system), folder_(std::move(folder)), name_(std::move(name)) {
+                         fs::path folder, std::string name, VolumeSettings volume)
+    : system_(system), folder_(std::move(folder)), name_(std::move(name)), volume_(volume) {
   for (const auto& format : formats) {
     if (format == "csv") continue;
-    if (format != "vtk" && format != "obj") throw UsageError("--format: unknown '" + format + "'");
+    if (format == "vdb") requireVdb(system_);
+    if (format != "vtk" && format != "obj" && format != "vdb")
+      throw UsageError("--format: unknown '" + format + "'");
     bool seen = false;
     for (const auto& s : sequences_)
       seen = seen || s.format == format;
@@ -63,8 +66,11 @@ void FrameExport::frame(double t, std::span<const double> X) {
       fs::create_directories(s.staging);
     }
     const std::string file =
-        fmt::format("{}_{:05d}.{}", name_, times_.size(), s.format == "vtk" ? "vtp" : "obj");
-    writeFile(s.staging / file, s.format == "vtk" ? vtpText(data) : objText(data, t));
+        fmt::format("{}_{:05d}.{}", name_, times_.size(), s.format == "vtk" ? "vtp" : s.format);
+    if (s.format == "vdb")
+      writeVdb(s.staging / file, {t, times_.size(), data.positions, data.masses}, volume_);
+    else
+      writeFile(s.staging / file, s.format == "vtk" ? vtpText(data) : objText(data, t));
     s.files.push_back(file);
   }
   times_.push_back(t);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "phase/particles/physical_system.hpp"
+#include "phase/scene/scene.hpp"
 
 namespace phase::cli {
 
@@ -20,7 +21,7 @@ class FrameExport {
  public:
   /// Nothing is written until the first frame. `name` prefixes the files (the system's name).
   FrameExport(const std::vector<std::string>& formats, const PhysicalSystem& system,
-              std::filesystem::path folder, std::string name);
+              std::filesystem::path folder, std::string name, VolumeSettings volume = {});
   ~FrameExport();
   FrameExport(const FrameExport&) = delete;
   FrameExport& operator=(const FrameExport&) = delete;
@@ -40,6 +41,7 @@ class FrameExport {
   const PhysicalSystem& system_;
   std::filesystem::path folder_;
   std::string name_;
+  VolumeSettings volume_;  // for vdb
   std::vector<Sequence> sequences_;
   std::vector<double> times_;
   std::vector<std::filesystem::path> written_;

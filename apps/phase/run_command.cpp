@@ -53,7 +53,8 @@ int runCommand(const SimulationSettings& settings, std::ostream& out,
   // --format adds to the formats the scene's [output] names.
   std::vector<std::string> allFormats = scene.settings.formats;
   allFormats.insert(allFormats.end(), formats.begin(), formats.end());
-  FrameExport exports(allFormats, *scene.system, outDir, exportName(settings.system));
+  FrameExport exports(allFormats, *scene.system, outDir, exportName(settings.system),
+                      scene.settings.volume);
 
   // Every input is checked before the first byte is written.
   const std::filesystem::path folder(outDir);

@@ -103,11 +103,20 @@ void readOutput(TableReader& root, Scene& scene) {
   if (const toml::array* formats = r.array("formats")) {
     for (const toml::node& n : *formats) {
       const auto format = n.value<std::string>();
-      if (!format || (*format != "csv" && *format != "vtk" && *format != "obj")) {
-        r.fail(n, "formats: expected \"csv\", \"vtk\" or \"obj\"");
+      if (!format ||
+          (*format != "csv" && *format != "vtk" && *format != "obj" && *format != "vdb")) {
+        r.fail(n, "formats: expected \"csv\", \"vtk\", \"obj\" or \"vdb\"");
       }
       scene.settings.formats.push_back(*format);
     }
+  }
+  // --format vdb: the density volume's voxel and kernel (VolumeSettings).
+  VolumeSettings& v = scene.settings.volume;
+  v.voxelSize = r.number("voxel_size", v.voxelSize, Range::positive);
+  v.kernelRadius = r.number("kernel_radius", v.kernelRadius, Range::positive);
+  if (v.kernelRadius < 1 || v.kernelRadius > 8) {
+    r.fail(*r.node("kernel_radius"),
+           "kernel_radius: expected voxels between 1 and 8, got " + formatNumber(v.kernelRadius));
   }
   r.finish();
 }

@@ -26,6 +26,12 @@ void checkSettings(const SceneSettings& s) {
   requirePositive(s.rtol, "rtol", "a positive finite tolerance");
   requirePositive(s.atol, "atol", "a positive finite tolerance");
   (void)makeStepper(s.integrator, s.options);  // the name, and the options it has
+  // Named as the command line's flag, the only way a bad voxel size gets past the scene reader.
+  requirePositive(s.volume.voxelSize, "voxel-size", "a positive finite length in metres");
+  if (!(s.volume.kernelRadius >= 1 && s.volume.kernelRadius <= 8)) {
+    throw SettingError("kernel_radius", "must be between 1 and 8 voxels, got " +
+                                            formatNumber(s.volume.kernelRadius));
+  }
 }
 
 void applyOverrides(SceneSettings& s, const SettingsOverrides& o) {
@@ -40,6 +46,7 @@ void applyOverrides(SceneSettings& s, const SettingsOverrides& o) {
   if (o.duration) s.duration = *o.duration;
   if (o.fps) s.fps = *o.fps;
   if (o.output) s.output = *o.output;
+  if (o.voxelSize) s.volume.voxelSize = *o.voxelSize;
   checkSettings(s);
 }
 

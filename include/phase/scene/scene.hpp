@@ -19,6 +19,13 @@
 
 namespace phase {
 
+/// How `--format vdb` turns particles into a density volume (apps/phase/export_vdb.hpp): each
+/// particle's mass spread over the voxels near it by a cubic B-spline kernel.
+struct VolumeSettings {
+  double voxelSize = 0.02;  ///< m, the edge of a cubic voxel (> 0); [output] voxel_size
+  double kernelRadius = 2;  ///< voxels, how far a particle reaches (1 to 8); [output] kernel_radius
+};
+
 /// How to run a scene: from the scene file ([simulation], [output]) or a built-in system's
 /// defaults, with the command line's SettingsOverrides applied over them, checked by
 /// checkSettings, and read by runScene and the viewer. Every field has a default.
@@ -35,6 +42,7 @@ struct SceneSettings {
   std::string output;   ///< output folder; empty: the command line's default
   /// Frame files written besides states.csv and energy.csv: "vtk" (ParaView), "obj".
   std::vector<std::string> formats;
+  VolumeSettings volume;  ///< for the "vdb" format
 };
 
 /// What the command line gives over a scene's own settings: each field set only when the user
@@ -43,6 +51,7 @@ struct SettingsOverrides {
   std::optional<std::string> integrator;
   std::optional<double> dt, rtol, atol, duration, fps;
   std::optional<std::string> output;
+  std::optional<double> voxelSize;  ///< --voxel-size (run)
   /// --option NAME=VALUE, applied over the scene file's options for the same integrator.
   MethodOptions options;
 };

@@ -4,11 +4,13 @@
 //
 // The kernel is the tensor product of three cubic B-splines scaled so that a particle reaches
 // `kernelRadius` voxels along each axis. The cubic B-spline is C2 (no creases in the rendered
-// smoke, unlike a tent), has compact support (each particle touches at most (2R)^3 voxels),
-// and at the default radius of 2 voxels its samples at the voxel centres sum to one and
-// reproduce linear functions: the grid then holds exactly the particles' mass and centre of
-// mass. At other radii the weights of each axis are divided by their sum, so the mass stays
-// exact and the centre of mass is off by a small fraction of a voxel.
+// smoke, unlike a tent) and has compact support (each particle touches at most (2R)^3 voxels).
+// The weights of each axis are divided by their sum, so the grid holds exactly the particles'
+// mass. At an even radius (2, 4, 6, 8: a whole number of voxels per knot) the samples at the
+// voxel centres already sum to a constant and reproduce linear functions, so the centre of
+// mass is exact too; at other radii it is off by a small fraction of a voxel. The default, 4
+// voxels of 2 cm, was chosen by looking: at 2 the particles of scenes/smoke.toml (some 7 cm
+// apart) show as separate specks, at 4 the plume is continuous.
 #include <array>
 #include <cmath>
 #include <stdexcept>

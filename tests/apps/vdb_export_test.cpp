@@ -37,19 +37,30 @@ TEST(VdbKernel, CubicBSplineClosedForm) {
   EXPECT_EQ(cubicBSpline(-7), 0.0);
 }
 
-TEST(VdbKernel, AtRadiusTwoTheSamplesNeedNoNormalisation) {
-  // Partition of unity and exact linear reproduction of the cubic B-spline at unit spacing.
-  for (double u : {0.0, 0.3, -4.71, 12.5, 1e5 + 0.123}) {
-    const auto a = axisWeights(u, 2);
-    EXPECT_LE(a.count, 4);
-    double mean = 0;
-    for (int k = 0; k < a.count; ++k) {
-      const double i = static_cast<double>(a.first + k);
-      EXPECT_NEAR(a.weight[static_cast<std::size_t>(k)], cubicBSpline(i - u), 1e-14) << u;
-      mean += a.weight[static_cast<std::size_t>(k)] * i;
+TEST(VdbKernel, AtEvenRadiiTheSamplesSumToAConstantAndKeepTheCentre) {
+  // The cubic B-spline's integer samples are a partition of unity and reproduce linear
+  // functions; at radius 2k voxels the samples are k interleaved such sets.
+  for (double radius : {2.0, 4.0, 6.0}) {
+    for (double u : {0.0, 0.3, -4.71, 12.5, 1e5 + 0.123}) {
+      const auto a = axisWeights(u, radius);
+      EXPECT_LE(a.count, static_cast<int>(2 * radius));
+      double raw = 0, mean = 0;
+      for (int k = 0; k < a.count; ++k) {
+        const double i = static_cast<double>(a.first + k);
+        raw += cubicBSpline((i - u) / (radius / 2));
+        EXPECT_NEAR(a.weight[static_cast<std::size_t>(k)],
+                    cubicBSpline((i - u) / (radius / 2)) / (radius / 2), 1e-14);
+        mean += a.weight[static_cast<std::size_t>(k)] * i;
+      }
+      EXPECT_NEAR(raw, radius / 2, 1e-12) << radius << " " << u;
+      EXPECT_NEAR(mean, u, 1e-9 * std::max(1.0, std::abs(u))) << radius << " " << u;
     }
-    EXPECT_NEAR(mean, u, 1e-9 * std::max(1.0, std::abs(u)));
   }
+  // Not at an odd radius: there the division by the sum is what keeps the mass.
+  double raw = 0;
+  for (long i = -3; i <= 3; ++i)
+    raw += cubicBSpline((static_cast<double>(i) - 0.3) / 1.5);
+  EXPECT_GT(std::abs(raw - 1.5), 1e-4);
 }
 
 TEST(VdbKernel, WiderRadiiReachFartherAndStillSumToOne) {
@@ -234,9 +245,9 @@ TEST_F(VdbExport, TotalMassAndCentreOfMassAreTheParticles) {
     for (std::size_t d = 0; d < 3; ++d)
       moment[d] += masses[p] * positions[p][d];
   }
-  // Exact first moments at radius 2; at other radii off by a small fraction of a voxel.
+  // Exact first moments at even radii; at others off by a small fraction of a voxel.
   for (const auto& [radius, voxelsOff] :
-       std::vector<std::pair<double, double>>{{2.0, 1e-4}, {1.0, 0.05}, {3.5, 0.05}}) {
+       std::vector<std::pair<double, double>>{{2.0, 1e-4}, {4.0, 1e-4}, {1.0, 0.05}, {3.5, 0.05}}) {
     const double voxel = 0.03;
     const fs::path file = dir_ / "cloud.vdb";
     phase::cli::writeVdb(file, {.time = 0, .index = 0, .positions = positions, .masses = masses},
@@ -274,7 +285,9 @@ TEST_F(VdbExport, SmokeSceneEndToEnd) {
               static_cast<std::int64_t>(rows[f].second));
     const double mass = 0.001 * static_cast<double>(rows[f].second);  // the emitter's mass
     EXPECT_NEAR(r.mass, mass, 1e-5 * mass) << name;
-    if (f > 0) EXPECT_GT(r.activeVoxels, 0u);
+    if (f > 0) {
+      EXPECT_GT(r.activeVoxels, 0u);
+    }
   }
   EXPECT_GT(rows.back().second, 150u);                   // 200 per second for 1 s, none expired yet
   for (const auto& entry : fs::directory_iterator(out))  // no staging folder left
@@ -343,7 +356,7 @@ TEST_F(VdbExport, WithoutOpenVdbTheFormatIsRefusedAndNothingWritten) {
 
 TEST_F(VdbExport, ABadVoxelSizeOnTheCommandLineIsNamedAndNothingWritten) {
   const fs::path out = dir_ / "result";
-  for (const std::string& bad : {"0", "-0.1", "nan", "inf"}) {
+  for (const std::string bad : {"0", "-0.1", "nan", "inf"}) {
     const Outcome o =
         phase("run string --format vdb --voxel-size " + bad + " --out " + out.string());
     EXPECT_EQ(o.code, 2) << bad;

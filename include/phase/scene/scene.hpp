@@ -23,7 +23,7 @@ namespace phase {
 /// particle's mass spread over the voxels near it by a cubic B-spline kernel.
 struct VolumeSettings {
   double voxelSize = 0.02;  ///< m, the edge of a cubic voxel (> 0); [output] voxel_size
-  double kernelRadius = 2;  ///< voxels, how far a particle reaches (1 to 8); [output] kernel_radius
+  double kernelRadius = 4;  ///< voxels, how far a particle reaches (1 to 8); [output] kernel_radius
 };
 
 /// How to run a scene: from the scene file ([simulation], [output]) or a built-in system's

@@ -68,7 +68,13 @@ void FrameExport::frame(double t, std::span<const double> X) {
     const std::string file =
         fmt::format("{}_{:05d}.{}", name_, times_.size(), s.format == "vtk" ? "vtp" : s.format);
     if (s.format == "vdb")
-      writeVdb(s.staging / file, {t, times_.size(), data.positions, data.masses}, volume_);
+      writeVdb(s.staging / file,
+               {.time = t,
+                .index = times_.size(),
+                .positions = data.positions,
+                .masses = data.masses,
+                .ages = {}},
+               volume_);
     else
       writeFile(s.staging / file, s.format == "vtk" ? vtpText(data) : objText(data, t));
     s.files.push_back(file);

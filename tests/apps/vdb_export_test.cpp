@@ -163,8 +163,9 @@ TEST_F(VdbExport, AGridBlenderAndHoudiniReadAsAFogVolumeInMetres) {
   const std::vector<Point> positions = {{0.625, 1.25, 1.875}};
   const std::vector<double> masses = {0.002};
   const fs::path file = dir_ / "one.vdb";
-  phase::cli::writeVdb(file, {.time = 1.25, .index = 7, .positions = positions, .masses = masses},
-                       {.voxelSize = 0.25, .kernelRadius = 2});
+  phase::cli::writeVdb(
+      file, {.time = 1.25, .index = 7, .positions = positions, .masses = masses, .ages = {}},
+      {.voxelSize = 0.25, .kernelRadius = 2});
   const ReadBack r = readBack(file);
   ASSERT_TRUE(r.grid);
   EXPECT_EQ(r.grid->getName(), "density");
@@ -183,6 +184,42 @@ TEST_F(VdbExport, AGridBlenderAndHoudiniReadAsAFogVolumeInMetres) {
   EXPECT_EQ(r.grid->evalActiveVoxelBoundingBox(),
             openvdb::CoordBBox(openvdb::Coord(1, 4, 6), openvdb::Coord(4, 6, 9)));
   EXPECT_NEAR(r.mass, 0.002, 0.002 * 1e-6);
+}
+
+TEST_F(VdbExport, AgesGiveAMassWeightedAgeGridOnTheDensitysVoxels) {
+  // Two particles at one place (1 kg aged 1 s, 3 kg aged 3 s), a third 1 m away aged 10 s.
+  const std::vector<Point> positions = {{0, 0, 0}, {0, 0, 0}, {1, 0, 0}};
+  const std::vector<double> masses = {1, 3, 2};
+  const std::vector<double> ages = {1, 3, 10};
+  const fs::path file = dir_ / "aged.vdb";
+  phase::cli::writeVdb(
+      file, {.time = 4, .index = 0, .positions = positions, .masses = masses, .ages = ages},
+      {.voxelSize = 0.1, .kernelRadius = 2});
+  openvdb::io::File in(file.string());
+  in.open();
+  auto age = openvdb::gridPtrCast<openvdb::FloatGrid>(in.readGrid("age"));
+  auto density = openvdb::gridPtrCast<openvdb::FloatGrid>(in.readGrid("density"));
+  in.close();
+  ASSERT_TRUE(age && density);
+  EXPECT_EQ(age->metaValue<std::string>("units"), "s");
+  EXPECT_DOUBLE_EQ(age->voxelSize()[0], 0.1);
+  EXPECT_EQ(age->activeVoxelCount(), density->activeVoxelCount());
+  EXPECT_EQ(age->activeVoxelCount(), 2u * 27u);  // 3 voxels a side round each place
+  auto a = age->getConstAccessor();
+  EXPECT_NEAR(a.getValue(openvdb::Coord(0, 0, 0)), 2.5, 1e-6);  // (1 * 1 + 3 * 3) / 4
+  EXPECT_NEAR(a.getValue(openvdb::Coord(1, -1, 1)), 2.5, 1e-6);
+  EXPECT_NEAR(a.getValue(openvdb::Coord(10, 0, 0)), 10, 1e-6);
+  EXPECT_NEAR(a.getValue(openvdb::Coord(9, 1, 0)), 10, 1e-6);
+
+  // No ages, no age grid.
+  phase::cli::writeVdb(
+      file, {.time = 4, .index = 0, .positions = positions, .masses = masses, .ages = {}},
+      {.voxelSize = 0.1, .kernelRadius = 2});
+  openvdb::io::File again(file.string());
+  again.open();
+  EXPECT_TRUE(again.hasGrid("density"));
+  EXPECT_FALSE(again.hasGrid("age"));
+  again.close();
 }
 
 /// The density a particle of `mass` at index coordinates `u` gives voxel `c` by the closed form
@@ -205,8 +242,9 @@ TEST_F(VdbExport, ASingleParticlesSplatIsTheKernelsClosedForm) {
   const std::vector<double> masses = {0.5};
   for (double radius : {2.0, 3.0}) {
     const fs::path file = dir_ / "single.vdb";
-    phase::cli::writeVdb(file, {.time = 0, .index = 0, .positions = positions, .masses = masses},
-                         {.voxelSize = 0.01, .kernelRadius = radius});
+    phase::cli::writeVdb(
+        file, {.time = 0, .index = 0, .positions = positions, .masses = masses, .ages = {}},
+        {.voxelSize = 0.01, .kernelRadius = radius});
     const ReadBack r = readBack(file);
     ASSERT_TRUE(r.grid);
     const Point u = {x[0] / 0.01, x[1] / 0.01, x[2] / 0.01};  // 1.3, -2.1, 3.4
@@ -250,8 +288,9 @@ TEST_F(VdbExport, TotalMassAndCentreOfMassAreTheParticles) {
        std::vector<std::pair<double, double>>{{2.0, 1e-4}, {4.0, 1e-4}, {1.0, 0.05}, {3.5, 0.05}}) {
     const double voxel = 0.03;
     const fs::path file = dir_ / "cloud.vdb";
-    phase::cli::writeVdb(file, {.time = 0, .index = 0, .positions = positions, .masses = masses},
-                         {.voxelSize = voxel, .kernelRadius = radius});
+    phase::cli::writeVdb(
+        file, {.time = 0, .index = 0, .positions = positions, .masses = masses, .ages = {}},
+        {.voxelSize = voxel, .kernelRadius = radius});
     const ReadBack r = readBack(file);
     ASSERT_TRUE(r.grid);
     EXPECT_NEAR(r.mass, total, 1e-5 * total) << "radius " << radius;

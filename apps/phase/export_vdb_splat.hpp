@@ -11,10 +11,11 @@
 // mass is exact too; at other radii it is off by a small fraction of a voxel. The default, 4
 // voxels of 2 cm, was chosen by looking: at 2 the particles of scenes/smoke.toml (some 7 cm
 // apart) show as separate specks, at 4 the plume is continuous.
+#include <fmt/format.h>
+
 #include <array>
 #include <cmath>
 #include <stdexcept>
-#include <string>
 
 #include "phase/scene/scene.hpp"
 
@@ -66,9 +67,10 @@ void splatParticle(const std::array<double, 3>& position, double mass, const Vol
   for (int d = 0; d < 3; ++d) {
     const double u = position[static_cast<std::size_t>(d)] / volume.voxelSize;
     if (!(std::abs(u) < 1 << 30)) {
-      throw std::out_of_range("a particle at " + std::to_string(position[0]) + ", " +
-                              std::to_string(position[1]) + ", " + std::to_string(position[2]) +
-                              " m lies beyond the volume's reach at this voxel size");
+      throw std::out_of_range(fmt::format(
+          "a particle at ({}, {}, {}) m is more than 2^30 voxels of {} m from the origin, "
+          "beyond what a grid can index: use a larger voxel size",
+          position[0], position[1], position[2], volume.voxelSize));
     }
     axes[static_cast<std::size_t>(d)] = axisWeights(u, volume.kernelRadius);
   }

@@ -369,6 +369,20 @@ TEST_F(VdbExport, ClothIsSplattedLikeAnyParticles) {
   EXPECT_GT(r.activeVoxels, 400u);
 }
 
+TEST_F(VdbExport, AParticleBeyondTheGridsReachFailsTheRunAndLeavesNoFrames) {
+  const fs::path out = dir_ / "far";
+  const Outcome o = phase("run string --format vdb --voxel-size 1e-10 --out " + out.string());
+  EXPECT_EQ(o.code, 1);
+  EXPECT_NE(o.err.find("--format vdb, frame 0 (t = 0 s): a particle at (0.2222222222222222, "),
+            std::string::npos)
+      << o.err;
+  EXPECT_NE(o.err.find(" m is more than 2^30 voxels of 1e-10 m from the origin"), std::string::npos)
+      << o.err;
+  EXPECT_FALSE(fs::exists(out / "vdb"));
+  EXPECT_FALSE(fs::exists(out / "states.csv"));
+  EXPECT_TRUE(!fs::exists(out) || fs::is_empty(out));  // no staging folder left
+}
+
 TEST_F(VdbExport, APlainOdeHasNoParticlesToSplat) {
   const fs::path out = dir_ / "circle";
   const Outcome o = phase("run circle --format vdb --out " + out.string());

@@ -9,6 +9,7 @@
 
 #include "errors.hpp"
 #include "export_obj.hpp"
+#include "export_vdb.hpp"
 #include "export_vtk.hpp"
 
 namespace phase::cli {
@@ -52,6 +53,30 @@ std::string vtpFrame(const FrameData& frame, double) {
   return vtpText(frame);
 }
 
+/// An OpenVDB file per frame (export_vdb.hpp), splatted with the run's volume settings.
+class VdbFrames final : public FrameWriter {
+ public:
+  VdbFrames(std::string prefix, const VolumeSettings& volume)
+      : prefix_(std::move(prefix)), volume_(volume) {}
+
+  std::string frame(const FrameData& frame, double t, std::size_t index,
+                    const fs::path& folder) override {
+    const std::string file = fmt::format("{}_{:05d}.vdb", prefix_, index);
+    writeVdb(folder / file,
+             {.time = t,
+              .index = index,
+              .positions = frame.positions,
+              .masses = frame.masses,
+              .ages = frame.ages},
+             volume_);
+    return file;
+  }
+
+ private:
+  std::string prefix_;
+  VolumeSettings volume_;
+};
+
 }  // namespace
 
 void writeTextFile(const fs::path& path, const std::string& text) {
@@ -65,13 +90,18 @@ const std::vector<ExportFormat>& exportFormats() {
   // A new format is a row here: its writer gets every frame's FrameData.
   static const std::vector<ExportFormat> formats = {
       {"vtk", "ParaView: a .vtp per frame and a .pvd collection",
-       [](const std::string& prefix) -> std::unique_ptr<FrameWriter> {
-         return std::make_unique<TextFrames>(prefix, "vtp", vtpFrame, pvdText, "pvd");
+       [](const ExportContext& c) -> std::unique_ptr<FrameWriter> {
+         return std::make_unique<TextFrames>(c.prefix, "vtp", vtpFrame, pvdText, "pvd");
        }},
       {"obj", "Blender, Houdini: an .obj per frame, an object per cloth",
-       [](const std::string& prefix) -> std::unique_ptr<FrameWriter> {
-         return std::make_unique<TextFrames>(prefix, "obj", objText);
+       [](const ExportContext& c) -> std::unique_ptr<FrameWriter> {
+         return std::make_unique<TextFrames>(c.prefix, "obj", objText);
        }},
+      {"vdb", "Blender, Houdini: an OpenVDB density volume per frame",
+       [](const ExportContext& c) -> std::unique_ptr<FrameWriter> {
+         return std::make_unique<VdbFrames>(c.prefix, c.volume);
+       },
+       requireVdb},
   };
   return formats;
 }
@@ -88,20 +118,21 @@ void addExportOptions(CLI::App& run, std::vector<std::string>& formats) {
 }
 
 FrameExport::FrameExport(const std::vector<std::string>& formats, const PhysicalSystem& system,
-                         fs::path folder, std::string name)
-    : system_(system), folder_(std::move(folder)), name_(std::move(name)) {
+                         fs::path folder, std::string name, VolumeSettings volume)
+    : system_(system), folder_(std::move(folder)), name_(std::move(name)), volume_(volume) {
   for (const auto& format : formats) {
     if (format == "csv") continue;
     const auto& table = exportFormats();
     const auto row = std::find_if(table.begin(), table.end(),
                                   [&](const ExportFormat& f) { return f.name == format; });
     if (row == table.end()) throw UsageError("--format: unknown '" + format + "'");
+    if (row->check != nullptr) row->check(system_);
     bool seen = false;
     for (const auto& s : sequences_)
       seen = seen || s.format == format;
     if (!seen) {
       sequences_.push_back({format,
-                            row->make(name_),
+                            row->make({name_, volume_}),
                             folder_ / fmt::format(".{}.partial-{}", format, ::getpid()),
                             {}});
     }

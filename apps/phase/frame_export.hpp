@@ -1,6 +1,7 @@
 #pragma once
-// `phase run --format vtk|obj`: each output frame also written for other tools, into
-// DIR/vtk (a .vtp per frame and a .pvd collection) or DIR/obj (an .obj per frame). Frames go to
+// `phase run --format vtk|obj|vdb`: each output frame also written for other tools, into
+// DIR/vtk (a .vtp per frame and a .pvd collection), DIR/obj (an .obj per frame) or DIR/vdb (an
+// OpenVDB volume per frame). Frames go to
 // a hidden staging folder first; only a finished run moves it into place, so a run that fails
 // leaves no partial sequence. The formats are the rows of one table (frame_export.cpp).
 #include <CLI/CLI.hpp>
@@ -12,6 +13,7 @@
 
 #include "frame_data.hpp"
 #include "phase/particles/physical_system.hpp"
+#include "phase/scene/scene.hpp"
 
 namespace phase::cli {
 
@@ -31,12 +33,19 @@ class FrameWriter {
   }
 };
 
+/// What a format's writer is made from.
+struct ExportContext {
+  std::string prefix;     ///< starts each file's name (the system's name)
+  VolumeSettings volume;  ///< voxel size and kernel, for volume formats
+};
+
 /// A --format value other than csv: its name (also the folder under DIR) and what it writes.
 struct ExportFormat {
   std::string name;
   std::string description;  ///< for --help
-  /// A new writer; `prefix` starts each file's name (the system's name).
-  std::unique_ptr<FrameWriter> (*make)(const std::string& prefix);
+  std::unique_ptr<FrameWriter> (*make)(const ExportContext& context);
+  /// Throws UsageError when the format cannot be written for the system (or is not built in).
+  void (*check)(const PhysicalSystem& system) = nullptr;
 };
 
 /// The formats --format accepts besides csv.
@@ -51,7 +60,7 @@ class FrameExport {
   /// Nothing is written until the first frame. `name` prefixes the files (the system's name).
   /// Throws UsageError for a format that is not csv or in exportFormats().
   FrameExport(const std::vector<std::string>& formats, const PhysicalSystem& system,
-              std::filesystem::path folder, std::string name);
+              std::filesystem::path folder, std::string name, VolumeSettings volume = {});
   ~FrameExport();
   FrameExport(const FrameExport&) = delete;
   FrameExport& operator=(const FrameExport&) = delete;
@@ -72,6 +81,7 @@ class FrameExport {
   const PhysicalSystem& system_;
   std::filesystem::path folder_;
   std::string name_;
+  VolumeSettings volume_;  // for vdb
   std::vector<Sequence> sequences_;
   std::vector<double> times_;
   std::vector<std::filesystem::path> written_;

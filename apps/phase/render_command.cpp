@@ -3,14 +3,17 @@
 #include <fmt/format.h>
 #include <fmt/ostream.h>
 
+#include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
-#include <limits>
 
 #include "atomic_file.hpp"
 #include "commands.hpp"
 #include "errors.hpp"
 #include "frame_sink.hpp"
+#include "framing.hpp"
+#include "image_file.hpp"
 #include "offscreen_context.hpp"
 #include "phase/scene/run_scene.hpp"
 #include "renderer.hpp"
@@ -20,7 +23,9 @@ namespace phase::cli {
 namespace {
 
 void validate(const RenderSettings& r) {
-  if (r.out.empty()) throw UsageError("--out FILE is required (FILE.mp4, FILE.gif or a folder)");
+  if (r.out.empty()) {
+    throw UsageError("--out FILE is required (FILE.mp4, FILE.gif, FILE.png or a folder)");
+  }
   if (r.width < 16 || r.width > 8192 || r.height < 16 || r.height > 8192) {
     throw UsageError(
         fmt::format("--width and --height must be in [16, 8192], got {}x{}", r.width, r.height));
@@ -29,26 +34,52 @@ void validate(const RenderSettings& r) {
     throw UsageError("--azimuth must be finite and --elevation inside (-90, 90) degrees");
   }
   if (!std::isfinite(r.distance) || r.distance < 0) {
-    throw UsageError("--distance must be finite and >= 0 (0: frame the whole motion)");
+    throw UsageError("--distance must be finite and >= 0 (0: frame the scene at the start)");
   }
   if (r.samples < 1 || r.samples > 16) throw UsageError("--samples must be in [1, 16]");
+}
+
+bool isPng(const std::filesystem::path& out) {
+  std::string extension = out.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return extension == ".png";
+}
+
+/// The one frame of `--out FILE.png`, written under a temporary name and renamed.
+void writeSinglePng(const render::Image& image, const std::filesystem::path& target) {
+  const std::string bytes = render::encodePng(image);
+  if (bytes.empty()) throw RunFailure("could not encode '" + target.string() + "' as PNG");
+  AtomicFile file(target);
+  file.write(bytes);
+  file.commit();
 }
 
 }  // namespace
 
 RenderCommand::RenderCommand(CLI::App& app) {
   command_ = app.add_subcommand(
-      "render", "simulate a system and render it offscreen to FILE.mp4, FILE.gif or PNG frames");
+      "render",
+      "simulate a system and render it offscreen to FILE.mp4, FILE.gif, PNG frames, or its "
+      "last frame to FILE.png");
   options_ = std::make_unique<SimulationOptions>(*command_, simulation_);
-  command_->add_option("--out,-o", render_.out, "FILE.mp4, FILE.gif, or a folder for PNG frames");
+  command_->add_option("--out,-o", render_.out,
+                       "FILE.mp4, FILE.gif, a folder for PNG frames, or FILE.png for the frame at "
+                       "the end of --duration");
   command_->add_option("--width", render_.width, "image width in pixels")->capture_default_str();
   command_->add_option("--height", render_.height, "image height in pixels")->capture_default_str();
-  command_->add_option("--azimuth", render_.azimuth, "camera degrees about the vertical")
-      ->capture_default_str();
-  command_->add_option("--elevation", render_.elevation, "camera degrees above the horizontal")
-      ->capture_default_str();
-  command_->add_option("--distance", render_.distance, "camera distance in m (0: fit the motion)")
-      ->capture_default_str();
+  azimuthOption_ =
+      command_->add_option("--azimuth", render_.azimuth, "camera degrees about the vertical")
+          ->capture_default_str();
+  elevationOption_ =
+      command_->add_option("--elevation", render_.elevation, "camera degrees above the horizontal")
+          ->capture_default_str();
+  distanceOption_ = command_
+                        ->add_option("--distance", render_.distance,
+                                     "camera distance in m (0: frame the scene at the start)")
+                        ->capture_default_str();
+  command_->add_flag("--show-particles", render_.showParticles,
+                     "draw a dot on every particle of a cloth too (pinned ones always have one)");
   command_->add_option("--samples", render_.samples, "antialiasing samples per pixel")
       ->capture_default_str();
 }
@@ -57,7 +88,9 @@ int RenderCommand::run(std::ostream& out) {
   validate(render_);
   Scene scene = loadSimulation(simulation_);
   const std::filesystem::path target(render_.out);
-  const FrameSinkKind kind = frameSinkKind(target, render_.width, render_.height);
+  const bool single = isPng(target);
+  const FrameSinkKind kind =
+      single ? FrameSinkKind::pngFolder : frameSinkKind(target, render_.width, render_.height);
   if (!target.parent_path().empty() && !std::filesystem::is_directory(target.parent_path())) {
     prepareOutputFolder(target.parent_path());
   }
@@ -69,6 +102,7 @@ int RenderCommand::run(std::ostream& out) {
   const SceneRunResult result = runScene(scene, [&](double t, std::span<const double> X) {
     drawn.push_back(render::sceneOf(*scene.system, X));
     render::addColliders(scene, t, drawn.back());
+    render::addSmoke(scene, t, drawn.back());
   });
   if (!result.ok()) throw RunFailure(result.message);
   const SceneSettings& settings = scene.settings;
@@ -88,35 +122,41 @@ int RenderCommand::run(std::ostream& out) {
   for (const auto& frame : drawn) {
     if (radius == 0 && !frame.points.empty()) radius = frame.pointRadius;
   }
-  render::Vec3f lo = render::Vec3f::Constant(std::numeric_limits<float>::infinity()), hi = -lo;
   for (auto& frame : drawn) {
     if (radius > 0) frame.pointRadius = radius;
-    render::growBounds(frame, lo, hi);
-    for (const auto& sphere : frame.spheres) {  // a moving ball stays in the picture too
-      lo = lo.cwiseMin(sphere.center - render::Vec3f::Constant(sphere.radius));
-      hi = hi.cwiseMax(sphere.center + render::Vec3f::Constant(sphere.radius));
+    frame.showMeshParticles = render_.showParticles;
+  }
+  // The scene file's [camera], or the scene framed as it starts; flags given turn either.
+  render::OrbitCamera camera =
+      render::startCamera(scene, drawn.front(), render_.azimuth, render_.elevation);
+  if (azimuthOption_->count() > 0) camera.azimuth = render_.azimuth;
+  if (elevationOption_->count() > 0) camera.elevation = render_.elevation;
+  if (distanceOption_->count() > 0 && render_.distance > 0) camera.distance = render_.distance;
+
+  const auto start = std::chrono::steady_clock::now();
+  std::unique_ptr<FrameSink> sink;
+  if (single) {
+    renderer.draw(drawn.back(), camera, render_.width, render_.height);
+    writeSinglePng(framebuffer.read(), target);
+  } else {
+    sink = makeFrameSink(kind, target, render_.width, render_.height, settings.fps);
+    for (const auto& frame : drawn) {
+      renderer.draw(frame, camera, render_.width, render_.height);
+      sink->add(framebuffer.read());
     }
   }
-  render::OrbitCamera camera = render::frameBox(lo, hi, render_.azimuth, render_.elevation);
-  if (render_.distance > 0) camera.distance = render_.distance;
-
-  auto sink = makeFrameSink(kind, target, render_.width, render_.height, settings.fps);
-  const auto start = std::chrono::steady_clock::now();
-  for (const auto& frame : drawn) {
-    renderer.draw(frame, camera, render_.width, render_.height);
-    sink->add(framebuffer.read());
-  }
+  const std::size_t framesDrawn = single ? 1 : drawn.size();
   const double drawing =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  sink->commit();
+  if (sink) sink->commit();
   const double total =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   fmt::print(out, "phase render: {}, {}, dt = {} s, {} frames of {}x{} at {} fps ({})\n",
-             scene.source, settings.integrator, settings.dt, drawn.size(), render_.width,
+             scene.source, settings.integrator, settings.dt, framesDrawn, render_.width,
              render_.height, settings.fps, context->rendererName());
   fmt::print(out, "  {:.1f} ms per frame drawn and read back, {:.2f} s in all with encoding\n",
-             1e3 * drawing / static_cast<double>(drawn.size()), total);
+             1e3 * drawing / static_cast<double>(framesDrawn), total);
   fmt::print(out, "  wrote {}\n", target.string());
   return 0;
 }

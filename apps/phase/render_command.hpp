@@ -1,6 +1,7 @@
 #pragma once
 // `phase render [SYSTEM] --out FILE`: the system simulated, then drawn frame by frame on an
-// offscreen OpenGL context into an MP4, a GIF or a folder of PNG frames. Needs no display.
+// offscreen OpenGL context into an MP4, a GIF or a folder of PNG frames, or its last frame (at
+// the end of --duration) into one PNG file. Needs no display.
 #include <CLI/CLI.hpp>
 #include <memory>
 #include <ostream>
@@ -15,10 +16,11 @@ struct RenderSettings {
   std::string out;
   int width = 640;
   int height = 360;
-  float azimuth = 20;    ///< degrees about the vertical axis
-  float elevation = 15;  ///< degrees above the horizontal
-  float distance = 0;    ///< m from the target; 0: frame the whole motion
-  int samples = 4;       ///< antialiasing samples per pixel
+  float azimuth = 20;          ///< degrees about the vertical axis
+  float elevation = 15;        ///< degrees above the horizontal
+  float distance = 0;          ///< m from the target; 0: frame the scene at the start
+  int samples = 4;             ///< antialiasing samples per pixel
+  bool showParticles = false;  ///< a dot on every particle of a cloth too
 };
 
 class RenderCommand {
@@ -33,6 +35,8 @@ class RenderCommand {
   SimulationSettings simulation_;
   std::unique_ptr<SimulationOptions> options_;
   RenderSettings render_;
+  // Given on the command line, they turn the scene file's [camera] about its target.
+  CLI::Option *azimuthOption_ = nullptr, *elevationOption_ = nullptr, *distanceOption_ = nullptr;
 };
 
 }  // namespace phase::cli

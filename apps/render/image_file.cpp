@@ -15,6 +15,19 @@ bool writePng(const Image& image, const std::filesystem::path& path) {
                         image.width * 3) != 0;
 }
 
+std::string encodePng(const Image& image) {
+  std::string bytes;
+  auto append = [](void* context, void* data, int size) {
+    static_cast<std::string*>(context)->append(static_cast<const char*>(data),
+                                               static_cast<std::size_t>(size));
+  };
+  if (stbi_write_png_to_func(append, &bytes, image.width, image.height, 3, image.rgb.data(),
+                             image.width * 3) == 0) {
+    bytes.clear();
+  }
+  return bytes;
+}
+
 Image readPng(const std::filesystem::path& path) {
   int width = 0, height = 0, channels = 0;
   unsigned char* data = stbi_load(path.c_str(), &width, &height, &channels, 3);

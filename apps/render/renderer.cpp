@@ -5,11 +5,16 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "contact_shadow.hpp"
+#include "effect_shaders.hpp"
 #include "gl.hpp"
 #include "shader_program.hpp"
 #include "shaders.hpp"
+#include "shadow_map.hpp"
+#include "smoke.hpp"
 
 namespace phase::render {
 namespace {
@@ -23,6 +28,7 @@ const Vec3f kLineColor(0.15f, 0.17f, 0.22f);
 const Vec3f kClothFront(0.20f, 0.50f, 0.80f);
 const Vec3f kClothBack(0.80f, 0.35f, 0.30f);
 const Vec3f kPlaneColor(0.78f, 0.80f, 0.83f);
+constexpr float kShadowDarkness = 0.6f;  // the ground's light taken by a full contact shadow
 
 /// The unit sphere as latitude/longitude triangles: positions double as normals.
 void buildUnitSphere(std::vector<float>& vertices, std::vector<GLuint>& indices) {
@@ -87,11 +93,15 @@ struct Renderer::Impl {
   ShaderProgram lines{shaders::kLineVertex, shaders::kLineFragment};
   ShaderProgram mesh{shaders::kMeshVertex,
                      (std::string(shaders::kMeshFragment) + shaders::kLighting).c_str()};
-  VertexArray sphereArray, lineArray, meshArray;
+  ShaderProgram ground{shaders::kGroundVertex,
+                       (std::string(shaders::kGroundFragment) + shaders::kLighting).c_str()};
+  ShaderProgram sprites{shaders::kSpriteVertex, shaders::kSpriteFragment};
+  VertexArray sphereArray, lineArray, meshArray, groundArray, spriteArray;
   GLsizei sphereIndexCount = 0;
+  ShadowMap shadowMap;
 
   // Scratch buffers, kept to avoid reallocating every frame.
-  std::vector<float> instanceData, lineVertices, meshVertices;
+  std::vector<float> instanceData, lineVertices, meshVertices, groundVertices, spriteData;
   std::vector<GLuint> lineIndices, meshIndices;
 
   Impl() {
@@ -126,6 +136,28 @@ struct Renderer::Impl {
     glEnableVertexAttribArray(1);
     glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
                           reinterpret_cast<const void*>(3 * sizeof(float)));
+
+    glBindVertexArray(groundArray.vao);
+    glBindBuffer(GL_ARRAY_BUFFER, groundArray.vertices);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 5 * sizeof(float), nullptr);
+    glEnableVertexAttribArray(1);
+    glVertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, 5 * sizeof(float),
+                          reinterpret_cast<const void*>(3 * sizeof(float)));
+
+    // A sprite is a square of two triangles, instanced: centre, radius, colour, opacity.
+    const std::vector<float> corners = {-1, -1, 1, -1, 1, 1, -1, -1, 1, 1, -1, 1};
+    glBindVertexArray(spriteArray.vao);
+    upload(GL_ARRAY_BUFFER, spriteArray.vertices, corners);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 2 * sizeof(float), nullptr);
+    glBindBuffer(GL_ARRAY_BUFFER, spriteArray.instances);
+    for (GLuint attribute : {1u, 2u}) {
+      glEnableVertexAttribArray(attribute);
+      glVertexAttribPointer(attribute, 4, GL_FLOAT, GL_FALSE, 8 * sizeof(float),
+                            reinterpret_cast<const void*>((attribute - 1) * 4 * sizeof(float)));
+      glVertexAttribDivisor(attribute, 1);
+    }
     glBindVertexArray(0);
   }
 
@@ -136,8 +168,19 @@ struct Renderer::Impl {
 
   void drawSpheres(const Scene& scene, const Eigen::Matrix4f& vp, const Vec3f& eye) {
     instanceData.clear();
+    std::vector<std::uint8_t> onMesh(scene.points.size(), 0);
+    if (!scene.showMeshParticles) {
+      for (const auto& t : scene.triangles) {
+        for (auto v : t)
+          if (v < onMesh.size()) onMesh[v] = 1;
+      }
+    }
     for (std::size_t i = 0; i < scene.points.size(); ++i) {
       const bool pinned = i < scene.pinned.size() && scene.pinned[i];
+      const bool highlighted = static_cast<int>(i) == scene.highlighted;
+      if (i < scene.smokeAge.size() && scene.smokeAge[i] >= 0 && !highlighted) continue;
+      // A cloth's own particles hide its shading: only its pins keep a marker.
+      if (onMesh[i] && !pinned && !highlighted) continue;
       const Vec3f& color = static_cast<int>(i) == scene.highlighted ? kHighlightColor
                            : pinned                                 ? kPinnedColor
                                                                     : kParticleColor;
@@ -212,21 +255,60 @@ struct Renderer::Impl {
                    nullptr);
   }
 
-  /// Each plane collider as a square of two triangles around its point.
-  void drawPlanes(const Scene& scene, const Eigen::Matrix4f& vp, const Vec3f& eye) {
-    std::vector<Vec3f> corners;
-    std::vector<std::array<std::uint32_t, 3>> triangles;
+  /// Each plane collider as a square around its point, darkened by the contact shadow of
+  /// what stands or hovers above it.
+  void drawGround(const Scene& scene, const Eigen::Matrix4f& vp, const Vec3f& eye) {
     for (const auto& plane : scene.planes) {
-      const Vec3f n = plane.normal.normalized();
-      const Vec3f helper = std::abs(n.x()) < 0.9f ? Vec3f::UnitX() : Vec3f::UnitZ();
-      const Vec3f u = n.cross(helper).normalized() * plane.extent / 2, v = n.cross(u);
-      const auto base = static_cast<std::uint32_t>(corners.size());
-      corners.insert(corners.end(), {plane.point - u - v, plane.point + u - v, plane.point + u + v,
-                                     plane.point - u + v});
-      triangles.push_back({base, base + 2, base + 1});
-      triangles.push_back({base, base + 3, base + 2});
+      shadowMap.render(shadowBlobs(scene, plane));
+      const PlaneFrame frame(plane);
+      const Vec3f u = frame.u * frame.half, v = frame.v * frame.half;
+      groundVertices.clear();
+      // Two triangles; the texture coordinates run from 0 to 1 across the square.
+      for (const auto& [a, b] : {std::pair{-1, -1}, std::pair{1, -1}, std::pair{1, 1},
+                                 std::pair{-1, -1}, std::pair{1, 1}, std::pair{-1, 1}}) {
+        const Vec3f p = frame.center + static_cast<float>(a) * u + static_cast<float>(b) * v;
+        groundVertices.insert(groundVertices.end(),
+                              {p.x(), p.y(), p.z(), (a + 1) / 2.0f, (b + 1) / 2.0f});
+      }
+      ground.use();
+      setMatrix(ground, vp);
+      setVec3(ground, "eye", eye);
+      setVec3(ground, "planeNormal", frame.normal);
+      setVec3(ground, "baseColor", kPlaneColor);
+      glUniform1i(ground.uniform("shadow"), 0);
+      glUniform1f(ground.uniform("shadowDarkness"), kShadowDarkness);
+      shadowMap.bindTexture();
+      glBindVertexArray(groundArray.vao);
+      upload(GL_ARRAY_BUFFER, groundArray.vertices, groundVertices);
+      glDrawArrays(GL_TRIANGLES, 0, 6);
     }
-    drawMesh(corners, triangles, vp, eye, kPlaneColor, kPlaneColor);
+  }
+
+  /// Smoke last, over everything opaque: sorted back to front and blended "over" with
+  /// premultiplied alpha, tested against the depth buffer but not writing it, so that a
+  /// sprite never hides the one behind it and solid things in front still hide the smoke.
+  void drawSmoke(const Scene& scene, const OrbitCamera& camera, const Eigen::Matrix4f& vp) {
+    std::vector<Sprite> list = smokeSprites(scene);
+    if (list.empty()) return;
+    const Eigen::Matrix4f view = camera.view();
+    sortBackToFront(list, view);
+    spriteData.clear();
+    for (const auto& sp : list) {
+      spriteData.insert(spriteData.end(), {sp.center.x(), sp.center.y(), sp.center.z(), sp.radius,
+                                           sp.color.x(), sp.color.y(), sp.color.z(), sp.opacity});
+    }
+    sprites.use();
+    setMatrix(sprites, vp);
+    setVec3(sprites, "cameraRight", view.block<1, 3>(0, 0).transpose());
+    setVec3(sprites, "cameraUp", view.block<1, 3>(1, 0).transpose());
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    glDepthMask(GL_FALSE);
+    glBindVertexArray(spriteArray.vao);
+    upload(GL_ARRAY_BUFFER, spriteArray.instances, spriteData);
+    glDrawArraysInstanced(GL_TRIANGLES, 0, 6, static_cast<GLsizei>(list.size()));
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
   }
 };
 
@@ -244,10 +326,12 @@ void Renderer::draw(const Scene& scene, const OrbitCamera& camera, const Viewpor
   const float aspect = static_cast<float>(width) / static_cast<float>(std::max(height, 1));
   const Eigen::Matrix4f vp = camera.projection(aspect) * camera.view();
   const Vec3f eye = camera.eye();
-  impl_->drawPlanes(scene, vp, eye);
+  glDisable(GL_BLEND);
+  impl_->drawGround(scene, vp, eye);
   impl_->drawMesh(scene.points, scene.triangles, vp, eye, kClothFront, kClothBack);
   impl_->drawSpheres(scene, vp, eye);
   impl_->drawLines(scene, vp);
+  impl_->drawSmoke(scene, camera, vp);
   glBindVertexArray(0);
 }
 

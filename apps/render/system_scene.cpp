@@ -1,6 +1,7 @@
 #include "system_scene.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "phase/particles/colliders/plane_collider.hpp"
@@ -82,6 +83,24 @@ void addColliders(const phase::Scene& scene, double t, Scene& drawn) {
     } else if (const auto* plane = dynamic_cast<const phase::PlaneCollider*>(collider.get())) {
       drawn.planes.push_back({toFloat(plane->point()), toFloat(plane->normal()), 4.0f});
     }
+  }
+}
+
+void addSmoke(const phase::Scene& scene, double t, Scene& drawn) {
+  if (scene.particles == nullptr || scene.emitters.empty()) return;
+  double lifetime = 0, radius = 0;
+  for (const Emitter& e : scene.emitters) {
+    lifetime = std::max(lifetime, e.options().lifetime);
+    radius = std::max(radius, e.options().radius);
+  }
+  drawn.smokeRadius = static_cast<float>(std::max(2 * radius, 0.05));
+  const std::size_t n = std::min(scene.particles->particleCount(), drawn.points.size());
+  drawn.smokeAge.assign(drawn.points.size(), -1);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double expiresAt = scene.particles->particle(i).expiresAt;
+    if (!std::isfinite(expiresAt)) continue;  // not emitted: a solid particle
+    const double left = (expiresAt - t) / lifetime;
+    drawn.smokeAge[i] = static_cast<float>(std::clamp(1 - left, 0.0, 1.0));
   }
 }
 

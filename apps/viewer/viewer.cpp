@@ -18,6 +18,7 @@
 #include <limits>
 
 #include "framebuffer.hpp"
+#include "framing.hpp"
 #include "image_file.hpp"
 #include "phase/ode/stepper.hpp"
 #include "phase/particles/particle_system.hpp"
@@ -147,6 +148,9 @@ class ViewerLoop {
     render::Vec3f lo = render::Vec3f::Constant(std::numeric_limits<float>::infinity()), hi = -lo;
     initialBounds(first, !session_.scene().colliders.empty(), lo, hi);
     camera_ = render::frameBox(lo, hi, 20, 15);
+    if (const auto& c = session_.scene().camera)  // the scene file's [camera]
+      camera_ = render::lookAt(c->position.cast<float>(), c->target.cast<float>(),
+                               static_cast<float>(c->fov));
     home_ = camera_;
     for (const auto& info : stepperInfos())
       integrators_.push_back(info.name);
@@ -202,6 +206,8 @@ class ViewerLoop {
   render::Scene scene() const {
     render::Scene s = render::sceneOf(session_.system(), session_.state(), radius_);
     render::addColliders(session_.scene(), session_.t, s);
+    render::addSmoke(session_.scene(), session_.t, s);
+    s.showMeshParticles = showParticles_;
     if (CursorSpring* cursor = session_.cursor(); cursor != nullptr && cursor->active()) {
       s.highlighted = static_cast<int>(cursor->particle());
       const auto index = static_cast<std::uint32_t>(s.points.size() + s.anchors.size());
@@ -346,6 +352,8 @@ class ViewerLoop {
     ImGui::EndDisabled();
     if (!session_.hasWind() && ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
       ImGui::SetTooltip("wind acts on particles; this system has none");
+    ImGui::SameLine();
+    ImGui::Checkbox("particles", &showParticles_);  // a dot on each cloth particle
 
     if (!session_.divergence.empty()) {
       ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(0.8f, 0.1f, 0.1f, 1));
@@ -432,6 +440,7 @@ class ViewerLoop {
   float radius_ = 0.05f;
   float slowMotion_ = 1;
   bool paused_ = false;
+  bool showParticles_ = false;
   int frame_ = 0;
   std::uint64_t evaluationsPerFrame_ = 0;
   double speed_ = 0;

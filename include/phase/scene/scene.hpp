@@ -68,6 +68,14 @@ void checkSettings(const SceneSettings& settings);
 /// options, which were written for the old one; the overrides' options then apply.
 void applyOverrides(SceneSettings& settings, const SettingsOverrides& overrides);
 
+/// Where a scene file's [camera] looks from and at; without it the renderer and the viewer
+/// frame the scene's objects at the start.
+struct SceneCamera {
+  Vec3 position = Vec3(0, 1, 5);  ///< m, the eye (never equal to target)
+  Vec3 target = Vec3::Zero();     ///< m, the point at the centre of the image
+  double fov = 45;                ///< degrees, vertical field of view, in (0, 180)
+};
+
 struct Scene {
   std::string source;  ///< the file it came from, or "built-in NAME"
   std::unique_ptr<PhysicalSystem> system;
@@ -76,6 +84,8 @@ struct Scene {
   Colliders colliders;
   std::vector<Emitter> emitters;
   SceneSettings settings;
+  /// The scene file's [camera], if it has one.
+  std::optional<SceneCamera> camera;
 
   /// True when something acts between steps, so the run goes step by step.
   bool actsBetweenSteps() const { return !colliders.empty() || !emitters.empty(); }

@@ -99,10 +99,11 @@ int RenderCommand::run(std::ostream& out) {
   // Each frame's drawable data is taken while the system has that frame's particles (smoke
   // changes their number as it runs).
   std::vector<render::Scene> drawn;
+  const std::size_t firstEmitted = scene.particles ? scene.particles->particleCount() : 0;
   const SceneRunResult result = runScene(scene, [&](double t, std::span<const double> X) {
     drawn.push_back(render::sceneOf(*scene.system, X));
     render::addColliders(scene, t, drawn.back());
-    render::addSmoke(scene, t, drawn.back());
+    render::addSmoke(scene, firstEmitted, drawn.back());
   });
   if (!result.ok()) throw RunFailure(result.message);
   const SceneSettings& settings = scene.settings;

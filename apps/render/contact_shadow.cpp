@@ -1,5 +1,7 @@
 #include "contact_shadow.hpp"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 

@@ -14,7 +14,9 @@ Framebuffer::Framebuffer(int width, int height, int samples) : width_(width), he
 
   glGenRenderbuffers(1, &colorRbo_);
   glBindRenderbuffer(GL_RENDERBUFFER, colorRbo_);
-  glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, width, height);
+  // Half floats, not bytes: hundreds of faint smoke sprites blended over each other in 8 bits
+  // would round at each one and leave their rims as visible rings.
+  glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA16F, width, height);
   glGenRenderbuffers(1, &depthRbo_);
   glBindRenderbuffer(GL_RENDERBUFFER, depthRbo_);
   glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT24, width, height);
@@ -26,7 +28,7 @@ Framebuffer::Framebuffer(int width, int height, int samples) : width_(width), he
 
   glGenRenderbuffers(1, &resolveRbo_);
   glBindRenderbuffer(GL_RENDERBUFFER, resolveRbo_);
-  glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width, height);
+  glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA16F, width, height);
   glGenFramebuffers(1, &resolveFbo_);
   glBindFramebuffer(GL_FRAMEBUFFER, resolveFbo_);
   glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, resolveRbo_);

@@ -1,6 +1,6 @@
 #pragma once
-// An offscreen render target: a multisampled colour + depth framebuffer object that is
-// resolved into a plain one for reading the pixels back.
+// An offscreen render target: a multisampled colour (half float) + depth framebuffer object
+// that is resolved into a plain one for reading the pixels back as bytes.
 #include <cstdint>
 #include <vector>
 

@@ -36,6 +36,13 @@ void startBounds(const phase::Scene& scene, const Scene& first, Vec3f& lo, Vec3f
     lo = lo.cwiseMin(plane.point);
     hi = hi.cwiseMax(plane.point);
   }
+  if (scene.particles == nullptr) {
+    // Not a particle system: the circle, which turns about the origin.
+    for (const auto& p : first.points) {
+      lo = lo.cwiseMin(Vec3f::Constant(-p.norm()));
+      hi = hi.cwiseMax(Vec3f::Constant(p.norm()));
+    }
+  }
   for (const Emitter& e : scene.emitters) {
     const EmitterOptions& o = e.options();
     const Vec3f p = o.position.cast<float>(), r = Vec3f::Constant(static_cast<float>(o.radius));
@@ -46,7 +53,8 @@ void startBounds(const phase::Scene& scene, const Scene& first, Vec3f& lo, Vec3f
   if (!(lo.x() <= hi.x())) {
     lo = Vec3f(-1, 0, -1);
     hi = Vec3f(1, 2, 1);
-  } else if (scene.colliders.empty() && scene.emitters.empty()) {
+  } else if (scene.particles && scene.colliders.empty() && scene.emitters.empty() &&
+             first.triangles.empty()) {
     lo.y() -= (hi - lo).maxCoeff();
   }
 }

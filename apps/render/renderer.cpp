@@ -188,8 +188,10 @@ struct Renderer::Impl {
     }
     for (const auto& a : scene.anchors)
       addSphere(a, scene.pointRadius * 0.5f, kPinnedColor);
+    // A little smaller than it is: a cloth lying on it touches it at its vertices only, and
+    // the ball would show through the middle of each of its flat triangles.
     for (const auto& s : scene.spheres)
-      addSphere(s.center, s.radius, kSphereColliderColor);
+      addSphere(s.center, s.radius * 0.98f, kSphereColliderColor);
     if (instanceData.empty()) return;
     spheres.use();
     setMatrix(spheres, vp);

@@ -56,6 +56,7 @@ void ShadowMap::render(const std::vector<ShadowBlob>& blobs) {
   GLint previous = 0, viewport[4] = {0, 0, 0, 0};
   glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &previous);
   glGetIntegerv(GL_VIEWPORT, viewport);
+  const GLboolean depthTest = glIsEnabled(GL_DEPTH_TEST);
   glBindFramebuffer(GL_FRAMEBUFFER, fbo_);
   glViewport(0, 0, size_, size_);
   glClearColor(0, 0, 0, 0);
@@ -78,6 +79,7 @@ void ShadowMap::render(const std::vector<ShadowBlob>& blobs) {
   }
   glBindFramebuffer(GL_FRAMEBUFFER, static_cast<GLuint>(previous));
   glViewport(viewport[0], viewport[1], viewport[2], viewport[3]);
+  if (depthTest) glEnable(GL_DEPTH_TEST);
 }
 
 void ShadowMap::bindTexture() const {

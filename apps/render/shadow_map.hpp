@@ -18,8 +18,8 @@ class ShadowMap {
   ShadowMap(const ShadowMap&) = delete;
   ShadowMap& operator=(const ShadowMap&) = delete;
 
-  /// Clears the texture and sums `blobs` into it. Leaves the framebuffer binding and the
-  /// viewport as they were, and blending off.
+  /// Clears the texture and sums `blobs` into it. Leaves the framebuffer binding, the
+  /// viewport and the depth test as they were, and blending off.
   void render(const std::vector<ShadowBlob>& blobs);
   /// Binds the texture to texture unit 0.
   void bindTexture() const;

@@ -7,20 +7,21 @@ namespace phase::render {
 namespace {
 
 // One sprite alone is faint; a plume's hundreds overlap into a dense column near the source.
-constexpr float kPeakOpacity = 0.22f;
-const Vec3f kYoungSmoke(0.34f, 0.36f, 0.40f);
-const Vec3f kOldSmoke(0.62f, 0.64f, 0.68f);
+constexpr float kPeakOpacity = 0.14f;
+constexpr float kFadeIn = 0.2f;  // of the life: the thick source would be one dark blob
+const Vec3f kYoungSmoke(0.42f, 0.44f, 0.48f);
+const Vec3f kOldSmoke(0.66f, 0.68f, 0.72f);
 
 }  // namespace
 
 Sprite smokeSprite(const Vec3f& center, float age, float radius) {
   const float a = std::clamp(age, 0.0f, 1.0f);
-  const float fadeIn = std::min(a / 0.05f, 1.0f);
+  const float fadeIn = std::min(a / kFadeIn, 1.0f);
   Sprite s;
   s.center = center;
   s.radius = radius * (1 + 1.5f * a);
   s.color = kYoungSmoke + a * (kOldSmoke - kYoungSmoke);
-  s.opacity = kPeakOpacity * fadeIn * std::pow(1 - a, 1.5f);
+  s.opacity = kPeakOpacity * fadeIn * (1 - a);
   return s;
 }
 

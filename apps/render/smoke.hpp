@@ -9,7 +9,7 @@
 namespace phase::render {
 
 /// A smoke particle's sprite at `age` (fraction of its life lived, clamped to [0, 1]): it
-/// fades in over the first 5% of its life, then out as (1 - age)^1.5, grows to 2.5 times
+/// fades in over the first 20% of its life, then out as 1 - age, grows to 2.5 times
 /// `radius` and turns from a darker to a lighter grey, as a plume thins out.
 Sprite smokeSprite(const Vec3f& center, float age, float radius);
 

@@ -1,7 +1,6 @@
 #include "system_scene.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <limits>
 
 #include "phase/particles/colliders/plane_collider.hpp"
@@ -86,21 +85,20 @@ void addColliders(const phase::Scene& scene, double t, Scene& drawn) {
   }
 }
 
-void addSmoke(const phase::Scene& scene, double t, Scene& drawn) {
-  if (scene.particles == nullptr || scene.emitters.empty()) return;
-  double lifetime = 0, radius = 0;
+void addSmoke(const phase::Scene& scene, std::size_t firstEmitted, Scene& drawn) {
+  if (scene.emitters.empty() || firstEmitted >= drawn.points.size()) return;
+  double lifetime = 0, rate = 0, radius = 0;
   for (const Emitter& e : scene.emitters) {
     lifetime = std::max(lifetime, e.options().lifetime);
+    rate += e.options().rate;
     radius = std::max(radius, e.options().radius);
   }
   drawn.smokeRadius = static_cast<float>(std::max(2 * radius, 0.05));
-  const std::size_t n = std::min(scene.particles->particleCount(), drawn.points.size());
   drawn.smokeAge.assign(drawn.points.size(), -1);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double expiresAt = scene.particles->particle(i).expiresAt;
-    if (!std::isfinite(expiresAt)) continue;  // not emitted: a solid particle
-    const double left = (expiresAt - t) / lifetime;
-    drawn.smokeAge[i] = static_cast<float>(std::clamp(1 - left, 0.0, 1.0));
+  const std::size_t last = drawn.points.size() - 1;
+  for (std::size_t i = firstEmitted; i <= last; ++i) {
+    const double age = rate > 0 ? static_cast<double>(last - i) / (rate * lifetime) : 0;
+    drawn.smokeAge[i] = static_cast<float>(std::clamp(age, 0.0, 1.0));
   }
 }
 

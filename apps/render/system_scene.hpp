@@ -19,11 +19,13 @@ Scene sceneOf(const PhysicalSystem& system, std::span<const double> X, float rad
 /// Adds the scene's colliders, where they are at time t (a sphere may move).
 void addColliders(const phase::Scene& scene, double t, Scene& drawn);
 
-/// Marks the scene's smoke: the particles an emitter made (those that expire), each with the
-/// fraction of its life lived at time t, counted against the longest lifetime of the scene's
-/// emitters (a particle does not say which emitter made it). The system must hold the
-/// particles of `drawn` (the state at t). Sets the sprites' size from the emitters' radius.
-void addSmoke(const phase::Scene& scene, double t, Scene& drawn);
+/// Marks the scene's smoke: the particles its emitters made, those from index `firstEmitted`
+/// on (the particles present at the start, which never expire, keep the first indices; an
+/// emitter appends its particles in birth order and expiry keeps the order). Each gets the
+/// fraction of its life lived, from its place in that order: births come evenly at the
+/// emitters' summed rate, so the k-th newest was born k / rate ago, out of the longest
+/// lifetime of the emitters. Sets the sprites' size from the emitters' radius.
+void addSmoke(const phase::Scene& scene, std::size_t firstEmitted, Scene& drawn);
 
 /// A particle radius that suits the scene's size: a small fraction of the extent of its
 /// points and anchors.

@@ -145,6 +145,7 @@ class ViewerLoop {
     render::Scene first = render::sceneOf(session_.system(), session_.state());
     render::addColliders(session_.scene(), 0, first);
     radius_ = first.pointRadius;
+    firstEmitted_ = first.points.size();  // emitters append after the particles at the start
     render::Vec3f lo = render::Vec3f::Constant(std::numeric_limits<float>::infinity()), hi = -lo;
     initialBounds(first, !session_.scene().colliders.empty(), lo, hi);
     camera_ = render::frameBox(lo, hi, 20, 15);
@@ -206,7 +207,7 @@ class ViewerLoop {
   render::Scene scene() const {
     render::Scene s = render::sceneOf(session_.system(), session_.state(), radius_);
     render::addColliders(session_.scene(), session_.t, s);
-    render::addSmoke(session_.scene(), session_.t, s);
+    render::addSmoke(session_.scene(), firstEmitted_, s);
     s.showMeshParticles = showParticles_;
     if (CursorSpring* cursor = session_.cursor(); cursor != nullptr && cursor->active()) {
       s.highlighted = static_cast<int>(cursor->particle());
@@ -441,6 +442,7 @@ class ViewerLoop {
   float slowMotion_ = 1;
   bool paused_ = false;
   bool showParticles_ = false;
+  std::size_t firstEmitted_ = 0;
   int frame_ = 0;
   std::uint64_t evaluationsPerFrame_ = 0;
   double speed_ = 0;

@@ -12,19 +12,17 @@ constexpr float kPi = 3.14159265358979f;
 constexpr float kSpread = 0.5f;      // blob radius growth per metre of height
 constexpr float kFadeHeight = 1.0f;  // m: at this height a shadow is half as dark
 
-/// The mean edge length of the mesh: the spacing of its vertices.
-float meanEdge(const Scene& scene) {
-  double sum = 0;
-  std::size_t count = 0;
+/// Each point's share of the mesh's area: a third of each of its triangles.
+std::vector<float> vertexAreas(const Scene& scene) {
+  std::vector<float> area(scene.points.size(), 0);
   for (const auto& t : scene.triangles) {
-    for (int k = 0; k < 3; ++k) {
-      const auto a = t[k], b = t[(k + 1) % 3];
-      if (a >= scene.points.size() || b >= scene.points.size()) continue;
-      sum += (scene.points[a] - scene.points[b]).norm();
-      ++count;
-    }
+    if (t[0] >= area.size() || t[1] >= area.size() || t[2] >= area.size()) continue;
+    const auto& p = scene.points;
+    const float a = 0.5f * (p[t[1]] - p[t[0]]).cross(p[t[2]] - p[t[0]]).norm();
+    for (auto v : t)
+      area[v] += a / 3;
   }
-  return count ? static_cast<float>(sum / static_cast<double>(count)) : 0;
+  return area;
 }
 
 }  // namespace
@@ -58,16 +56,11 @@ std::vector<ShadowBlob> shadowBlobs(const Scene& scene, const PlaneCollider& pla
     if (b.strength < 1e-3f || b.center.cwiseAbs().maxCoeff() > 1 + b.radius) return;
     blobs.push_back(b);
   };
-  std::vector<std::uint8_t> onMesh(scene.points.size(), 0);
-  for (const auto& t : scene.triangles) {
-    for (auto i : t)
-      if (i < onMesh.size()) onMesh[i] = 1;
-  }
-  const float edge = meanEdge(scene);
+  const std::vector<float> meshArea = vertexAreas(scene);
   for (std::size_t i = 0; i < scene.points.size(); ++i) {
     if (i < scene.smokeAge.size() && scene.smokeAge[i] >= 0) continue;
-    if (onMesh[i] && edge > 0) {
-      cast(scene.points[i], std::max(scene.pointRadius, edge / 2), edge * edge);
+    if (meshArea[i] > 0) {  // a vertex of a cloth stands for its share of the cloth
+      cast(scene.points[i], std::max(scene.pointRadius, std::sqrt(meshArea[i])), meshArea[i]);
     } else {
       cast(scene.points[i], scene.pointRadius, kPi * scene.pointRadius * scene.pointRadius);
     }

@@ -62,10 +62,11 @@ int darkening(const Image& image, const Image& background, int x, int y) {
   return int(pixel(background, x, y)[1]) - int(pixel(image, x, y)[1]);
 }
 
+/// Ten smoke particles of one age at the origin: one alone darkens by a few levels only.
 Scene smokeAt(float age) {
   Scene s;
-  s.points = {Vec3f::Zero()};
-  s.smokeAge = {age};
+  s.points.assign(10, Vec3f::Zero());
+  s.smokeAge.assign(10, age);
   s.smokeRadius = 0.5f;
   return s;
 }
@@ -80,15 +81,16 @@ TEST_F(RenderEffects, ASmokeSpriteFadesFromItsCentreToItsRim) {
   const int half = darkening(sprite, background, c + 9, c);
   const int rim = darkening(sprite, background, c + 17, c);
   const int outside = darkening(sprite, background, c + 24, c);
-  EXPECT_GT(centre, 20);
-  EXPECT_GT(centre, half + 5);
-  EXPECT_GT(half, rim + 3);
-  EXPECT_LE(rim, 4);
+  EXPECT_GT(centre, 50);
+  EXPECT_GT(centre, half + 10);
+  EXPECT_GT(half, rim + 10);
+  EXPECT_LE(rim, 8);
   EXPECT_EQ(outside, 0);
-  // Smooth: no step of more than a few levels between neighbouring pixels.
+  // Smooth: no step of more than a few levels between neighbouring pixels (the whole fall of
+  // some 80 levels is spread over 19 pixels).
   for (int x = c; x < c + 20; ++x) {
     EXPECT_LE(
-        std::abs(darkening(sprite, background, x, c) - darkening(sprite, background, x + 1, c)), 6)
+        std::abs(darkening(sprite, background, x, c) - darkening(sprite, background, x + 1, c)), 10)
         << x;
   }
 }
@@ -96,17 +98,17 @@ TEST_F(RenderEffects, ASmokeSpriteFadesFromItsCentreToItsRim) {
 TEST_F(RenderEffects, ASmokeSpriteFadesWithAge) {
   const Image background = draw(Scene{});
   const int c = kSize / 2;
-  const int young = darkening(draw(smokeAt(0.1f)), background, c, c);
+  const int young = darkening(draw(smokeAt(0.2f)), background, c, c);
   const int middle = darkening(draw(smokeAt(0.5f)), background, c, c);
   const int old = darkening(draw(smokeAt(0.9f)), background, c, c);
   const int dead = darkening(draw(smokeAt(1.0f)), background, c, c);
-  EXPECT_GT(young, middle + 5);
-  EXPECT_GT(middle, old + 5);
+  EXPECT_GT(young, middle + 10);
+  EXPECT_GT(middle, old + 20);
   EXPECT_EQ(dead, 0);
-  // The model behind it: opacity 0.22 (1 - age)^1.5 after the first 5% of the life.
-  EXPECT_NEAR(smokeSprite(Vec3f::Zero(), 0.5f, 1).opacity, 0.22f * std::pow(0.5f, 1.5f), 1e-6f);
-  EXPECT_NEAR(smokeSprite(Vec3f::Zero(), 0.025f, 1).opacity, 0.5f * 0.22f * std::pow(0.975f, 1.5f),
-              1e-6f);
+  // The model behind it: opacity 0.14 (1 - age) after a fade-in over the first 20% of life.
+  EXPECT_NEAR(smokeSprite(Vec3f::Zero(), 0.5f, 1).opacity, 0.14f * 0.5f, 1e-6f);
+  EXPECT_NEAR(smokeSprite(Vec3f::Zero(), 0.1f, 1).opacity, 0.5f * 0.14f * 0.9f, 1e-6f);
+  EXPECT_EQ(smokeSprite(Vec3f::Zero(), 0, 1).opacity, 0);  // born invisible: no popping
   EXPECT_FLOAT_EQ(smokeSprite(Vec3f::Zero(), 1, 1).radius, 2.5f);
 }
 
@@ -250,7 +252,7 @@ TEST(ContactShadow, AClothCastsAnEvenShadowThatLightensWithHeight) {
 }
 
 TEST_F(RenderEffects, TheGroundIsDarkerUnderALowBallThanAHighOne) {
-  // Seen from 4 m at 60 degrees the ball hides the point below it: compare beside it.
+  // Seen from 4 m at 60 degrees the ball hides the point below it.
   OrbitCamera camera;
   camera.elevation = 60;
   camera.distance = 4;
@@ -263,13 +265,14 @@ TEST_F(RenderEffects, TheGroundIsDarkerUnderALowBallThanAHighOne) {
   };
   Scene bare;
   bare.planes.push_back({Vec3f::Zero(), Vec3f::UnitY(), 4});
-  const Vec3f beside(0.33f, 0, 0.1f);
-  const int lit = groundAt(bare, beside);
-  const int low = groundAt(ballOverGround(0), beside);
-  const int high = groundAt(ballOverGround(0.8f), beside);
-  EXPECT_LT(low, lit - 20);
-  EXPECT_LT(high, lit);
-  EXPECT_GT(high, low + 5);
+  // In front of the ball's contact point, visible past the ball from this camera.
+  const Vec3f front(0, 0, 0.25f);
+  const int lit = groundAt(bare, front);
+  const int low = groundAt(ballOverGround(0), front);
+  const int high = groundAt(ballOverGround(0.8f), front);
+  EXPECT_LT(low, lit - 30);
+  EXPECT_LT(high, lit - 5);
+  EXPECT_GT(high, low + 10);
 }
 
 }  // namespace

@@ -55,7 +55,9 @@ void startBounds(const phase::Scene& scene, const Scene& first, Vec3f& lo, Vec3f
     hi = Vec3f(1, 2, 1);
   } else if (scene.particles && scene.colliders.empty() && scene.emitters.empty() &&
              first.triangles.empty()) {
-    lo.y() -= (hi - lo).maxCoeff();
+    const float size = (hi - lo).maxCoeff();
+    lo.y() -= size;
+    hi.y() += 0.25f * size;  // room above its pins too, for a chain that swings up
   }
 }
 

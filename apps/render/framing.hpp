@@ -16,9 +16,9 @@ OrbitCamera lookAt(const Vec3f& position, const Vec3f& target, float fov);
 /// particles, anchors, colliders; a plane by its point only, its square being much larger),
 /// and each emitter's birth ball with where its particles head, velocity * lifetime away. A
 /// scene without colliders, emitters or a cloth (a string, a pendulum) swings below its pins:
-/// the box is extended down by its size, and up by a quarter of it. A system that is not made of particles (the circle)
-/// turns about the origin: its box is the cube around the origin that holds its start. An
-/// empty box is a 2 m box above the origin.
+/// the box is extended down by its size, and up by a quarter of it. A system that is not made of
+/// particles (the circle) turns about the origin: its box is the cube around the origin that holds
+/// its start. An empty box is a 2 m box above the origin.
 void startBounds(const phase::Scene& scene, const Scene& first, Vec3f& lo, Vec3f& hi);
 
 /// The scene's [camera], or one that frames startBounds from the given angles (degrees).

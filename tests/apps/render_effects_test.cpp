@@ -134,6 +134,25 @@ TEST_F(RenderEffects, TheNearerSpriteIsOnTopWhateverTheOrder) {
   EXPECT_EQ(draw(twoSprites(true)).rgb, draw(twoSprites(false)).rgb);
 }
 
+// Smoke is depth tested: a ball in front of it hides it, and smoke in front of the ball
+// tints the ball; the ball's own depth is not hidden by the sprite's square.
+TEST_F(RenderEffects, SmokeBehindASolidIsHiddenAndInFrontTintsIt) {
+  const int c = kSize / 2;
+  Scene behind;
+  behind.spheres.push_back({Vec3f(0, 0, 0.5f), 0.3f});
+  const Image ball = draw(behind);
+  behind.sprites.push_back({Vec3f(0, 0, -0.5f), 0.6f, Vec3f(1, 0, 0), 0.9f});
+  const Image hidden = draw(behind);
+  for (int k = 0; k < 3; ++k)
+    EXPECT_EQ(pixel(hidden, c, c)[k], pixel(ball, c, c)[k]) << k;
+  Scene inFront;
+  inFront.spheres.push_back({Vec3f(0, 0, 0.5f), 0.3f});
+  inFront.sprites.push_back({Vec3f(0, 0, 1.5f), 0.6f, Vec3f(1, 0, 0), 0.9f});
+  const std::uint8_t* p = pixel(draw(inFront), c, c);
+  EXPECT_GT(p[0], 200);
+  EXPECT_LT(p[1], 60);
+}
+
 TEST(SortBackToFront, OrdersByDepthAlongTheView) {
   OrbitCamera camera;
   camera.azimuth = 90;  // looking along -x from +x

@@ -22,7 +22,10 @@ void main() {
 )";
 
 // A smooth radial falloff, (1 - r^2)^2: zero with zero slope at the rim, so no edge shows.
-// The output is premultiplied by its alpha (blended with ONE, ONE_MINUS_SRC_ALPHA).
+// The output is premultiplied by its alpha (blended with ONE, ONE_MINUS_SRC_ALPHA). Into an
+// 8-bit target (the viewer's window) each of hundreds of faint sprites would round the same
+// way over a whole disc and leave its rim as a ring: a dither of half a level per fragment
+// (interleaved gradient noise, fixed per pixel) makes the rounding right on average.
 inline constexpr const char* kSpriteFragment = R"(#version 330 core
 in vec2 offset;
 in vec4 tint;
@@ -31,7 +34,9 @@ void main() {
   float r2 = dot(offset, offset);
   if (r2 >= 1.0) discard;
   float alpha = tint.a * (1.0 - r2) * (1.0 - r2);
-  fragColor = vec4(tint.rgb * alpha, alpha);
+  float noise = fract(52.9829189 * fract(dot(gl_FragCoord.xy, vec2(0.06711056, 0.00583715))));
+  float scale = max(alpha + (noise - 0.5) / 255.0, 0.0) / max(alpha, 1e-6);
+  fragColor = vec4(tint.rgb * alpha, alpha) * scale;
 }
 )";
 

@@ -69,15 +69,20 @@ RenderCommand::RenderCommand(CLI::App& app) {
   command_->add_option("--width", render_.width, "image width in pixels")->capture_default_str();
   command_->add_option("--height", render_.height, "image height in pixels")->capture_default_str();
   azimuthOption_ =
-      command_->add_option("--azimuth", render_.azimuth, "camera degrees about the vertical")
+      command_
+          ->add_option("--azimuth", render_.azimuth,
+                       "camera degrees about the vertical (given, it turns a scene's [camera] too)")
           ->capture_default_str();
-  elevationOption_ =
-      command_->add_option("--elevation", render_.elevation, "camera degrees above the horizontal")
+  elevationOption_ = command_
+                         ->add_option("--elevation", render_.elevation,
+                                      "camera degrees above the horizontal (likewise)")
+                         ->capture_default_str();
+  distanceOption_ =
+      command_
+          ->add_option(
+              "--distance", render_.distance,
+              "camera distance in m (0: the scene's [camera], or frame the scene at the start)")
           ->capture_default_str();
-  distanceOption_ = command_
-                        ->add_option("--distance", render_.distance,
-                                     "camera distance in m (0: frame the scene at the start)")
-                        ->capture_default_str();
   command_->add_flag("--show-particles", render_.showParticles,
                      "draw a dot on every particle of a cloth too (pinned ones always have one)");
   command_->add_option("--samples", render_.samples, "antialiasing samples per pixel")

@@ -281,7 +281,9 @@ TEST_F(Render, BadInputIsOneLineAndWritesNothing) {
        {"render string --out OUT.avi", "render string --width 641 --out OUT.mp4",
         "render string --width 8 --out OUT", "render nosuch --out OUT.mp4",
         "render string --elevation 90 --out OUT", "render string --set mass=-1 --out OUT.gif",
-        "render string"}) {
+        "render string",
+        "render " PHASE_SOURCE_DIR "/tests/scene/errors/camera-fov.toml --out OUT.png",
+        "render string --out OUT.png --width 8"}) {
     std::string line = args;
     if (const auto at = line.find("OUT"); at != std::string::npos)
       line.replace(at, 3, (dir_ / "result").string());

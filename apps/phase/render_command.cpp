@@ -120,7 +120,11 @@ int RenderCommand::run(std::ostream& out) {
     throw RunFailure(e.what());
   }
   render::Renderer renderer;
-  render::Framebuffer framebuffer(render_.width, render_.height, render_.samples);
+  // Smoke in half floats, so that its faint sprites add up exactly; bytes are faster.
+  const bool smoky = std::any_of(drawn.begin(), drawn.end(), [](const render::Scene& f) {
+    return !f.smokeAge.empty() || !f.sprites.empty();
+  });
+  render::Framebuffer framebuffer(render_.width, render_.height, render_.samples, smoky);
 
   // The first frame's particle size for every frame, so the spheres keep their size (a scene
   // that starts empty, like smoke, takes the first frame that has particles).

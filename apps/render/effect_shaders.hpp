@@ -13,9 +13,11 @@ uniform vec3 cameraRight;
 uniform vec3 cameraUp;
 out vec2 offset;
 out vec4 tint;
+flat out float seed;
 void main() {
   offset = corner;
   tint = colorOpacity;
+  seed = float(gl_InstanceID);
   vec3 p = centerRadius.xyz + centerRadius.w * (corner.x * cameraRight + corner.y * cameraUp);
   gl_Position = viewProjection * vec4(p, 1.0);
 }
@@ -25,16 +27,19 @@ void main() {
 // The output is premultiplied by its alpha (blended with ONE, ONE_MINUS_SRC_ALPHA). Into an
 // 8-bit target (the viewer's window) each of hundreds of faint sprites would round the same
 // way over a whole disc and leave its rim as a ring: a dither of half a level per fragment
-// (interleaved gradient noise, fixed per pixel) makes the rounding right on average.
+// (interleaved gradient noise, shifted per sprite so that the sprites' errors do not add
+// up) breaks the rings into noise. `phase render` draws smoke into half floats instead.
 inline constexpr const char* kSpriteFragment = R"(#version 330 core
 in vec2 offset;
 in vec4 tint;
+flat in float seed;
 out vec4 fragColor;
 void main() {
   float r2 = dot(offset, offset);
   if (r2 >= 1.0) discard;
   float alpha = tint.a * (1.0 - r2) * (1.0 - r2);
-  float noise = fract(52.9829189 * fract(dot(gl_FragCoord.xy, vec2(0.06711056, 0.00583715))));
+  vec2 at = gl_FragCoord.xy + vec2(5.588238, 7.1) * seed;
+  float noise = fract(52.9829189 * fract(dot(at, vec2(0.06711056, 0.00583715))));
   float scale = max(alpha + (noise - 0.5) / 255.0, 0.0) / max(alpha, 1e-6);
   fragColor = vec4(tint.rgb * alpha, alpha) * scale;
 }

@@ -6,17 +6,17 @@
 
 namespace phase::render {
 
-Framebuffer::Framebuffer(int width, int height, int samples) : width_(width), height_(height) {
+Framebuffer::Framebuffer(int width, int height, int samples, bool halfFloat)
+    : width_(width), height_(height) {
   if (width < 1 || height < 1) throw std::invalid_argument("framebuffer size must be positive");
   GLint maxSamples = 1;
   glGetIntegerv(GL_MAX_SAMPLES, &maxSamples);
   samples = std::clamp(samples, 1, std::max(1, static_cast<int>(maxSamples)));
+  const GLenum format = halfFloat ? GL_RGBA16F : GL_RGBA8;
 
   glGenRenderbuffers(1, &colorRbo_);
   glBindRenderbuffer(GL_RENDERBUFFER, colorRbo_);
-  // Half floats, not bytes: hundreds of faint smoke sprites blended over each other in 8 bits
-  // would round at each one and leave their rims as visible rings.
-  glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA16F, width, height);
+  glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, format, width, height);
   glGenRenderbuffers(1, &depthRbo_);
   glBindRenderbuffer(GL_RENDERBUFFER, depthRbo_);
   glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT24, width, height);
@@ -28,7 +28,7 @@ Framebuffer::Framebuffer(int width, int height, int samples) : width_(width), he
 
   glGenRenderbuffers(1, &resolveRbo_);
   glBindRenderbuffer(GL_RENDERBUFFER, resolveRbo_);
-  glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA16F, width, height);
+  glRenderbufferStorage(GL_RENDERBUFFER, format, width, height);
   glGenFramebuffers(1, &resolveFbo_);
   glBindFramebuffer(GL_FRAMEBUFFER, resolveFbo_);
   glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, resolveRbo_);

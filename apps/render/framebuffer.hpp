@@ -1,6 +1,6 @@
 #pragma once
-// An offscreen render target: a multisampled colour (half float) + depth framebuffer object
-// that is resolved into a plain one for reading the pixels back as bytes.
+// An offscreen render target: a multisampled colour + depth framebuffer object that is
+// resolved into a plain one for reading the pixels back as bytes.
 #include <cstdint>
 #include <vector>
 
@@ -18,7 +18,9 @@ struct Image {
 class Framebuffer {
  public:
   /// width, height >= 1; samples 1 (none) or more for antialiasing (clamped to the maximum).
-  Framebuffer(int width, int height, int samples = 4);
+  /// halfFloat: colour in 16-bit floats instead of bytes, for smoke: hundreds of faint
+  /// sprites blended in 8 bits lose a part of a level each (llvmpipe does not round them).
+  Framebuffer(int width, int height, int samples = 4, bool halfFloat = false);
   ~Framebuffer();
   Framebuffer(const Framebuffer&) = delete;
   Framebuffer& operator=(const Framebuffer&) = delete;

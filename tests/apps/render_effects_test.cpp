@@ -26,7 +26,7 @@ class RenderEffects : public ::testing::Test {
   static void SetUpTestSuite() {
     context_ = std::make_unique<OffscreenContext>();
     renderer_ = std::make_unique<Renderer>();
-    framebuffer_ = std::make_unique<Framebuffer>(kSize, kSize, 1);
+    framebuffer_ = std::make_unique<Framebuffer>(kSize, kSize, 1, true);  // as for smoke
   }
   static void TearDownTestSuite() {
     framebuffer_.reset();

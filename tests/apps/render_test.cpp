@@ -136,7 +136,7 @@ const Reference kReferences[] = {
     {"pendulum-chain", "scenes/pendulum-chain.toml", "1"},
     {"smoke", "scenes/smoke.toml", "2.5"},
     {"string-scene", "scenes/string.toml", "1"},
-    {"swinging-ball", "scenes/swinging-ball.toml", "1.5"},
+    {"swinging-ball", "scenes/swinging-ball.toml", "0.9"},
     {"circle", "circle", "1"},
     {"pendulum", "pendulum", "1"},
 };

@@ -112,27 +112,6 @@ void readOutput(TableReader& root, Scene& scene) {
   r.finish();
 }
 
-/// [camera]: where the renderer and the viewer look from and at, instead of framing the scene.
-void readCamera(TableReader& root, Scene& scene) {
-  const toml::table* t = root.table("camera");
-  if (!t) return;
-  TableReader r(*t, "[camera]", root.source());
-  SceneCamera camera;
-  camera.position = r.requiredVector("position");
-  camera.target = r.requiredVector("target");
-  camera.fov = r.number("fov", camera.fov, Range::positive);
-  if (camera.fov >= 180) {
-    r.fail(*r.node("fov"), "fov: expected degrees in (0, 180), got " + formatNumber(camera.fov));
-  }
-  if (camera.position == camera.target) {
-    r.fail(*r.node("position"),
-           "position: must differ from target (the camera looks from "
-           "position at target)");
-  }
-  r.finish();
-  scene.camera = camera;
-}
-
 SpringFamily readFamily(TableReader& cloth, std::string_view key, SpringFamily family) {
   const toml::table* t = cloth.table(key);
   if (!t) return family;
@@ -394,6 +373,26 @@ void readForces(TableReader& root, ParticleSystem& system) {
       system.addForce(std::make_unique<Gravity>(Vec3(0, -9.81, 0)));
     }
   }
+}
+
+/// [camera]: where the renderer and the viewer look from and at, instead of framing the scene.
+void readCamera(TableReader& root, Scene& scene) {
+  const toml::table* t = root.table("camera");
+  if (!t) return;
+  TableReader r(*t, "[camera]", root.source());
+  SceneCamera camera;
+  camera.position = r.requiredVector("position");
+  camera.target = r.requiredVector("target");
+  camera.fov = r.number("fov", camera.fov, Range::positive);
+  if (camera.fov >= 180) {
+    r.fail(*r.node("fov"), "fov: expected degrees in (0, 180), got " + formatNumber(camera.fov));
+  }
+  if (camera.position == camera.target) {
+    r.fail(*r.node("position"),
+           "position: must differ from target (the camera looks from position at target)");
+  }
+  r.finish();
+  scene.camera = camera;
 }
 
 Scene build(const toml::table& document, const std::string& source) {

@@ -14,3 +14,5 @@ add_executable(phase_cli main.cpp)
 set_target_properties(phase_cli PROPERTIES OUTPUT_NAME phase)
 target_link_libraries(phase_cli PRIVATE phase_cli_lib phase_options)
 install(TARGETS phase_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# Progress on a terminal, and the NumPy export.
+target_sources(phase_cli_lib PRIVATE progress.cpp export_npz.cpp)

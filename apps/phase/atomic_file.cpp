@@ -1,8 +1,10 @@
 #include "atomic_file.hpp"
 
+#include <signal.h>
 #include <unistd.h>
 #include <cerrno>
 #include <cstring>
+#include <regex>
 #include <string>
 #include <system_error>
 
@@ -58,6 +60,35 @@ void prepareOutputFolder(const std::filesystem::path& folder) {
     throw UsageError("cannot create output folder '" + folder.string() +
                      "': " + (error ? error.message() : std::string("not a folder")));
   }
+  removeLeftovers(folder);
+}
+
+bool processMayExist(long pid) {
+  if (pid <= 0 || pid != static_cast<long>(static_cast<pid_t>(pid))) return false;
+  return ::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH;
+}
+
+std::size_t removeLeftovers(const std::filesystem::path& folder) {
+  // The names phase gives its temporary files, with the writer's process id as group 1: the
+  // AtomicFiles of `phase run` (a new one in an output folder belongs in this list), and the
+  // hidden staging names of the exports and render sinks, which start with a dot.
+  static const std::regex kAtomic(
+      R"((?:states\.csv|states\.rows|energy\.csv|frames\.npz|frames\.npz\.states)\.tmp-([0-9]{1,10}))");
+  static const std::regex kPartial(R"(\..+\.partial-([0-9]{1,10})(\.[A-Za-z0-9]+)?(\.log)?)");
+  std::size_t removed = 0;
+  std::error_code error;
+  std::filesystem::directory_iterator entries(folder, error);
+  if (error) return 0;
+  for (const auto& entry : entries) {
+    const std::string name = entry.path().filename().string();
+    std::smatch match;
+    const bool atomic = std::regex_match(name, match, kAtomic) && entry.is_regular_file(error);
+    if (!atomic && !std::regex_match(name, match, kPartial)) continue;
+    if (processMayExist(std::stol(match[1].str()))) continue;
+    std::error_code ignored;
+    if (std::filesystem::remove_all(entry.path(), ignored) > 0) ++removed;
+  }
+  return removed;
 }
 
 }  // namespace phase::cli

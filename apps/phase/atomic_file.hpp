@@ -30,7 +30,19 @@ class AtomicFile {
   bool failed_ = false;
 };
 
-/// Creates `folder` (and parents) or throws UsageError naming it and why.
+/// Creates `folder` (and parents) or throws UsageError naming it and why; then removes what
+/// runs killed there left behind (removeLeftovers).
 void prepareOutputFolder(const std::filesystem::path& folder);
+
+/// Removes from `folder` the temporary files and folders that phase writes while it runs and
+/// that a killed run (SIGKILL, power cut) left behind: `NAME.tmp-PID` of the AtomicFiles of
+/// `phase run` (NAME: states.csv, states.rows, energy.csv, frames.npz[.states]), the export
+/// staging folders `.FORMAT.partial-PID` and the render sinks' `.NAME.partial-PID[.EXT][.log]`,
+/// each only when process PID no longer exists, so a run still writing there keeps its own.
+/// Nothing else is touched. Returns how many entries it removed.
+std::size_t removeLeftovers(const std::filesystem::path& folder);
+
+/// True unless process `pid` is known not to exist (kill(pid, 0) fails with ESRCH).
+bool processMayExist(long pid);
 
 }  // namespace phase::cli

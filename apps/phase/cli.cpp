@@ -25,6 +25,8 @@ int runCli(int argc, const char* const* argv, std::ostream& out, std::ostream& e
   runOptions.addOutput(*run);
   std::vector<std::string> formats;
   addExportOptions(*run, formats);
+  bool runQuiet = false;
+  addQuietFlag(*run, runQuiet);
 
   // compare's defaults for built-in systems: a step and a span that show the lesson quickly.
   SimulationSettings compareSettings;
@@ -35,6 +37,8 @@ int runCli(int argc, const char* const* argv, std::ostream& out, std::ostream& e
   SimulationOptions compareOptions(*compare, compareSettings);
   std::string plotsDir;
   compare->add_option("--plots", plotsDir, "also write energy and convergence PNG plots here");
+  bool compareQuiet = false;
+  addQuietFlag(*compare, compareQuiet);
 
   CLI::App* systems = app.add_subcommand("systems", "list systems, parameters and integrators");
   RenderCommand render(app);
@@ -51,11 +55,18 @@ int runCli(int argc, const char* const* argv, std::ostream& out, std::ostream& e
     return kExitUsage;
   }
 
+  // The progress line goes to stderr, and only when it is a terminal.
+  const auto progress = [&](bool quiet) {
+    ProgressOptions p = stderrProgress(err);
+    p.quiet = quiet;
+    return p;
+  };
   try {
-    if (run->parsed()) return runCommand(runSettings, out, formats);
-    if (compare->parsed()) return compareCommand(compareSettings, out, plotsDir);
+    if (run->parsed()) return runCommand(runSettings, out, formats, progress(runQuiet));
+    if (compare->parsed())
+      return compareCommand(compareSettings, out, plotsDir, progress(compareQuiet));
     if (systems->parsed()) return systemsCommand(out);
-    if (render.parsed()) return render.run(out);
+    if (render.parsed()) return render.run(out, progress(false));
     if (view.parsed()) return view.run(out);
     out << app.help();
     return 0;

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "progress.hpp"
 #include "settings.hpp"
 
 namespace phase::cli {
@@ -13,11 +14,12 @@ namespace phase::cli {
 inline constexpr const char* kDefaultOutput = "out";
 
 /// `formats`: --format values (csv, vtk, obj); see frame_export.hpp.
+/// `progress`: where the progress line and step-count warning go (progress.hpp); none by default.
 int runCommand(const SimulationSettings& settings, std::ostream& out,
-               const std::vector<std::string>& formats = {});
+               const std::vector<std::string>& formats = {}, const ProgressOptions& progress = {});
 /// `plotsDir`: --plots; empty for none (see compare_plots.hpp).
 int compareCommand(const SimulationSettings& settings, std::ostream& out,
-                   const std::string& plotsDir = "");
+                   const std::string& plotsDir = "", const ProgressOptions& progress = {});
 int systemsCommand(std::ostream& out);
 
 /// The whole command line: parses argv, runs the subcommand, reports errors on `err` as one

@@ -13,6 +13,7 @@
 #include "errors.hpp"
 #include "phase/ode/stepper.hpp"
 #include "phase/scene/run_scene.hpp"
+#include "progress.hpp"
 
 namespace phase::cli {
 namespace {
@@ -25,19 +26,26 @@ struct Trajectory {
   double wall = 0;
 };
 
+/// `label` starts the progress line while it runs.
 Trajectory simulate(const SimulationSettings& settings, const std::string& method, double dt,
-                    double rtol = 0, double atol = 0) {
+                    Progress& progress, const std::string& label, double rtol = 0,
+                    double atol = 0) {
   Scene scene = loadSimulationFor(settings, method);
   scene.settings.dt = dt;
   if (rtol > 0) scene.settings.rtol = rtol;
   if (atol > 0) scene.settings.atol = atol;
   Trajectory trajectory;
+  progress.start(label, scene.settings.duration, plannedSteps(scene), IntegrateOptions{}.maxSteps);
   const auto start = std::chrono::steady_clock::now();
-  trajectory.result = runScene(scene, [&](double, std::span<const double> X) {
-    trajectory.states.emplace_back(X.begin(), X.end());
-    trajectory.energy.push_back(scene.system->energy(X).total());
-  });
+  trajectory.result = runScene(
+      scene,
+      [&](double, std::span<const double> X) {
+        trajectory.states.emplace_back(X.begin(), X.end());
+        trajectory.energy.push_back(scene.system->energy(X).total());
+      },
+      [&](double t) { progress.step(t); });
   trajectory.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  progress.clear();  // before the table's row reaches the same terminal
   return trajectory;
 }
 
@@ -45,7 +53,7 @@ Trajectory simulate(const SimulationSettings& settings, const std::string& metho
 /// otherwise dop853 at rtol 1e-11 (far below any method's error at a usual step); and for
 /// scenes stepped at a fixed step (colliders, emitters) rk4 at a 32 times smaller step (its
 /// error about 10^6 times smaller than rk4's own).
-Trajectory reference(const SimulationSettings& settings, std::string& label) {
+Trajectory reference(const SimulationSettings& settings, std::string& label, Progress& progress) {
   Scene scene = loadSimulationFor(settings, std::string(kDefaultIntegrator));
   std::vector<double> X(scene.system->dimension());
   if (!scene.actsBetweenSteps() && scene.system->exactState(0, X)) {
@@ -60,10 +68,11 @@ Trajectory reference(const SimulationSettings& settings, std::string& label) {
   }
   if (!scene.actsBetweenSteps()) {
     label = "dop853 at rtol = 1e-11, atol = 1e-12";
-    return simulate(settings, "dop853", scene.settings.dt, 1e-11, 1e-12);
+    return simulate(settings, "dop853", scene.settings.dt, progress, "reference dop853", 1e-11,
+                    1e-12);
   }
   label = fmt::format("rk4 at dt/32 = {:.3g} s", scene.settings.dt / 32);
-  return simulate(settings, "rk4", scene.settings.dt / 32);
+  return simulate(settings, "rk4", scene.settings.dt / 32, progress, "reference rk4");
 }
 
 double energyDrift(const Trajectory& t) {
@@ -95,7 +104,7 @@ double maxError(const Trajectory& t, const Trajectory& ref) {
 }  // namespace
 
 int compareCommand(const SimulationSettings& settings, std::ostream& out,
-                   const std::string& plotsDir) {
+                   const std::string& plotsDir, const ProgressOptions& progressOptions) {
   if (settings.overrides.integrator) {
     throw UsageError(
         "compare runs every integrator: --integrator does not apply (use 'phase run')");
@@ -104,8 +113,9 @@ int compareCommand(const SimulationSettings& settings, std::ostream& out,
       settings, std::string(kDefaultIntegrator));  // report a bad input before any work
   const ComparePlots plots(settings, plotsDir);
 
+  Progress progress(progressOptions);
   std::string referenceLabel;
-  const Trajectory ref = reference(settings, referenceLabel);
+  const Trajectory ref = reference(settings, referenceLabel, progress);
   if (!ref.result.ok()) throw RunFailure("reference run failed: " + ref.result.message);
 
   fmt::print(out,
@@ -117,11 +127,15 @@ int compareCommand(const SimulationSettings& settings, std::ostream& out,
              "order", "steps", "rejected", "f evals", "energy drift", "max error", "wall s",
              "status");
   const double scale = energyScale(ref) + energyDrift(ref);
-  for (const StepperInfo& info : stepperInfos()) {
+  const std::vector<StepperInfo>& methods = stepperInfos();
+  for (std::size_t k = 0; k < methods.size(); ++k) {
+    const StepperInfo& info = methods[k];
     Trajectory run;
     try {
-      run = simulate(settings, info.name, scene.settings.dt);
+      run = simulate(settings, info.name, scene.settings.dt, progress,
+                     fmt::format("{} ({}/{})", info.name, k + 1, methods.size()));
     } catch (const std::invalid_argument& e) {
+      progress.clear();
       // A method this system cannot run (a symplectic method on a first-order system):
       // skipped with the reason, so one unsuitable method does not end the table.
       fmt::print(out, "{:<18} {:>5} {:>9} {:>8} {:>12} {:>14} {:>12} {:>10}  skipped: {}\n",

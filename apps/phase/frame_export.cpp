@@ -26,17 +26,18 @@ void writeFile(const fs::path& path, const std::string& text) {
 
 void addExportOptions(CLI::App& run, std::vector<std::string>& formats) {
   run.add_option("--format", formats,
-                 "also write frames as vtk (ParaView .vtp + .pvd) or obj (OBJ sequence); "
-                 "csv is always written")
+                 "also write frames as vtk (ParaView .vtp + .pvd), obj (OBJ sequence) or npz "
+                 "(NumPy DIR/frames.npz: times, energies, states (frames x dimension; flat, with "
+                 "offsets, when the dimension changes)); csv is always written")
       ->delimiter(',')
-      ->check(CLI::IsMember({"csv", "vtk", "obj"}));
+      ->check(CLI::IsMember({"csv", "vtk", "obj", "npz"}));
 }
 
 FrameExport::FrameExport(const std::vector<std::string>& formats, const PhysicalSystem& system,
                          fs::path folder, std::string name)
     : system_(system), folder_(std::move(folder)), name_(std::move(name)) {
   for (const auto& format : formats) {
-    if (format == "csv") continue;
+    if (format == "csv" || format == "npz") continue;  // npz: export_npz.hpp
     if (format != "vtk" && format != "obj") throw UsageError("--format: unknown '" + format + "'");
     bool seen = false;
     for (const auto& s : sequences_)

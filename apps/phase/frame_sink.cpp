@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "atomic_file.hpp"
 #include "errors.hpp"
 #include "image_file.hpp"
 #include "subprocess.hpp"
@@ -144,6 +145,8 @@ FrameSinkKind frameSinkKind(const fs::path& out, int width, int height) {
 
 std::unique_ptr<FrameSink> makeFrameSink(FrameSinkKind kind, const fs::path& out, int width,
                                          int height, double fps) {
+  // What a killed render left beside the target (its partial video, log or PNG folder).
+  removeLeftovers(out.parent_path().empty() ? fs::path(".") : out.parent_path());
   if (kind == FrameSinkKind::pngFolder) return std::make_unique<PngFolderSink>(out);
   return std::make_unique<FfmpegSink>(kind, out, width, height, fps);
 }

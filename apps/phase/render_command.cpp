@@ -51,9 +51,10 @@ RenderCommand::RenderCommand(CLI::App& app) {
       ->capture_default_str();
   command_->add_option("--samples", render_.samples, "antialiasing samples per pixel")
       ->capture_default_str();
+  addQuietFlag(*command_, quiet_);
 }
 
-int RenderCommand::run(std::ostream& out) {
+int RenderCommand::run(std::ostream& out, const ProgressOptions& progressOptions) {
   validate(render_);
   Scene scene = loadSimulation(simulation_);
   const std::filesystem::path target(render_.out);
@@ -66,10 +67,19 @@ int RenderCommand::run(std::ostream& out) {
   // Each frame's drawable data is taken while the system has that frame's particles (smoke
   // changes their number as it runs).
   std::vector<render::Scene> drawn;
-  const SceneRunResult result = runScene(scene, [&](double t, std::span<const double> X) {
-    drawn.push_back(render::sceneOf(*scene.system, X));
-    render::addColliders(scene, t, drawn.back());
-  });
+  ProgressOptions quietOr = progressOptions;
+  quietOr.quiet = quietOr.quiet || quiet_;
+  Progress progress(quietOr);
+  progress.start("simulating", scene.settings.duration, plannedSteps(scene),
+                 IntegrateOptions{}.maxSteps);
+  const SceneRunResult result = runScene(
+      scene,
+      [&](double t, std::span<const double> X) {
+        drawn.push_back(render::sceneOf(*scene.system, X));
+        render::addColliders(scene, t, drawn.back());
+      },
+      [&](double t) { progress.step(t); });
+  progress.clear();
   if (!result.ok()) throw RunFailure(result.message);
   const SceneSettings& settings = scene.settings;
 

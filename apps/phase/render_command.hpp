@@ -6,6 +6,7 @@
 #include <ostream>
 #include <string>
 
+#include "progress.hpp"
 #include "settings.hpp"
 #include "simulation_options.hpp"
 
@@ -26,13 +27,15 @@ class RenderCommand {
   /// Registers the subcommand and its options on `app`.
   explicit RenderCommand(CLI::App& app);
   bool parsed() const { return command_->parsed(); }
-  int run(std::ostream& out);
+  /// `progress`: where the progress line goes (progress.hpp); --quiet silences it.
+  int run(std::ostream& out, const ProgressOptions& progress = {});
 
  private:
   CLI::App* command_;
   SimulationSettings simulation_;
   std::unique_ptr<SimulationOptions> options_;
   RenderSettings render_;
+  bool quiet_ = false;
 };
 
 }  // namespace phase::cli

@@ -12,9 +12,11 @@
 #include "commands.hpp"
 #include "csv_writer.hpp"
 #include "errors.hpp"
+#include "export_npz.hpp"
 #include "frame_export.hpp"
 #include "phase/ode/stepper.hpp"
 #include "phase/scene/run_scene.hpp"
+#include "progress.hpp"
 
 namespace phase::cli {
 namespace {
@@ -46,7 +48,7 @@ void assembleStates(AtomicFile& states, const std::filesystem::path& body, std::
 }  // namespace
 
 int runCommand(const SimulationSettings& settings, std::ostream& out,
-               const std::vector<std::string>& formats) {
+               const std::vector<std::string>& formats, const ProgressOptions& progressOptions) {
   Scene scene = loadSimulation(settings);
   const std::string outDir =
       !scene.settings.output.empty() ? scene.settings.output : std::string(kDefaultOutput);
@@ -63,25 +65,35 @@ int runCommand(const SimulationSettings& settings, std::ostream& out,
   CsvWriter rows(rowsFile);
   CsvWriter energy(energyFile);
   energy.header("t,kinetic,potential,total");
+  std::unique_ptr<NpzFrames> npz;
+  if (std::find(allFormats.begin(), allFormats.end(), "npz") != allFormats.end())
+    npz = std::make_unique<NpzFrames>(folder / "frames.npz");
 
   const std::size_t initialDimension = scene.system->dimension();
   std::size_t widest = initialDimension;
   bool varied = false;
   Energy first{}, last{};
   std::size_t frames = 0;
+  Progress progress(progressOptions);
+  progress.start("", scene.settings.duration, plannedSteps(scene), IntegrateOptions{}.maxSteps);
   const auto start = std::chrono::steady_clock::now();
-  const SceneRunResult result = runScene(scene, [&](double t, std::span<const double> X) {
-    const Energy e = scene.system->energy(X);
-    if (frames == 0) first = e;
-    last = e;
-    ++frames;
-    widest = std::max(widest, X.size());
-    varied = varied || X.size() != initialDimension;
-    rows.row(t, X);
-    exports.frame(t, X);
-    const double values[] = {e.kinetic, e.potential, e.total()};
-    energy.row(t, values);
-  });
+  const SceneRunResult result = runScene(
+      scene,
+      [&](double t, std::span<const double> X) {
+        const Energy e = scene.system->energy(X);
+        if (frames == 0) first = e;
+        last = e;
+        ++frames;
+        widest = std::max(widest, X.size());
+        varied = varied || X.size() != initialDimension;
+        rows.row(t, X);
+        exports.frame(t, X);
+        const double values[] = {e.kinetic, e.potential, e.total()};
+        energy.row(t, values);
+        if (npz) npz->frame(t, X, values);
+      },
+      [&](double t) { progress.step(t); });
+  progress.clear();
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!result.ok()) throw RunFailure(result.message);
@@ -94,6 +106,7 @@ int runCommand(const SimulationSettings& settings, std::ostream& out,
   statesFile.commit();
   energyFile.commit();
   exports.commit();
+  if (npz) npz->commit();
 
   const SceneSettings& s = scene.settings;
   // Scenes with colliders or emitters run every method at a fixed step (run_scene.hpp).
@@ -123,6 +136,7 @@ int runCommand(const SimulationSettings& settings, std::ostream& out,
              first.total(), last.total(), last.total() - first.total());
   fmt::print(out, "  wrote {} and {}\n", (folder / "states.csv").string(),
              energyFile.path().string());
+  if (npz) fmt::print(out, "  wrote {}\n", npz->path().string());
   for (const auto& written : exports.written()) {
     fmt::print(out, "  wrote {}{}\n", written.string(), std::filesystem::path::preferred_separator);
   }

@@ -48,7 +48,7 @@ std::vector<double> frameTimes(double duration, double fps) {
   return times;
 }
 
-SceneRunResult runScene(Scene& scene, const FrameObserver& frame) {
+SceneRunResult runScene(Scene& scene, const FrameObserver& frame, const StepObserver& afterStep) {
   checkSettings(scene.settings);
   auto stepper = makeStepper(scene.settings.integrator, scene.settings.options);
   IntegrateOptions options;
@@ -68,11 +68,19 @@ SceneRunResult runScene(Scene& scene, const FrameObserver& frame) {
       result.scene.contacts += acted.contacts;
       result.scene.born += acted.born;
       result.scene.expired += acted.expired;
+      if (afterStep) afterStep(t1);
       return acted.acted();
     };
   } else {
     // An adaptive method picks its own first step from the tolerances; a fixed-step one takes dt.
     options.dt = isAdaptive(scene.settings.integrator) ? 0.0 : scene.settings.dt;
+    // A hook that changes nothing: the output is the same as without one.
+    if (afterStep) {
+      options.betweenSteps = [&](double, double t1) {
+        afterStep(t1);
+        return false;
+      };
+    }
   }
   static_cast<IntegrateResult&>(result) =
       integrate(*scene.system, *stepper, 0.0, scene.settings.duration, options);

@@ -21,6 +21,9 @@ namespace phase {
 
 /// Called once per frame with its time and the state then (valid during the call only).
 using FrameObserver = std::function<void(double t, std::span<const double> X)>;
+/// Called after every accepted step with the time it reached (a progress report); it runs in
+/// the stepping loop, so it should cost next to nothing.
+using StepObserver = std::function<void(double t)>;
 
 struct SceneRunStats {
   std::uint64_t contacts = 0;  ///< collider contacts resolved
@@ -58,6 +61,8 @@ std::vector<double> frameTimes(double duration, double fps);
 /// Runs `scene` with its settings. Throws std::invalid_argument for bad settings (an unknown
 /// integrator, dt <= 0, ...). A run that diverges returns status failed with the message
 /// "diverged at t = ..., step ...: try a smaller step or another integrator".
-SceneRunResult runScene(Scene& scene, const FrameObserver& frame);
+/// `afterStep`, when given, is called after every accepted step (and after what acts then).
+SceneRunResult runScene(Scene& scene, const FrameObserver& frame,
+                        const StepObserver& afterStep = {});
 
 }  // namespace phase

@@ -162,8 +162,8 @@ std::uint32_t crc32(std::uint32_t crc, std::span<const unsigned char> bytes) {
 std::string npyHeader(const std::string& descr, const std::vector<std::uint64_t>& shape) {
   std::string dims;
   for (std::uint64_t n : shape)
-    dims += fmt::format("{},", n);
-  if (shape.size() > 1) dims.pop_back();  // (n,) for one dimension, (n, m) for two
+    dims += fmt::format("{}{}", dims.empty() ? "" : ", ", n);
+  if (shape.size() == 1) dims += ",";  // (n,) for one dimension, (n, m) for two
   std::string dict =
       fmt::format("{{'descr': '{}', 'fortran_order': False, 'shape': ({}), }}", descr, dims);
   // Magic (6), version (2) and length (2), then the dict padded to a multiple of 64 with '\n'.

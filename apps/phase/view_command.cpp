@@ -16,6 +16,9 @@ ViewCommand::ViewCommand(CLI::App& app) {
   command_->add_option("--script", script_,
                        "scripted actions ACTION[=VALUE]@FRAME, e.g. integrator=euler@10,reset@30");
   command_->add_option("--screenshot", screenshot_, "scripted: PNG of the last frame");
+  command_->add_option("--record-states", recordStates_,
+                       "write every frame's state to FILE (CSV: t,X0,X1,...) when the window "
+                       "closes");
 }
 
 int ViewCommand::run(std::ostream& out) {
@@ -40,6 +43,7 @@ int ViewCommand::run(std::ostream& out) {
   options.frames = frames_;
   options.script = script_;
   options.screenshot = screenshot_;
+  options.recordStates = recordStates_;
   try {
     return viewer::runViewer(options, out);
   } catch (const viewer::NoDisplay& e) {

@@ -22,7 +22,7 @@ class ViewCommand {
   SimulationSettings simulation_;
   std::unique_ptr<SimulationOptions> options_;
   int width_ = 1280, height_ = 720, frames_ = 0;
-  std::string script_, screenshot_;
+  std::string script_, screenshot_, recordStates_;
 };
 
 }  // namespace phase::cli

@@ -23,7 +23,9 @@
 #include "phase/particles/particle_system.hpp"
 #include "renderer.hpp"
 #include "session.hpp"
+#include "state_recorder.hpp"
 #include "system_scene.hpp"
+#include "view_layout.hpp"
 #include "view_script.hpp"
 
 namespace phase::viewer {
@@ -64,6 +66,8 @@ struct Window {
     }
     glfwMakeContextCurrent(handle);
     glfwSwapInterval(1);
+    // A key pressed and released between two frames still reads as pressed once (Escape).
+    glfwSetInputMode(handle, GLFW_STICKY_KEYS, GLFW_TRUE);
   }
   ~Window() {
     glfwDestroyWindow(handle);
@@ -94,36 +98,6 @@ struct Gui {
   Gui& operator=(const Gui&) = delete;
 };
 
-/// The control panel is a strip down the left of the window, this wide (window coordinates)
-/// or half the window in a narrow one; the 3-D view has the rest, so the panel hides nothing.
-constexpr float kPanelWidth = 340;
-
-float panelWidth(int windowWidth) {
-  return std::min(kPanelWidth, 0.5f * static_cast<float>(windowWidth));
-}
-
-/// The box the camera first frames: the particles, anchors and colliders (a plane counts by
-/// its point only: its drawn square is much larger than the scene).
-void initialBounds(const render::Scene& s, bool hasColliders, render::Vec3f& lo,
-                   render::Vec3f& hi) {
-  render::growBounds(s, lo, hi);
-  for (const auto& sphere : s.spheres) {
-    lo = lo.cwiseMin(sphere.center - render::Vec3f::Constant(sphere.radius));
-    hi = hi.cwiseMax(sphere.center + render::Vec3f::Constant(sphere.radius));
-  }
-  for (const auto& plane : s.planes) {
-    lo = lo.cwiseMin(plane.point);
-    hi = hi.cwiseMax(plane.point);
-  }
-  if (!(lo.x() <= hi.x())) {  // nothing yet (smoke starts empty): a 2 m box above the origin
-    lo = render::Vec3f(-1, 0, -1);
-    hi = render::Vec3f(1, 2, 1);
-  } else if (!hasColliders) {
-    // A free system (the String demo) swings below its pins: leave room for the motion.
-    lo.y() -= (hi - lo).maxCoeff();
-  }
-}
-
 /// Mouse handling in the 3-D view: drag a particle (left button on it), orbit (left button
 /// elsewhere, or right button), zoom (wheel).
 struct MouseState {
@@ -137,16 +111,13 @@ class ViewerLoop {
   ViewerLoop(const ViewerOptions& options, std::ostream& out)
       : options_(options),
         out_(out),
+        recorder_(options.recordStates),
         window_(options.width, options.height, "phase view: " + options.systemName),
         gui_(window_.handle),
         session_(options.build, options.settings),
         script_(parseViewScript(options.script)) {
-    render::Scene first = render::sceneOf(session_.system(), session_.state());
-    render::addColliders(session_.scene(), 0, first);
-    radius_ = first.pointRadius;
-    render::Vec3f lo = render::Vec3f::Constant(std::numeric_limits<float>::infinity()), hi = -lo;
-    initialBounds(first, !session_.scene().colliders.empty(), lo, hi);
-    camera_ = render::frameBox(lo, hi, 20, 15);
+    radius_ = render::sceneOf(session_.system(), session_.state()).pointRadius;
+    camera_ = initialCamera(session_.scene(), session_.state());
     home_ = camera_;
     for (const auto& info : stepperInfos())
       integrators_.push_back(info.name);
@@ -164,7 +135,12 @@ class ViewerLoop {
       ImGui_ImplGlfw_NewFrame();
       ImGui::NewFrame();
       handleMouse();
+      // Escape closes the window, unless a widget of the panel has the keyboard.
+      if (!ImGui::GetIO().WantCaptureKeyboard &&
+          glfwGetKey(window_.handle, GLFW_KEY_ESCAPE) == GLFW_PRESS)
+        glfwSetWindowShouldClose(window_.handle, GLFW_TRUE);
       simulate(options_.frames > 0 ? 1.0 / 60 : realDt);
+      recorder_.frame(session_.t, session_.state());
       drawPanel();
       ImGui::Render();
       int width = 0, height = 0;
@@ -181,6 +157,7 @@ class ViewerLoop {
       }
       glfwSwapBuffers(window_.handle);
     }
+    recorder_.commit();
     fmt::print(out_, "phase view: {} frames, t = {:.4g} s, {} steps, integrator {}{}\n", frame_,
                session_.t, session_.steps, session_.settings().integrator,
                session_.divergence.empty() ? "" : "; " + session_.divergence);
@@ -358,7 +335,7 @@ class ViewerLoop {
     plot("potential", &EnergySample::potential);
     plot("total", &EnergySample::total);
     ImGui::PushTextWrapPos(0);  // the narrow panel of a small window wraps it
-    ImGui::TextDisabled("drag a particle: left button; orbit: drag; zoom: wheel");
+    ImGui::TextDisabled("drag a particle: left button; orbit: drag; zoom: wheel; quit: Esc");
     ImGui::PopTextWrapPos();
     ImGui::End();
   }
@@ -421,6 +398,7 @@ class ViewerLoop {
 
   const ViewerOptions& options_;
   std::ostream& out_;
+  StateRecorder recorder_;  // before the window: a file that cannot be written opens none
   Window window_;
   Gui gui_;
   render::Renderer renderer_;

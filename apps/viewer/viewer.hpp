@@ -25,8 +25,9 @@ struct ViewerOptions {
   /// Scripted mode: stop after this many frames (0: run until the window is closed), each
   /// frame advancing a fixed 1/60 s of simulated time so that runs repeat exactly.
   int frames = 0;
-  std::string script;      ///< see view_script.hpp
-  std::string screenshot;  ///< PNG of the last frame, written on exit when not empty
+  std::string script;        ///< see view_script.hpp
+  std::string screenshot;    ///< PNG of the last frame, written on exit when not empty
+  std::string recordStates;  ///< CSV of every frame's state, written on exit (state_recorder.hpp)
 };
 
 /// No window can be opened here (no display, or no OpenGL 3.3); what() is one line.

@@ -182,8 +182,8 @@ class ProgressCli : public phase::testing::ScratchTest {
   }
 };
 
-// Half a million rk4 steps of the String: about a second, long enough for a few lines.
-const std::string kLongRun = "string --integrator rk4 --dt 2e-5 --duration 10 ";
+// Two million rk4 steps of the String: a second or more, long enough for a few lines.
+const std::string kLongRun = "string --integrator rk4 --dt 5e-6 --duration 10 ";
 
 TEST_F(ProgressCli, RunShowsTheLineOnATerminalAndNothingOnAPipe) {
   const std::string shown = onTerminal("run " + kLongRun + "--out " + (dir_ / "a").string());

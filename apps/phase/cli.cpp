@@ -29,6 +29,8 @@ int runCli(int argc, const char* const* argv, std::ostream& out, std::ostream& e
       "--voxel-size", [&runSettings](double v) { runSettings.overrides.voxelSize = v; },
       "voxel edge in metres of --format vdb's density volumes (> 0; default: the scene's "
       "[output] voxel_size, else 0.02)");
+  bool runQuiet = false;
+  addQuietFlag(*run, runQuiet);
 
   // compare's defaults for built-in systems: a step and a span that show the lesson quickly.
   SimulationSettings compareSettings;
@@ -39,6 +41,8 @@ int runCli(int argc, const char* const* argv, std::ostream& out, std::ostream& e
   SimulationOptions compareOptions(*compare, compareSettings);
   std::string plotsDir;
   compare->add_option("--plots", plotsDir, "also write energy and convergence PNG plots here");
+  bool compareQuiet = false;
+  addQuietFlag(*compare, compareQuiet);
 
   CLI::App* systems = app.add_subcommand("systems", "list systems, parameters and integrators");
   RenderCommand render(app);
@@ -55,11 +59,18 @@ int runCli(int argc, const char* const* argv, std::ostream& out, std::ostream& e
     return kExitUsage;
   }
 
+  // The progress line goes to stderr, and only when it is a terminal.
+  const auto progress = [&](bool quiet) {
+    ProgressOptions p = stderrProgress(err);
+    p.quiet = quiet;
+    return p;
+  };
   try {
-    if (run->parsed()) return runCommand(runSettings, out, formats);
-    if (compare->parsed()) return compareCommand(compareSettings, out, plotsDir);
+    if (run->parsed()) return runCommand(runSettings, out, formats, progress(runQuiet));
+    if (compare->parsed())
+      return compareCommand(compareSettings, out, plotsDir, progress(compareQuiet));
     if (systems->parsed()) return systemsCommand(out);
-    if (render.parsed()) return render.run(out);
+    if (render.parsed()) return render.run(out, progress(false));
     if (view.parsed()) return view.run(out);
     out << app.help();
     return 0;

@@ -107,8 +107,11 @@ const std::vector<ExportFormat>& exportFormats() {
 }
 
 void addExportOptions(CLI::App& run, std::vector<std::string>& formats) {
-  std::vector<std::string> names = {"csv"};
-  std::string help = "also write frames as";
+  // csv and npz hold the whole run in one file each, written by the frame sink.
+  std::vector<std::string> names = {"csv", "npz"};
+  std::string help =
+      "also write frames as npz (NumPy DIR/frames.npz: times, energies, states (frames x "
+      "dimension; flat, with offsets, when the dimension changes)),";
   for (const ExportFormat& f : exportFormats()) {
     names.push_back(f.name);
     help += fmt::format(" {} ({}),", f.name, f.description);
@@ -121,7 +124,7 @@ FrameExport::FrameExport(const std::vector<std::string>& formats, const Physical
                          fs::path folder, std::string name, VolumeSettings volume)
     : system_(system), folder_(std::move(folder)), name_(std::move(name)), volume_(volume) {
   for (const auto& format : formats) {
-    if (format == "csv") continue;
+    if (format == "csv" || format == "npz") continue;  // npz: export_npz.hpp
     const auto& table = exportFormats();
     const auto row = std::find_if(table.begin(), table.end(),
                                   [&](const ExportFormat& f) { return f.name == format; });

@@ -7,6 +7,7 @@
 #include <ostream>
 #include <string>
 
+#include "progress.hpp"
 #include "settings.hpp"
 #include "simulation_options.hpp"
 
@@ -28,7 +29,8 @@ class RenderCommand {
   /// Registers the subcommand and its options on `app`.
   explicit RenderCommand(CLI::App& app);
   bool parsed() const { return command_->parsed(); }
-  int run(std::ostream& out);
+  /// `progress`: where the progress line goes (progress.hpp); --quiet silences it.
+  int run(std::ostream& out, const ProgressOptions& progress = {});
 
  private:
   CLI::App* command_;
@@ -37,6 +39,7 @@ class RenderCommand {
   RenderSettings render_;
   // Given on the command line, they turn the scene file's [camera] about its target.
   CLI::Option *azimuthOption_ = nullptr, *elevationOption_ = nullptr, *distanceOption_ = nullptr;
+  bool quiet_ = false;
 };
 
 }  // namespace phase::cli

@@ -1,6 +1,7 @@
 #include "system_scene.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "phase/particles/colliders/plane_collider.hpp"
@@ -85,19 +86,20 @@ void addColliders(const phase::Scene& scene, double t, Scene& drawn) {
   }
 }
 
-void addSmoke(const phase::Scene& scene, std::size_t firstEmitted, Scene& drawn) {
-  if (scene.emitters.empty() || firstEmitted >= drawn.points.size()) return;
-  double lifetime = 0, rate = 0, radius = 0;
-  for (const Emitter& e : scene.emitters) {
-    lifetime = std::max(lifetime, e.options().lifetime);
-    rate += e.options().rate;
+void addSmoke(const phase::Scene& scene, double t, Scene& drawn) {
+  const ParticleSystem* particles = scene.particles;
+  if (scene.emitters.empty() || particles == nullptr) return;
+  const std::size_t n = std::min(particles->particleCount(), drawn.points.size());
+  double radius = 0;
+  for (const Emitter& e : scene.emitters)
     radius = std::max(radius, e.options().radius);
-  }
   drawn.smokeRadius = static_cast<float>(std::max(2 * radius, 0.05));
   drawn.smokeAge.assign(drawn.points.size(), -1);
-  const std::size_t last = drawn.points.size() - 1;
-  for (std::size_t i = firstEmitted; i <= last; ++i) {
-    const double age = rate > 0 ? static_cast<double>(last - i) / (rate * lifetime) : 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Particle p = particles->particle(i);
+    if (std::isnan(p.bornAt)) continue;  // not emitted: drawn as a particle
+    const double life = p.expiresAt - p.bornAt;
+    const double age = life > 0 && std::isfinite(life) ? (t - p.bornAt) / life : 0;
     drawn.smokeAge[i] = static_cast<float>(std::clamp(age, 0.0, 1.0));
   }
 }

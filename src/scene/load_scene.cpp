@@ -3,6 +3,9 @@
 #include "phase/scene/load_scene.hpp"
 
 #include <toml++/toml.h>
+
+#include <algorithm>
+#include <array>
 #include <numbers>
 
 #include "phase/ode/number_format.hpp"
@@ -103,9 +106,10 @@ void readOutput(TableReader& root, Scene& scene) {
   if (const toml::array* formats = r.array("formats")) {
     for (const toml::node& n : *formats) {
       const auto format = n.value<std::string>();
-      if (!format ||
-          (*format != "csv" && *format != "vtk" && *format != "obj" && *format != "vdb")) {
-        r.fail(n, "formats: expected \"csv\", \"vtk\", \"obj\" or \"vdb\"");
+      static constexpr std::array<std::string_view, 5> kFormats = {"csv", "vtk", "obj", "vdb",
+                                                                   "npz"};
+      if (!format || std::find(kFormats.begin(), kFormats.end(), *format) == kFormats.end()) {
+        r.fail(n, "formats: expected \"csv\", \"vtk\", \"obj\", \"vdb\" or \"npz\"");
       }
       scene.settings.formats.push_back(*format);
     }

@@ -3,7 +3,7 @@
 #
 #   install-deps.sh demo    build the library and the command line, run and render the demo
 #   install-deps.sh test    demo + what the tests add (GoogleTest, Xvfb, xdotool, gnuplot,
-#                           and the readers of our exports: xmllint, VTK, meshio, NumPy, OpenVDB)
+#                           and the readers of our exports: xmllint, VTK, meshio, NumPy)
 #   install-deps.sh bench   demo + the benchmarks and their peers (Google Benchmark,
 #                           Boost.Odeint, SUNDIALS: the peers pull in MPI, HDF5 and Fortran)
 #   install-deps.sh fuzz    demo + clang and its libFuzzer runtime
@@ -27,10 +27,10 @@ demo=(
 )
 # The tests: GoogleTest, an X server and xdotool for the viewer tests (the mouse drag), gnuplot
 # for the plot test, and the readers users open our files with: xmllint, VTK's Python reader,
-# meshio and NumPy for the mesh, VTK and npz exports, OpenVDB's Python module for the volumes.
+# meshio and NumPy for the mesh, VTK and npz exports (the volumes are read back in C++).
 test=(
   libgtest-dev libgmock-dev xvfb xauth xdotool gnuplot-nox libxml2-utils
-  python3 python3-numpy python3-vtk9 python3-meshio python3-openvdb
+  python3 python3-numpy python3-vtk9 python3-meshio
 )
 # The benchmarks: Google Benchmark, and the peers measured in the same binaries.
 bench=(libbenchmark-dev libboost-dev libsundials-dev gnuplot-nox)

@@ -9,9 +9,9 @@ namespace phase {
 namespace {
 
 TEST(SceneCamera, IsReadWithItsFieldOfView) {
-  const Scene scene = parseScene(
-      "[[string]]\n[camera]\nposition = [1, 2.5, -4]\ntarget = [0, 0.5, 0]\nfov = 30\n",
-      "camera.toml");
+  const Scene scene =
+      parseScene("[[string]]\n[camera]\nposition = [1, 2.5, -4]\ntarget = [0, 0.5, 0]\nfov = 30\n",
+                 "camera.toml");
   ASSERT_TRUE(scene.camera.has_value());
   EXPECT_EQ(scene.camera->position, Vec3(1, 2.5, -4));
   EXPECT_EQ(scene.camera->target, Vec3(0, 0.5, 0));

@@ -8,10 +8,14 @@
 
 #include "common_options.hpp"
 #include "iteration_matrix.hpp"
+#include "phase/ode/integrate.hpp"
 #include "stepper_families.hpp"
 
 namespace phase {
 namespace {
+
+const double kDefaultRtol = IntegrateOptions{}.rtol;
+const double kDefaultAtol = IntegrateOptions{}.atol;
 
 enum class Method { backwardEuler, implicitMidpoint, crankNicolson, bdf2 };
 
@@ -60,7 +64,7 @@ class ImplicitStepper final : public Stepper, public CountsSolverWork {
     const std::size_t n = system.dimension();
     if (n != x0_.size()) {
       for (auto* v : {&x0_, &f0_, &base_, &z_, &fz_, &r_, &dz_, &trial_, &rTrial_, &dzNext_,
-                      &previous_, &last_})
+                      &previous_, &last_, &weights_})
         v->resize(n);
       haveHistory_ = false;
     }
@@ -103,6 +107,11 @@ class ImplicitStepper final : public Stepper, public CountsSolverWork {
         break;
     }
 
+    // A fixed-step method has no tolerances: finite-difference increments are scaled by the
+    // error weights of IntegrateOptions' default tolerances at the step's start.
+    for (std::size_t i = 0; i < n; ++i)
+      weights_[i] = kDefaultRtol * std::abs(x0_[i]) + kDefaultAtol;
+    matrix_.setScale(weights_, h);
     matrix_.evaluateJacobian(system, x0_, t, f0_);
     if (!matrix_.factorize(1.0, gamma * h)) {
       throw NewtonFailure(failureMessage(info_.name, t, h, 0, NAN, options_.newtonTolerance,
@@ -225,7 +234,8 @@ class ImplicitStepper final : public Stepper, public CountsSolverWork {
   const MethodInfo& info_;
   ImplicitOptions options_;
   detail::IterationMatrix matrix_;
-  std::vector<double> x0_, f0_, base_, z_, fz_, r_, dz_, trial_, rTrial_, dzNext_, previous_, last_;
+  std::vector<double> x0_, f0_, base_, z_, fz_, r_, dz_, trial_, rTrial_, dzNext_, previous_, last_,
+      weights_;
   double previousStep_ = 0;
   double lastTime_ = 0;
   bool haveHistory_ = false;

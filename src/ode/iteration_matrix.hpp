@@ -21,6 +21,11 @@ class IterationMatrix {
   void evaluateJacobian(const OdeSystem& system, std::span<const double> X, double t,
                         std::span<const double> f0);
 
+  /// The error weights and step that scale finite-difference increments (see
+  /// JacobianEvaluator::setScale); used by the next evaluateJacobian().
+  void setScale(std::span<const double> weights, double h) { jacobian_.setScale(weights, h); }
+  void clearScale() { jacobian_.clearScale(); }
+
   /// Builds and factorises alpha I - beta J for the last J. False when singular.
   bool factorize(double alpha, double beta);
 

@@ -51,12 +51,15 @@ struct JacobianEvaluator::Impl {
   // Finite differences: columns grouped by colour.
   std::vector<std::size_t> groupStart, groupColumns;
   std::vector<double> xp, fp, delta;
+  std::vector<double> weights;  // setScale's; empty: unscaled increments
+  double h = 0;
 
   void setUp(const OdeSystem& sys);
   void setUpMechanical();
   void setUpColouring();
   void evaluateDifferences(const OdeSystem& sys, std::span<const double> X, double t,
                            std::span<const double> f0);
+  double increment(double x, double w, double minInc, bool scaled) const;
 };
 
 namespace {
@@ -225,20 +228,54 @@ void JacobianEvaluator::Impl::setUpColouring() {
   delta.resize(n);
 }
 
+namespace {
+constexpr double kRoundoff = std::numeric_limits<double>::epsilon();
+// Without error weights: sqrt(u) max(|x|, 1), right for components of order 1 and above (a
+// smaller floor, as Hairer's sqrt(u max(1e-5, |x|)), loses digits to rounding in f there).
+double unscaledIncrement(double x) {
+  return std::sqrt(kRoundoff) * std::max(std::abs(x), 1.0);
+}
+}  // namespace
+
+double JacobianEvaluator::Impl::increment(double x, double w, double minInc, bool scaled) const {
+  if (!scaled) return unscaledIncrement(x);
+  // CVODE's sigma_j = max(sqrt(u) |x_j|, minInc w_j): relative to x_j when it is well above
+  // its weight, else a fraction of the weight, the size of what the error control resolves.
+  double sigma = std::max(std::sqrt(kRoundoff) * std::abs(x), minInc * w);
+  // A huge minInc (a step far beyond what f0 allows) must not push x_j out of its range.
+  sigma = std::min(sigma, 0.01 * std::max(std::abs(x), w));
+  if (!(sigma > 0) || !std::isfinite(sigma)) sigma = unscaledIncrement(x);  // w_j = 0, NaN
+  return sigma;
+}
+
 void JacobianEvaluator::Impl::evaluateDifferences(const OdeSystem& sys, std::span<const double> X,
                                                   double t, std::span<const double> f0) {
-  // Forward differences with steps sqrt(eps) max(|X_j|, 1), rounded so that X_j + delta_j is
-  // exact; the error is O(sqrt(eps)) relative for a smooth f.
-  const double root = std::sqrt(std::numeric_limits<double>::epsilon());
+  // Forward differences with increments sigma_j (see setScale), rounded so that X_j + delta_j
+  // is exact. The truncation error is sigma_j |d2f/dX_j^2| / 2 and the rounding error
+  // u |f| / sigma_j: the increment must follow the scale of X_j, not 1.
+  const bool scaled = weights.size() == n;
+  double minInc = 1;
+  if (scaled) {
+    double sum = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double r = f0[i] / weights[i];
+      sum += r * r;
+    }
+    const double fnorm = n == 0 ? 0.0 : std::sqrt(sum / static_cast<double>(n));
+    const double m = 1000 * std::abs(h) * kRoundoff * static_cast<double>(n) * fnorm;
+    if (m > 0 && std::isfinite(m)) minInc = m;
+  }
   std::copy(X.begin(), X.end(), xp.begin());
   double* values = J.valuePtr();
   const auto* outer = J.outerIndexPtr();
   const auto* inner = J.innerIndexPtr();
   for (std::size_t g = 0; g + 1 < groupStart.size(); ++g) {
+    // Each column of a group keeps its own increment: the group shares only the evaluation.
     for (std::size_t k = groupStart[g]; k < groupStart[g + 1]; ++k) {
       const std::size_t c = groupColumns[k];
-      const double step = root * std::max(std::abs(X[c]), 1.0);
+      const double step = increment(X[c], scaled ? weights[c] : 0.0, minInc, scaled);
       xp[c] = X[c] + step;
+      if (xp[c] == X[c]) xp[c] = std::nextafter(X[c], std::numeric_limits<double>::infinity());
       delta[c] = xp[c] - X[c];
     }
     sys.evaluateDerivatives(xp, t, fp);
@@ -294,6 +331,15 @@ const Eigen::SparseMatrix<double>& JacobianEvaluator::evaluate(const OdeSystem& 
     m.evaluateDifferences(system, X, t, f0);
   }
   return m.J;
+}
+
+void JacobianEvaluator::setScale(std::span<const double> weights, double h) {
+  impl_->weights.assign(weights.begin(), weights.end());
+  impl_->h = h;
+}
+void JacobianEvaluator::clearScale() {
+  impl_->weights.clear();
+  impl_->h = 0;
 }
 
 JacobianSource JacobianEvaluator::source() const {

@@ -39,8 +39,23 @@ class RosenbrockBase : public ErrorControlledStepper, public CountsSolverWork {
   void reset() override {
     haveJacobian_ = false;
     haveFsal_ = false;
+    haveWeights_ = false;
   }
   const SolverCounters& solverCounters() const override { return matrix_.counters(); }
+
+  /// The default norm. The driver hands its error weights atol_i + rtol max(|x_i|, |xNew_i|)
+  /// to every attempt's norm: they are kept as the scale of the next finite-difference
+  /// Jacobian's increments (JacobianEvaluator::setScale), so that a component far below 1 is
+  /// perturbed by its own size. Allocates only when the dimension changes.
+  double errorNorm(std::span<const double> error, std::span<const double> scale) const override {
+    if (weights_.size() == scale.size()) {
+      std::copy(scale.begin(), scale.end(), weights_.begin());
+    } else {
+      weights_.assign(scale.begin(), scale.end());
+    }
+    haveWeights_ = true;
+    return ErrorControlledStepper::errorNorm(error, scale);
+  }
 
  protected:
   void resize(std::size_t n, std::size_t stages) {
@@ -56,8 +71,9 @@ class RosenbrockBase : public ErrorControlledStepper, public CountsSolverWork {
   }
 
   /// f0 = f(x, t) (reused from the last accepted step when it ended there), J and df/dt at
-  /// (x, t) (reused when a rejected step is retried), and the factorised alpha I - beta J.
-  void prepare(const OdeSystem& system, double t, std::span<const double> x, double alpha,
+  /// (x, t) (reused when a rejected step is retried, unless J was differenced before the
+  /// driver's error weights were known), and the factorised alpha I - beta J for step h.
+  void prepare(const OdeSystem& system, double t, std::span<const double> x, double h, double alpha,
                double beta) {
     const std::uint64_t before = matrix_.jacobianEvaluations();
     std::copy(x.begin(), x.end(), x0_.begin());
@@ -67,8 +83,16 @@ class RosenbrockBase : public ErrorControlledStepper, public CountsSolverWork {
     } else {
       evaluate(system, x, t, f0_);
     }
-    if (!(haveJacobian_ && t == jacobianT_ && std::equal(x.begin(), x.end(), jacobianX_.begin()))) {
+    const bool weighted = haveWeights_ && weights_.size() == x.size();
+    if (!(haveJacobian_ && jacobianWeighted_ == weighted && t == jacobianT_ &&
+          std::equal(x.begin(), x.end(), jacobianX_.begin()))) {
+      if (weighted) {
+        matrix_.setScale(weights_, h);
+      } else {
+        matrix_.clearScale();  // the first step of a run: Hairer's unweighted increments
+      }
       matrix_.evaluateJacobian(system, x, t, f0_);
+      jacobianWeighted_ = weighted;
       const auto* provider = dynamic_cast<const JacobianProvider*>(&system);
       if (provider != nullptr && provider->autonomous()) {
         std::fill(ft_.begin(), ft_.end(), 0.0);
@@ -113,7 +137,10 @@ class RosenbrockBase : public ErrorControlledStepper, public CountsSolverWork {
   std::vector<double> x0_, f0_, ft_, y_, fy_, rhs_, k_, jacobianX_, x1_, fsal_, fsalX_;
   double t0_ = 0, h_ = 0;
   double jacobianT_ = 0, fsalT_ = 0;
-  bool haveJacobian_ = false, haveFsal_ = false;
+  bool haveJacobian_ = false, haveFsal_ = false, jacobianWeighted_ = false;
+  // The driver's error weights from the last errorNorm() (see there).
+  mutable std::vector<double> weights_;
+  mutable bool haveWeights_ = false;
   std::vector<double> state_, next_, error_;  // step()'s own buffers
 };
 
@@ -136,7 +163,7 @@ class Rosenbrock23 final : public RosenbrockBase {
       pendingX1_.resize(n);
       pendingF2_.resize(n);
     }
-    prepare(system, t, x, 1.0, h * kD);  // W = I - h d J
+    prepare(system, t, x, h, 1.0, h * kD);  // W = I - h d J
     h_ = h;
     // Shampine & Reichelt (1997), section 3.1, as in ode23s.
     auto k1 = k(0), k2 = k(1), k3 = k(2);
@@ -244,7 +271,7 @@ class Rodas4 final : public RosenbrockBase {
       dense3_.resize(n);
       pendingX1_.resize(n);
     }
-    prepare(system, t, x, 1.0 / (rodas::gamma * h), 1.0);
+    prepare(system, t, x, h, 1.0 / (rodas::gamma * h), 1.0);
     h_ = h;
     for (std::size_t s = 0; s < 6; ++s) {
       std::span<const double> argument = x;

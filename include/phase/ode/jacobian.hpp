@@ -66,6 +66,19 @@ class JacobianEvaluator {
   const Eigen::SparseMatrix<double>& evaluate(const OdeSystem& system, std::span<const double> X,
                                               double t, std::span<const double> f0);
 
+  /// The scale of finite-difference increments: the caller's error weights w_j = rtol |X_j| +
+  /// atol_j (> 0, one per component) and the step h the Jacobian is for (0: unknown). With
+  /// them, column j is perturbed by sigma_j = max(sqrt(u) |X_j|, m w_j), u the unit roundoff and
+  /// m = 1000 |h| u n ||f0||_w (the weighted RMS norm; m = 1 when h or f0 is zero), as CVODE's
+  /// dense difference quotient: a component far below 1 gets an increment of its own size, not
+  /// of 1. Without weights (never set, clearScale(), or a number that is not the dimension),
+  /// sigma_j = sqrt(u) max(|X_j|, 1), fine for components of order 1 or more. Either way sigma_j
+  /// is kept below max(|X_j|, w_j) / 100 when the weighted choice would exceed it, and replaced
+  /// by the unweighted one when it is not a positive finite number. The weights are copied
+  /// (allocates only when their number changes); they stay until replaced.
+  void setScale(std::span<const double> weights, double h);
+  void clearScale();
+
   /// The source used by the last evaluate().
   JacobianSource source() const;
   /// Evaluations of f made by finite differences since construction.

@@ -236,5 +236,65 @@ TEST_P(DifferenceJacobianPerMethod, VanDerPol) {
   }
 }
 
+// ---- Every fixed-step method that uses a Jacobian (Newton): the same steps by construction,
+// so the difference Jacobian must give the same accuracy. ----
+
+std::vector<std::string> fixedStepMethodsWithAJacobian() {
+  return test::stepperNamesWhere([](const StepperInfo& info) {
+    if (info.adaptive || !info.needs.empty()) return false;
+    for (const auto& option : info.options)
+      if (option.name == "jacobian") return true;
+    return false;
+  });
+}
+
+class DifferenceJacobianPerFixedStepMethod : public testing::TestWithParam<std::string> {};
+
+INSTANTIATE_TEST_SUITE_P(Registry, DifferenceJacobianPerFixedStepMethod,
+                         testing::ValuesIn(fixedStepMethodsWithAJacobian()), test::MethodName());
+
+template <class System>
+Run solveFixed(System system, const std::string& method, const char* jacobian, double t1, double dt,
+               std::span<const double> reference) {
+  auto stepper = makeStepper(method, MethodOptions{}.set("jacobian", jacobian));
+  IntegrateOptions options;
+  options.dt = dt;
+  const auto r = integrate(system, *stepper, 0.0, t1, options);
+  EXPECT_TRUE(r.ok()) << method << " " << jacobian << ": " << r.message;
+  Run run;
+  run.steps = r.stats.steps;
+  run.evaluations = r.stats.evaluations;
+  std::vector<double> y(system.dimension());
+  system.getState(y);
+  for (std::size_t i = 0; i < y.size(); ++i)
+    run.error = std::max(run.error, std::abs(y[i] - reference[i]) / std::abs(reference[i]));
+  return run;
+}
+
+TEST_P(DifferenceJacobianPerFixedStepMethod, RobertsonAndHires) {
+  const std::string& method = GetParam();
+  // Robertson to t = 40 against rodas4 with the analytic Jacobian at rtol 1e-11, which agrees
+  // with the published y(40) = (0.7158270687, 9.185534764e-6, 0.2841637457) (Hairer &
+  // Wanner II, section IV.10) to 1e-9.
+  test::Robertson exact;
+  IntegrateOptions tight;
+  tight.method = "rodas4";
+  tight.rtol = 1e-11;
+  tight.atolPerComponent = {1e-20, 1e-26, 1e-14};
+  ASSERT_TRUE(integrate(exact, 0.0, 40.0, tight).ok());
+  std::vector<double> at40(3);
+  exact.getState(at40);
+  EXPECT_NEAR(at40[0], 0.7158270687, 1e-9);
+  EXPECT_NEAR(at40[1], 9.185534764e-6, 1e-15);
+  compare(
+      "Robertson", method, 0,
+      solveFixed(test::robertsonWithoutJacobian(), method, "dense_differences", 40.0, 0.01, at40),
+      solveFixed(test::Robertson(), method, "analytic", 40.0, 0.01, at40));
+  const std::vector<double> reference = test::referenceArray({"hires", "y_end"});
+  compare("HIRES", method, 0,
+          solveFixed(test::hires(), method, "dense_differences", 321.8122, 0.05, reference),
+          solveFixed(test::hiresWithJacobian(), method, "analytic", 321.8122, 0.05, reference));
+}
+
 }  // namespace
 }  // namespace phase

@@ -9,11 +9,15 @@
 
 #include "common_options.hpp"
 #include "iteration_matrix.hpp"
+#include "phase/ode/integrate.hpp"
 #include "phase/ode/number_format.hpp"
 #include "stepper_families.hpp"
 
 namespace phase {
 namespace {
+
+const double kDefaultRtol = IntegrateOptions{}.rtol;
+const double kDefaultAtol = IntegrateOptions{}.atol;
 
 /// What rosenbrock23 and rodas4 share: J and df/dt at the step's start (kept while a rejected
 /// step is retried from the same point), the linear solver, counters, and step().
@@ -31,6 +35,12 @@ class RosenbrockBase : public ErrorControlledStepper, public CountsSolverWork {
       error_.resize(n);
     }
     system.getState(state_);
+    // Fixed steps have no tolerances: the difference increments are scaled by the error
+    // weights of IntegrateOptions' default ones (an adaptive run passes its own to errorNorm).
+    if (weights_.size() != n) weights_.resize(n);
+    for (std::size_t i = 0; i < n; ++i)
+      weights_[i] = kDefaultRtol * std::abs(state_[i]) + kDefaultAtol;
+    haveWeights_ = true;
     attempt(system, t, state_, h, next_, error_);
     accept(system);
     system.setState(next_);

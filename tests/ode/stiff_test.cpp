@@ -246,6 +246,28 @@ TEST(StiffMethods, NewtonFailureSaysWhatWhereAndWhatToTry) {
   static_assert(std::is_base_of_v<StepFailure, NewtonFailure>, "part of Stepper::step's contract");
 }
 
+TEST(StiffMethods, SingularIterationMatrixEndsTheRunAndSaysSo) {
+  // y' = lambda y with the step that makes the iteration matrix exactly zero: backward Euler
+  // 1 - h lambda (h = 1, lambda = 1), rodas4 1/(gamma h) - lambda (gamma = 1/4, lambda = 4).
+  // A fixed-step run stops with solverFailed, the message naming the singular matrix and t;
+  // the state is the one before the failed step.
+  for (const auto& [name, lambda] :
+       std::vector<std::pair<std::string, double>>{{"backward_euler", 1.0}, {"rodas4", 4.0}}) {
+    auto system = makeOdeSystem(
+        [lambda](std::span<const double> y, double, std::span<double> f) { f[0] = lambda * y[0]; },
+        {1.0});
+    IntegrateOptions options;
+    options.method = name;
+    options.dt = 1.0;
+    options.adaptive = false;
+    const auto r = integrate(system, 0.0, 2.0, options);
+    EXPECT_EQ(r.failure, IntegrateFailure::solverFailed) << name;
+    for (const char* word : {"singular", "t = 0"})
+      EXPECT_NE(r.message.find(word), std::string::npos) << name << ": " << r.message;
+    EXPECT_EQ(system.state()[0], 1.0) << name;
+  }
+}
+
 TEST(LinearSolvers, EveryKindSolvesASymmetricPositiveDefiniteSystem) {
   const int n = 300;  // a 1-D Laplacian plus the identity
   Eigen::SparseMatrix<double> A(n, n);

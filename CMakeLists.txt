@@ -13,6 +13,8 @@ option(PHASE_BUILD_BENCH "Build the benchmarks (needs Google Benchmark, Boost, S
 option(PHASE_WERROR "Treat warnings as errors" ON)
 option(PHASE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PHASE_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
+set(PHASE_BUILD_PYTHON AUTO CACHE STRING
+    "Build the Python module (AUTO: when pybind11 and NumPy are found; ON; OFF)")
 
 # Warnings and sanitizers apply to the project's own targets only (phase_options), never to
 # consumers of the installed library.
@@ -72,6 +74,9 @@ endif()
 if(PHASE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(NOT PHASE_BUILD_PYTHON STREQUAL "OFF")
+  add_subdirectory(python)
 endif()
 if(PHASE_BUILD_BENCH)
   add_subdirectory(bench)

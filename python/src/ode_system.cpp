@@ -1,0 +1,171 @@
+// phase.OdeSystem, to subclass in Python (the seed's interface: dimension, get_state,
+// set_state, evaluate_derivatives), and phase.integrate(system, t0, t1, ...), the C++ driver
+// with the same options as phase::IntegrateOptions. The buffers are handed to Python as NumPy
+// views of the C++ memory (no copies), valid only during the call.
+#include <pybind11/stl.h>
+
+#include <string>
+
+#include "bindings.hpp"
+#include "phase/ode/integrate.hpp"
+#include "python_rhs.hpp"
+
+namespace py = pybind11;
+
+namespace phase::python {
+namespace {
+
+/// A view of C++ memory as a 1-D NumPy array; read-only unless `writable`.
+py::array view(const double* data, std::size_t n, bool writable) {
+  // A base object makes NumPy borrow the memory instead of copying it.
+  py::array_t<double> a(static_cast<py::ssize_t>(n), data, py::none());
+  if (!writable)
+    py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+  return a;
+}
+
+class PyOdeSystem : public OdeSystem {
+ public:
+  std::size_t dimension() const override {
+    py::gil_scoped_acquire gil;
+    py::object n = method("dimension")();
+    try {
+      return n.cast<std::size_t>();
+    } catch (const py::cast_error&) {
+      throw py::type_error("OdeSystem.dimension() must return a non-negative int");
+    }
+  }
+  void getState(std::span<double> X) const override {
+    py::gil_scoped_acquire gil;
+    method("get_state")(view(X.data(), X.size(), true));
+  }
+  void setState(std::span<const double> X) override {
+    py::gil_scoped_acquire gil;
+    method("set_state")(view(X.data(), X.size(), false));
+  }
+  void evaluateDerivatives(std::span<const double> X, double t,
+                           std::span<double> dXdt) const override {
+    py::gil_scoped_acquire gil;
+    checkSignals();
+    method("evaluate_derivatives")(view(X.data(), X.size(), false), t,
+                                   view(dXdt.data(), dXdt.size(), true));
+  }
+
+ private:
+  py::function method(const char* name) const {
+    py::function f = py::get_override(static_cast<const OdeSystem*>(this), name);
+    if (!f) {
+      throw py::type_error(std::string("a phase.OdeSystem subclass must define ") + name +
+                           "() (and call OdeSystem.__init__(self))");
+    }
+    return f;
+  }
+};
+
+std::string statusName(IntegrateStatus s) {
+  return s == IntegrateStatus::finished ? "finished"
+         : s == IntegrateStatus::event  ? "event"
+                                        : "failed";
+}
+
+/// What phase.integrate returns: the C++ result, and the output when output_times were given.
+struct IntegrateReport {
+  IntegrateResult result;
+  std::vector<double> times, states;
+  std::size_t n = 0;
+};
+
+IntegrateReport integrateSystem(OdeSystem& system, double t0, double t1, const std::string& method,
+                                double dt, bool adaptive, double rtol, double atol, double maxStep,
+                                std::uint64_t maxSteps, std::vector<double> outputTimes,
+                                const std::map<std::string, std::string>& methodOptions) {
+  MethodOptions mo;
+  for (const auto& [k, v] : methodOptions)
+    mo.set(k, v);
+  std::unique_ptr<Stepper> stepper = makeStepper(method, mo);
+  IntegrateOptions o;
+  o.method = method;
+  o.dt = dt;
+  o.adaptive = adaptive;
+  o.rtol = rtol;
+  o.atol = atol;
+  o.hmax = maxStep;
+  o.maxSteps = maxSteps;
+  IntegrateReport report;
+  const bool output = !outputTimes.empty();
+  o.outputTimes = std::move(outputTimes);
+  if (output) {
+    o.observer = [&report](double t, std::span<const double> X) {
+      report.times.push_back(t);
+      report.n = X.size();
+      report.states.insert(report.states.end(), X.begin(), X.end());
+    };
+  }
+  py::gil_scoped_release release;
+  report.result = integrate(system, *stepper, t0, t1, o);
+  return report;
+}
+
+}  // namespace
+
+void bindOdeSystem(py::module_& m) {
+  py::class_<OdeSystem, PyOdeSystem>(m, "OdeSystem",
+                                     "Subclass it: dimension(), get_state(x), set_state(x), "
+                                     "evaluate_derivatives(x, t, dxdt). x and dxdt are NumPy "
+                                     "views of the solver's buffers, valid during the call only; "
+                                     "write into x (get_state) and dxdt in place.")
+      .def(py::init<>())
+      .def(
+          "state",
+          [](const OdeSystem& s) {
+            std::vector<double> x(s.dimension());
+            s.getState(x);
+            return copyToArray(x);
+          },
+          "A copy of the current state (get_state into a new array).");
+
+  py::class_<IntegrateReport>(m, "IntegrateResult")
+      .def_property_readonly("t", [](const IntegrateReport& r) { return r.result.t; })
+      .def_property_readonly("status",
+                             [](const IntegrateReport& r) { return statusName(r.result.status); })
+      .def_property_readonly("ok", [](const IntegrateReport& r) { return r.result.ok(); })
+      .def_property_readonly("message", [](const IntegrateReport& r) { return r.result.message; })
+      .def_property_readonly("steps", [](const IntegrateReport& r) { return r.result.stats.steps; })
+      .def_property_readonly("rejected",
+                             [](const IntegrateReport& r) { return r.result.stats.rejected; })
+      .def_property_readonly("evaluations",
+                             [](const IntegrateReport& r) { return r.result.stats.evaluations; })
+      .def_property_readonly(
+          "output_evaluations",
+          [](const IntegrateReport& r) { return r.result.stats.outputEvaluations; })
+      .def_property_readonly("jacobians",
+                             [](const IntegrateReport& r) { return r.result.stats.jacobians; })
+      .def_property_readonly("factorizations",
+                             [](const IntegrateReport& r) { return r.result.stats.factorizations; })
+      .def_property_readonly("times",
+                             [](const IntegrateReport& r) {
+                               return py::array_t<double>(static_cast<py::ssize_t>(r.times.size()),
+                                                          r.times.data());
+                             })
+      .def_property_readonly(
+          "states",
+          [](const IntegrateReport& r) {
+            py::array_t<double> a(
+                {static_cast<py::ssize_t>(r.times.size()), static_cast<py::ssize_t>(r.n)});
+            std::copy(r.states.begin(), r.states.end(), a.mutable_data());
+            return a;
+          },
+          "One row per output time.")
+      .def("__repr__", [](const IntegrateReport& r) {
+        return "<phase.IntegrateResult " + statusName(r.result.status) +
+               " at t=" + std::to_string(r.result.t) + ", " + std::to_string(r.result.stats.steps) +
+               " steps>";
+      });
+
+  m.def("_integrate", &integrateSystem, py::arg("system"), py::arg("t0"), py::arg("t1"),
+        py::arg("method"), py::arg("dt"), py::arg("adaptive"), py::arg("rtol"), py::arg("atol"),
+        py::arg("max_step"), py::arg("max_steps"), py::arg("output_times"),
+        py::arg("method_options"));
+}
+
+}  // namespace phase::python

@@ -95,7 +95,8 @@ class OdeSolution:
             return out[:, 0] if t.ndim == 0 else out
         idx = np.clip(np.searchsorted(self._breaks, s, side="right") - 1, 0, self.n_segments - 1)
         a, b = self._breaks[idx], self._breaks[idx + 1]
-        u = (s - a) / (b - a)
+        span = b - a
+        u = np.where(span != 0, (s - a) / np.where(span != 0, span, 1.0), 0.0)
         diff = u[:, None] - self._nodes[None, :]
         exact = diff == 0
         hit = exact.any(axis=1)
@@ -181,9 +182,9 @@ def solve_ivp(fun, t_span, y0, method="RK45", t_eval=None, dense_output=False, e
         t0, tf = (float(v) for v in t_span)
     except (TypeError, ValueError):
         raise ValueError("t_span must be a pair of real numbers (t0, tf)") from None
-    if not (math.isfinite(t0) and math.isfinite(tf)):
-        raise ValueError("t_span must be finite")
     y0 = _real_vector(y0, "y0")
+    if not (math.isfinite(t0) and (math.isfinite(tf) or y0.size == 0)):
+        raise ValueError("t_span must be finite")
     if y0.ndim != 1:
         raise ValueError(f"`y0` must be 1-dimensional, got shape {y0.shape}")
     if not np.all(np.isfinite(y0)):
@@ -244,7 +245,7 @@ def solve_ivp(fun, t_span, y0, method="RK45", t_eval=None, dense_output=False, e
                          sol=OdeSolution([direction * t0, direction * tf], np.zeros((1, 4, 0)),
                                          direction) if dense_output else None,
                          t_events=[np.zeros(0) for _ in evs] if evs else None,
-                         y_events=[np.zeros((0, 0)) for _ in evs] if evs else None,
+                         y_events=[np.zeros(0) for _ in evs] if evs else None,
                          nfev=0, njev=0, nlu=0, status=0,
                          message="The solver successfully reached the end of the integration "
                                  "interval.", success=True)
@@ -266,7 +267,8 @@ def solve_ivp(fun, t_span, y0, method="RK45", t_eval=None, dense_output=False, e
     t_events = y_events = None
     if evs:
         t_events = [direction * te for te in r["t_events"]]
-        y_events = list(r["y_events"])
+        # SciPy's shape for an event that never happened: (0,).
+        y_events = [ye if ye.shape[0] else np.zeros(0) for ye in r["y_events"]]
     status = r["status"]
     return OdeResult(t=ts, y=ys, sol=sol, t_events=t_events, y_events=y_events,
                      nfev=int(r["nfev"]), njev=int(r["njev"]), nlu=int(r["nlu"]),

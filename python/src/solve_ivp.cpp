@@ -141,17 +141,20 @@ py::dict solveIvpCore(py::object fun, py::tuple args, double s0, double s1, std:
   if (dense) {
     d.nodes = static_cast<std::size_t>(std::max(stepper->order(), 3) + 1);
     d.breaks.push_back(s0);
-    if (!adaptive) {
-      xPrev = y0;
-      system.evaluateDerivatives(xPrev, s0, fPrev);
-    }
+    xPrev = y0;
+    if (!adaptive) system.evaluateDerivatives(xPrev, s0, fPrev);
     o.betweenSteps = [&](double a, double b) {
       if (adaptive) {
+        // The ends are the steps' own states, so that sol(t) == y at every step's end.
         controlled->prepareInterpolation(system);
-        for (std::size_t j = 0; j < d.nodes; ++j) {
+        d.samples.insert(d.samples.end(), xPrev.begin(), xPrev.end());
+        for (std::size_t j = 1; j + 1 < d.nodes; ++j) {
           controlled->interpolate(d.node(j, a, b), sample);
           d.samples.insert(d.samples.end(), sample.begin(), sample.end());
         }
+        const auto x = system.state();
+        d.samples.insert(d.samples.end(), x.begin(), x.end());
+        std::copy(x.begin(), x.end(), xPrev.begin());
       } else {  // a cubic Hermite between the step's ends
         const auto x = system.state();
         system.evaluateDerivatives(x, b, fNow);
@@ -174,10 +177,13 @@ py::dict solveIvpCore(py::object fun, py::tuple args, double s0, double s1, std:
     r = integrate(system, *stepper, s0, s1, o);
     // A terminal event ends inside a step the hook never saw: sample it up to the event.
     if (dense && adaptive && r.status == IntegrateStatus::event && r.t > lastEnd) {
-      for (std::size_t j = 0; j < d.nodes; ++j) {
+      d.samples.insert(d.samples.end(), xPrev.begin(), xPrev.end());
+      for (std::size_t j = 1; j + 1 < d.nodes; ++j) {
         controlled->interpolate(d.node(j, lastEnd, r.t), sample);
         d.samples.insert(d.samples.end(), sample.begin(), sample.end());
       }
+      const auto x = system.state();
+      d.samples.insert(d.samples.end(), x.begin(), x.end());
       d.breaks.push_back(r.t);
     }
   }

@@ -5,8 +5,10 @@
     print(sol.y[0, -1], np.exp(-1))
 """
 from ._phase import OdeSystem, IntegrateResult, methods, method_info, default_method
+from ._phase import Scene, SceneError, load_scene, parse_scene, builtin_scene, builtin_systems
 from ._ivp import solve_ivp, OdeResult, OdeSolution, SCIPY_METHODS
 from ._system import integrate
 
 __all__ = ["OdeSystem", "IntegrateResult", "methods", "method_info", "default_method",
-           "solve_ivp", "OdeResult", "OdeSolution", "SCIPY_METHODS", "integrate"]
+           "solve_ivp", "OdeResult", "OdeSolution", "SCIPY_METHODS", "integrate", "Scene",
+           "SceneError", "load_scene", "parse_scene", "builtin_scene", "builtin_systems"]

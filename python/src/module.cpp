@@ -7,4 +7,5 @@ PYBIND11_MODULE(_phase, m) {
   phase::python::bindMethods(m);
   phase::python::bindOdeSystem(m);
   phase::python::bindSolveIvp(m);
+  phase::python::bindScene(m);
 }

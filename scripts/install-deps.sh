@@ -27,10 +27,13 @@ demo=(
 )
 # The tests: GoogleTest, an X server and xdotool for the viewer tests (the mouse drag), gnuplot
 # for the plot test, and the readers users open our files with: xmllint, VTK's Python reader,
-# meshio and NumPy for the mesh, VTK and npz exports (the volumes are read back in C++).
+# meshio and NumPy for the mesh, VTK and npz exports (the volumes are read back in C++). The
+# Python module (pybind11, built when these are present) and its pytest suite, which compares
+# phase.solve_ivp with SciPy's.
 test=(
   libgtest-dev libgmock-dev xvfb xauth xdotool gnuplot-nox libxml2-utils
   python3 python3-numpy python3-vtk9 python3-meshio
+  pybind11-dev python3-dev python3-pytest python3-scipy
 )
 # The benchmarks: Google Benchmark, and the peers measured in the same binaries.
 bench=(libbenchmark-dev libboost-dev libsundials-dev gnuplot-nox)

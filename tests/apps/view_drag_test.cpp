@@ -81,7 +81,10 @@ class ViewDrag : public phase::testing::ScratchTest {
       const Eigen::Vector2f p = from + (to - from) * (static_cast<float>(k) / 10);
       mouse += at(p.x(), p.y()) + "sleep 0.05\n";
     }
-    mouse += "sleep 1.5\n";  // held there: the bob settles near the cursor
+    // Held there: the bob settles near the cursor. The viewer steps in real time but at most
+    // 0.1 s a frame, so on a loaded machine (ctest -j2 beside the sanitizer build) it needs
+    // longer than the 1.5 s that suffice when it runs alone.
+    mouse += "sleep 3\n";
     if (press) mouse += "xdotool mouseup 1\n";
     mouse += "sleep 0.3\nxdotool key Escape\n";
     std::ofstream(dir_ / "mouse.sh") << mouse;

@@ -39,6 +39,16 @@ class CursorSpring final : public Force {
     return 0.5 * state.mass(particle_) * ks_ * (anchor_ - state.position(particle_)).squaredNorm();
   }
   std::string_view name() const override { return "cursor spring"; }
+  /// A zero-rest-length damped spring to an anchor that does not depend on the state:
+  /// dF/dx = -m k_s I and dF/dv = -m k_d I on the dragged particle, symmetric and negative
+  /// definite, so the same in both modes. The viewer moves the anchor between steps.
+  bool hasJacobian() const override { return true; }
+  void addJacobian(const ParticleState& state, double, ForceJacobian& jacobian) const override {
+    if (!active_) return;
+    const double m = state.mass(particle_);
+    jacobian.add(particle_, particle_, (-m * ks_) * Mat3::Identity(),
+                 (-m * kd_) * Mat3::Identity());
+  }
   /// A scene's emitters and lifetimes remove particles: follow the dragged one to its new
   /// index, or let go when it is gone.
   void particlesRemoved(std::span<const std::size_t> newIndex) override {
@@ -71,6 +81,8 @@ class Wind final : public Force {
       forces.add(i, state.mass(i) * acceleration * Vec3::UnitX());
   }
   std::string_view name() const override { return "wind"; }
+  /// A force that depends on neither positions nor velocities: its Jacobian is zero.
+  bool hasJacobian() const override { return true; }
 };
 
 }  // namespace phase::viewer

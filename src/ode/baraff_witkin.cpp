@@ -78,8 +78,8 @@ void BaraffWitkin::step(OdeSystem& system, double t, double h) {
   if (mechanical == nullptr || !mechanical->hasForceJacobians()) {
     throw std::invalid_argument(
         "integrator 'baraff_witkin' needs a mechanical system (masses and force Jacobians, "
-        "see MechanicalSystem); this system is not one, or a force has no Jacobian: choose "
-        "backward_euler or rosenbrock23, which need only f");
+        "see MechanicalSystem); this system is not one, or cannot linearise its forces: "
+        "choose backward_euler or rosenbrock23, which need only f");
   }
   const std::size_t n = system.dimension();
   if (n != n_ || system_ != &system) setUp(*mechanical, n);

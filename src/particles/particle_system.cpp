@@ -247,17 +247,52 @@ void ParticleSystem::constraintFilter(std::span<double> s) const {
     s[3 * i] = s[3 * i + 1] = s[3 * i + 2] = pinned_[i] ? 0.0 : 1.0;
 }
 
-bool ParticleSystem::hasForceJacobians() const {
-  return std::all_of(forces_.begin(), forces_.end(),
-                     [](const auto& force) { return force->hasJacobian(); });
+std::vector<std::string_view> ParticleSystem::explicitForces() const {
+  std::vector<std::string_view> names;
+  for (const auto& force : forces_) {
+    if (!force->hasJacobian()) names.push_back(force->name());
+  }
+  return names;
 }
 
-Eigen::SparseMatrix<double> ParticleSystem::forceJacobianPattern() const {
+std::vector<std::pair<std::uint32_t, std::uint32_t>> ParticleSystem::couplings() const {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
   for (std::uint32_t i = 0; i < particleCount(); ++i)
     pairs.emplace_back(i, i);
   for (const auto& force : forces_)
     force->addJacobianCouplings(pairs);
+  return pairs;
+}
+
+Eigen::SparseMatrix<double> ParticleSystem::jacobianPattern() const {
+  // X = [x_1, v_1, ...]: x_i' = v_i, v_i' = F_i(x_j, v_j, t) / m_i over the coupled j.
+  std::vector<Eigen::Triplet<double>> triplets;
+  const auto pairs = couplings();
+  triplets.reserve(pairs.size() * 72 + 3 * particleCount());
+  const auto add = [&](std::size_t row, std::size_t col) {
+    triplets.emplace_back(static_cast<int>(row), static_cast<int>(col), 0.0);
+  };
+  for (std::size_t i = 0; i < particleCount(); ++i) {
+    for (std::size_t c = 0; c < 3; ++c)
+      add(kParticleStride * i + c, kParticleStride * i + 3 + c);
+  }
+  for (const auto& [i, j] : pairs) {
+    for (const auto& [a, b] : {std::pair{i, j}, std::pair{j, i}}) {
+      for (std::size_t r = 3; r < 6; ++r) {
+        for (std::size_t c = 0; c < 6; ++c)
+          add(kParticleStride * a + r, kParticleStride * b + c);
+      }
+    }
+  }
+  const auto n = static_cast<Eigen::Index>(dimension());
+  Eigen::SparseMatrix<double> pattern(n, n);
+  pattern.setFromTriplets(triplets.begin(), triplets.end());  // duplicates merge
+  pattern.makeCompressed();
+  return pattern;
+}
+
+Eigen::SparseMatrix<double> ParticleSystem::forceJacobianPattern() const {
+  const auto pairs = couplings();
   std::vector<Eigen::Triplet<double>> triplets;
   triplets.reserve(pairs.size() * 18);
   for (const auto& [i, j] : pairs) {
@@ -300,10 +335,7 @@ void ParticleSystem::addForceJacobians(std::span<const double> X, double t,
                                        ForceJacobian& jacobian) const {
   const ParticleState state(X, mass_);
   for (const auto& force : forces_) {
-    if (!force->hasJacobian()) {
-      throw std::logic_error("force '" + std::string(force->name()) + "' has no Jacobian");
-    }
-    force->addJacobian(state, t, jacobian);
+    if (force->hasJacobian()) force->addJacobian(state, t, jacobian);  // else explicit: zero
   }
 }
 

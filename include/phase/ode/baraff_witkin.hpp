@@ -7,6 +7,10 @@
 /// degrees of freedom exactly fixed by filtering the iterates instead of giving them huge
 /// masses. The force Jacobians are taken in ForceJacobianMode::definite, so the matrix is
 /// symmetric positive definite. Order 1; stable at frame-sized steps for stiff springs.
+/// Forces the system leaves out of its Jacobians (a ParticleSystem's forces without
+/// Force::hasJacobian: turbulence, aerodynamic lift) are treated explicitly: they are in F0,
+/// evaluated at the start of the step, and not in the matrix. The step stays first order, but
+/// such a force is integrated as by forward Euler, so a stiff one limits the stable step.
 /// The matrix is kept in a block layout built once per system (one w x w block per coupled
 /// pair of blocks), its values rewritten in place each step; nothing allocates after setup.
 
@@ -51,7 +55,7 @@ class BaraffWitkin final : public Stepper, public CountsSolverWork {
   explicit BaraffWitkin(const BaraffWitkinOptions& options = {});
 
   /// Throws std::invalid_argument when `system` is not a MechanicalSystem with force
-  /// Jacobians (hasForceJacobians()).
+  /// Jacobians (hasForceJacobians(); a ParticleSystem always has them).
   void step(OdeSystem& system, double t, double h) override;
   std::string_view name() const override { return "baraff_witkin"; }
   int order() const override { return 1; }

@@ -39,8 +39,11 @@ class Force {
 
   virtual std::string_view name() const = 0;
 
-  /// True when the force implements addJacobian (and addJacobianCouplings); implicit methods
-  /// then use the analytic Jacobian, otherwise finite differences (and baraff_witkin refuses).
+  /// True when the force implements addJacobian. A force without one is treated explicitly by
+  /// the implicit methods that use the system's analytic Jacobian (baraff_witkin, and the
+  /// Newton and Rosenbrock methods by default): its share enters f but not dF/dx, dF/dv, as
+  /// if its Jacobian were zero (see ParticleSystem::hasForceJacobians and docs/stiff.md). A
+  /// stiff force should therefore have one: without it, it still limits the stable step.
   virtual bool hasJacobian() const { return false; }
 
   /// Adds this force's blocks dF_i/dx_j and dF_i/dv_j at state X. Blocks on the diagonal
@@ -53,7 +56,9 @@ class Force {
   }
 
   /// Appends the pairs (i, j), i != j, of particles whose blocks addJacobian may add (each
-  /// pair once, in either order: the structure is made symmetric).
+  /// pair once, in either order: the structure is made symmetric). Every force whose share on
+  /// one particle depends on another particle lists those pairs, with or without a Jacobian:
+  /// the same pairs make the sparsity pattern that finite differences are coloured by.
   virtual void addJacobianCouplings(
       std::vector<std::pair<std::uint32_t, std::uint32_t>>& pairs) const {
     (void)pairs;

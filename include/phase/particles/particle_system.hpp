@@ -7,15 +7,22 @@
 ///
 /// It is also a MechanicalSystem (blocks of width 3, one per particle; pinned particles are the
 /// fixed degrees of freedom), so symplectic, implicit and Baraff–Witkin methods can use its
-/// masses and its forces' analytic Jacobians without knowing it is made of particles.
+/// masses and its forces' analytic Jacobians without knowing it is made of particles. A force
+/// without a Jacobian is treated explicitly there (its Jacobian taken as zero).
+///
+/// It is a JacobianProvider too, for its sparsity pattern only: whatever must be differenced
+/// (a method asked for coloured differences) is differenced by colouring, never densely.
 
 #include <array>
 #include <cstdint>
 #include <limits>
 #include <memory>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
+#include "phase/ode/jacobian.hpp"
 #include "phase/ode/second_order_system.hpp"
 #include "phase/particles/force.hpp"
 #include "phase/particles/particle_state.hpp"
@@ -49,7 +56,7 @@ struct Surface {
   std::vector<std::array<double, 2>> uv;  ///< uv[k] belongs to particles[k]
 };
 
-class ParticleSystem : public PhysicalSystem, public MechanicalSystem {
+class ParticleSystem : public PhysicalSystem, public MechanicalSystem, public JacobianProvider {
  public:
   /// Adds a particle and returns its index. Throws std::invalid_argument for a mass that is
   /// not positive and finite or a non-finite position or velocity.
@@ -115,9 +122,16 @@ class ParticleSystem : public PhysicalSystem, public MechanicalSystem {
   std::size_t blockWidth() const override { return 3; }
   void massDiagonal(std::span<double> m) const override;
   void constraintFilter(std::span<double> s) const override;
-  /// True when every force has an analytic Jacobian (Force::hasJacobian).
-  bool hasForceJacobians() const override;
-  /// 3x3 blocks on the diagonal and for every pair the forces couple.
+  /// Always true: the forces with an analytic Jacobian (Force::hasJacobian) add it, and the
+  /// others are treated explicitly, their share in f but not in dF/dq, dF/dv. Implicit methods
+  /// therefore never refuse a particle system, but a stiff force without a Jacobian limits
+  /// their stable step as it would an explicit method's.
+  bool hasForceJacobians() const override { return true; }
+  /// The names of the forces without a Jacobian, which implicit methods treat explicitly, in
+  /// the order they were added; empty when every force has one.
+  std::vector<std::string_view> explicitForces() const;
+  /// 3x3 blocks on the diagonal and for every pair the forces couple (Force::
+  /// addJacobianCouplings, asked of every force, with or without a Jacobian).
   Eigen::SparseMatrix<double> forceJacobianPattern() const override;
   void forceJacobians(std::span<const double> X, double t, Eigen::SparseMatrix<double>& dFdx,
                       Eigen::SparseMatrix<double>& dFdv, ForceJacobianMode mode) const override;
@@ -126,9 +140,19 @@ class ParticleSystem : public PhysicalSystem, public MechanicalSystem {
   void forceJacobianBlocks(std::span<const double> X, double t, BlockSparseMatrix& dFdx,
                            BlockSparseMatrix& dFdv, ForceJacobianMode mode) const override;
 
+  // JacobianProvider: the pattern of df/dX only (the values come from the force Jacobians).
+  /// Per particle i: dx_i'/dv_i, and dv_i'/dx_j, dv_i'/dv_j for i itself and every particle j
+  /// the forces couple to it (forceJacobianPattern), so the non-zeros per row are bounded by
+  /// the couplings, not by the particle count. Called again when the dimension changes.
+  Eigen::SparseMatrix<double> jacobianPattern() const override;
+  /// False: the analytic Jacobian comes through MechanicalSystem (forceJacobians).
+  bool hasJacobian() const override { return false; }
+
  private:
   void addForceImpl(std::unique_ptr<Force> force);
   void addForceJacobians(std::span<const double> X, double t, ForceJacobian& jacobian) const;
+  /// (i, i) for every particle, then the pairs the forces couple (duplicates possible).
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> couplings() const;
 
   std::vector<double> state_;  // [x1, v1, ...]
   std::vector<double> mass_;

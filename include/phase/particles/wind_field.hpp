@@ -15,6 +15,9 @@ struct WindField {
   /// w(x, t) = velocity * (1 + gustAmplitude * sin(2 pi (t / gustPeriod - s / gustWavelength))),
   /// s the distance of x along the wind direction.
   Vec3 at(const Vec3& x, double t) const;
+  /// dw/dx at (x, t): velocity times the gust's rate of change along the wind, a rank-one
+  /// matrix (zero without gusts).
+  Eigen::Matrix3d gradient(const Vec3& x, double t) const;
 };
 
 }  // namespace phase

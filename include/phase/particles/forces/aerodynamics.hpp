@@ -13,6 +13,10 @@ namespace phase {
 ///   lift = -1/2 rho |u|^2 A C_l cos(a) sin(a) l,  l the unit part of n across u,
 /// with cos(a) = n . u/|u|; each corner takes a third. (Modelled on the two-sided
 /// aerodynamic model of Bullet's soft bodies.)
+///
+/// Its Jacobian covers the drag, which is -1/2 rho C_d (a . u) u with a = A n the triangle's
+/// area vector: dF/dv exactly, and in exact mode dF/dx too (through a and through the wind's
+/// gradient at the centre). The lift is left out: implicit methods treat it explicitly.
 class Aerodynamics final : public Force {
  public:
   struct Coefficients {
@@ -28,6 +32,15 @@ class Aerodynamics final : public Force {
   void checkIndices(std::size_t particleCount) const override;
   void particlesRemoved(std::span<const std::size_t> newIndex) override;
   std::string_view name() const override { return "aerodynamics"; }
+
+  /// The drag's Jacobian (see the class comment). In definite mode only dF/dv, and only its
+  /// symmetric part -1/2 rho C_d (a . u) I / 9 per pair of corners, which is negative
+  /// semi-definite.
+  bool hasJacobian() const override { return true; }
+  void addJacobian(const ParticleState& state, double t, ForceJacobian& jacobian) const override;
+  /// The three corners of every triangle.
+  void addJacobianCouplings(
+      std::vector<std::pair<std::uint32_t, std::uint32_t>>& pairs) const override;
 
   /// Wind on or off (the viewer's switch): off, the air is still.
   void setWindEnabled(bool on) { windEnabled_ = on; }

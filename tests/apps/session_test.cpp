@@ -1,11 +1,16 @@
 // The viewer's Session without a window: it runs the whole scene (colliders act), switches a
-// scene's own wind, and runs adaptive methods error-controlled only where nothing acts
-// between steps.
+// scene's own wind, runs adaptive methods error-controlled only where nothing acts between
+// steps, and runs the implicit methods on every shipped scene.
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
+#include "phase/ode/jacobian.hpp"
+#include "phase/particles/forces/springs.hpp"
+#include "phase/particles/particle_system.hpp"
 #include "phase/scene/builtin_scenes.hpp"
 #include "phase/scene/load_scene.hpp"
 #include "session.hpp"
@@ -40,9 +45,10 @@ TEST(Session, TheClothSettlesOnTheBallInsteadOfFallingThrough) {
 }
 
 TEST(Session, AMethodThatCannotRunHereStopsTheRunNotTheWindow) {
-  // The viewer adds a cursor spring without a force Jacobian, so baraff_witkin refuses every
-  // scene; the session says why, keeps its state, and runs on with the next method chosen.
-  Session session(sceneFile("cloth-on-sphere.toml"), runSettings("rk4", 2e-3, 1e-6, 1e-9));
+  // baraff_witkin needs a mechanical system, which the circle (first order) is not: the
+  // session says why, keeps its state, and runs on with the next method chosen.
+  const auto circle = [] { return builtinScene("circle"); };
+  Session session(circle, runSettings("rk4", 2e-3, 1e-6, 1e-9));
   session.advance(0.1, 1000);
   const std::vector<double> before(session.state().begin(), session.state().end());
   const double t = session.t;
@@ -56,6 +62,87 @@ TEST(Session, AMethodThatCannotRunHereStopsTheRunNotTheWindow) {
   EXPECT_TRUE(session.divergence.empty()) << session.divergence;
   EXPECT_EQ(session.advance(0.1, 1000), 50);
   EXPECT_NEAR(session.t, t + 0.1, 1e-9);
+}
+
+TEST(Session, TheCursorSpringsJacobianMatchesCentralDifferences) {
+  ParticleSystem system;
+  system.addParticle({.position = Vec3(0.2, 1, -0.3), .velocity = Vec3(0.5, -1, 2), .mass = 0.3});
+  system.addParticle({.position = Vec3(1, 0, 0), .mass = 2});
+  auto& cursor = system.addForce(std::make_unique<CursorSpring>());
+  cursor.setStrength(150, 4);
+  cursor.grab(0, Vec3(-0.4, 0.7, 0.1));
+  const std::size_t n = system.dimension();
+  std::vector<double> X(n), f(n), plus(n), minus(n), fp(n), fm(n);
+  system.getState(X);
+  system.evaluateDerivatives(X, 0.0, f);
+  JacobianEvaluator evaluator;
+  const Eigen::MatrixXd J(evaluator.evaluate(system, X, 0.0, f));
+  EXPECT_EQ(evaluator.source(), JacobianSource::analytic);
+  for (std::size_t c = 0; c < n; ++c) {
+    plus = X;
+    minus = X;
+    plus[c] += 1e-6;
+    minus[c] -= 1e-6;
+    system.evaluateDerivatives(plus, 0.0, fp);
+    system.evaluateDerivatives(minus, 0.0, fm);
+    for (std::size_t r = 0; r < n; ++r) {
+      EXPECT_NEAR(J(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)),
+                  (fp[r] - fm[r]) / 2e-6, 1e-6)
+          << r << ", " << c;
+    }
+  }
+  EXPECT_EQ(J(3, 0), -150.0);  // per kg: dv'/dx = -k_s, dv'/dv = -k_d
+  EXPECT_EQ(J(3, 3), -4.0);
+}
+
+// The largest spring length over its rest length in the scene's cloth.
+double largestStretch(const Session& session) {
+  const ParticleState state(session.state(), session.scene().particles->masses());
+  double largest = 0;
+  for (const auto& force : session.scene().particles->forces()) {
+    const auto* springs = dynamic_cast<const Springs*>(force.get());
+    if (springs == nullptr) continue;
+    for (const Spring& s : springs->springs()) {
+      if (s.restLength <= 0) continue;
+      const double length = (state.position(s.i) - state.position(s.j)).norm();
+      largest = std::max(largest, length / s.restLength);
+    }
+  }
+  return largest;
+}
+
+TEST(Session, ImplicitMethodsRunEveryShippedSceneWithTheCursorAndWind) {
+  // The cursor spring has a Jacobian and the wind is treated explicitly, so baraff_witkin and
+  // backward_euler step on cloth, on a flag in the wind, and on smoke (whose particle count
+  // changes), switched to from rk4 as in the panel, with a particle dragged and the wind on.
+  for (const char* scene : {"cloth-on-sphere.toml", "flag.toml", "smoke.toml"}) {
+    for (const char* method : {"baraff_witkin", "backward_euler"}) {
+      SCOPED_TRACE(std::string(scene) + " under " + method);
+      const SceneSettings settings =
+          loadScene(std::string(PHASE_SOURCE_DIR) + "/scenes/" + scene).settings;
+      Session session(sceneFile(scene), runSettings("rk4", settings.dt, 1e-6, 1e-9));
+      session.advance(0.02, 1000);
+      session.setIntegrator(method);
+      session.setDt(std::max(settings.dt, 2e-3));
+      session.setWind(true);
+      const ParticleState state(session.state(), session.scene().particles->masses());
+      ASSERT_GT(state.size(), 0u);
+      const std::size_t grabbed = state.size() - 1;
+      session.cursor()->grab(grabbed, state.position(grabbed) + Vec3(0, 0.05, 0));
+      const std::uint64_t steps = session.steps;
+      for (int frame = 0; frame < 2; ++frame)
+        session.advance(1.0 / 60, 1000);
+      ASSERT_TRUE(session.divergence.empty()) << session.divergence;
+      EXPECT_GE(session.steps, steps + 6);  // 1/30 s at dt <= 5 ms
+      EXPECT_TRUE(std::all_of(session.state().begin(), session.state().end(),
+                              [](double x) { return std::isfinite(x); }));
+      // Sane: nothing flies off (speeds well below 20 m/s) and cloth stays cloth.
+      const ParticleState after(session.state(), session.scene().particles->masses());
+      for (std::size_t i = 0; i < after.size(); ++i)
+        ASSERT_LT(after.velocity(i).norm(), 20.0) << "particle " << i;
+      EXPECT_LT(largestStretch(session), 1.5);
+    }
+  }
 }
 
 TEST(Session, TheWindSwitchActsOnTheScenesOwnWind) {

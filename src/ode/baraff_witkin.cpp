@@ -317,7 +317,7 @@ void addBaraffWitkinSteppers(std::vector<StepperEntry>& registry) {
   registry.push_back(
       {{"baraff_witkin", 1,
         "Baraff-Witkin linearised backward Euler on velocities, filtered PCG, order 1, "
-        "mechanical systems (cloth at frame-sized steps)",
+        "mechanical systems (cloth at frame-sized steps); forces without a Jacobian explicit",
         false, "mechanical system", std::move(specs)},
        [](const MethodOptions& given) {
          const OptionReader r("baraff_witkin", given);

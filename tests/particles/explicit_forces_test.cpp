@@ -212,7 +212,7 @@ TEST(ExplicitForces, SmokesPatternIsBlockSparseWhateverTheParticleCount) {
     system.evaluateDerivatives(X, 0.0, f);
     JacobianEvaluator evaluator(JacobianSource::colouredDifferences);
     evaluator.evaluate(system, X, 0.0, f);
-    EXPECT_LE(evaluator.colours(), 6u) << n << " particles";
+    EXPECT_EQ(evaluator.colours(), 2u) << n << " particles";  // the x and the v columns
   }
 }
 

@@ -34,4 +34,11 @@ Vec3 CurlNoise::velocity(const Vec3& x, double t) const {
   return u;
 }
 
+Eigen::Matrix3d CurlNoise::gradient(const Vec3& x, double t) const {
+  Eigen::Matrix3d g = Eigen::Matrix3d::Zero();
+  for (const Mode& m : modes_)
+    g -= std::sin(m.k.dot(x) + m.omega * t + m.phase) * m.curlA * m.k.transpose();
+  return g;
+}
+
 }  // namespace phase

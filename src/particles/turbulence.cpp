@@ -15,4 +15,10 @@ void Turbulence::accumulate(const ParticleState& state, double t, ForceAccumulat
   }
 }
 
+void Turbulence::addJacobian(const ParticleState& state, double t, ForceJacobian& jacobian) const {
+  if (jacobian.mode() != ForceJacobianMode::exact || c_ == 0) return;
+  for (std::size_t i = 0; i < state.size(); ++i)
+    jacobian.addPosition(i, i, c_ * field_.gradient(state.position(i), t));
+}
+
 }  // namespace phase

@@ -154,6 +154,23 @@ TEST(ExplicitForces, AerodynamicDragMatchesCentralDifferences) {
   }
 }
 
+TEST(ExplicitForces, TurbulenceMatchesCentralDifferences) {
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> u(-1, 1);
+  ParticleSystem system;
+  for (int i = 0; i < 5; ++i) {
+    system.addParticle({.position = Vec3(u(rng), u(rng), u(rng)),
+                        .velocity = Vec3(u(rng), u(rng), u(rng)),
+                        .mass = 1e-3});
+  }
+  system.addForce(std::make_unique<Turbulence>(CurlNoise(0.5, 0.6), 0.005));
+  EXPECT_TRUE(system.explicitForces().empty());
+  const Eigen::MatrixXd J = analytic(system, 0.4), reference = centralDifferences(system, 0.4);
+  const double scale = reference.cwiseAbs().maxCoeff();
+  ASSERT_GT(scale, 1.0);
+  EXPECT_LT((J - reference).cwiseAbs().maxCoeff(), 1e-7 * scale);
+}
+
 TEST(ExplicitForces, AerodynamicLiftIsLeftOutOfTheJacobian) {
   // With lift the Jacobian is the drag's alone: the same as without lift.
   std::mt19937 a(9), b(9);
@@ -212,7 +229,7 @@ TEST(ExplicitForces, SmokesPatternIsBlockSparseWhateverTheParticleCount) {
     system.evaluateDerivatives(X, 0.0, f);
     JacobianEvaluator evaluator(JacobianSource::colouredDifferences);
     evaluator.evaluate(system, X, 0.0, f);
-    EXPECT_EQ(evaluator.colours(), 2u) << n << " particles";  // the x and the v columns
+    EXPECT_EQ(evaluator.colours(), 6u) << n << " particles";  // x, v components of one particle
   }
 }
 

@@ -7,8 +7,8 @@
 /// degrees of freedom exactly fixed by filtering the iterates instead of giving them huge
 /// masses. The force Jacobians are taken in ForceJacobianMode::definite, so the matrix is
 /// symmetric positive definite. Order 1; stable at frame-sized steps for stiff springs.
-/// Forces the system leaves out of its Jacobians (a ParticleSystem's forces without
-/// Force::hasJacobian: turbulence, aerodynamic lift) are treated explicitly: they are in F0,
+/// Forces the system leaves out of its definite Jacobians (a ParticleSystem's forces without
+/// Force::hasJacobian, the aerodynamic lift, the turbulence) are treated explicitly: in F0,
 /// evaluated at the start of the step, and not in the matrix. The step stays first order, but
 /// such a force is integrated as by forward Euler, so a stiff one limits the stable step.
 /// The matrix is kept in a block layout built once per system (one w x w block per coupled

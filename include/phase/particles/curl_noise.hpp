@@ -17,6 +17,8 @@ class CurlNoise {
   /// period: s, how fast the pattern changes; seed: the pseudo-random waves.
   CurlNoise(double speed, double scale, int modes = 8, double period = 2, unsigned seed = 1);
   Vec3 velocity(const Vec3& x, double t) const;
+  /// du/dx at (x, t) = -sum_m sin(k_m . x + w_m t + p_m) (k_m x a_m) k_m^T (trace zero).
+  Eigen::Matrix3d gradient(const Vec3& x, double t) const;
 
  private:
   struct Mode {

@@ -12,6 +12,10 @@ class Turbulence final : public Force {
   Turbulence(CurlNoise field, double coefficient);
   void accumulate(const ParticleState& state, double t, ForceAccumulator& forces) const override;
   std::string_view name() const override { return "turbulence"; }
+  /// In exact mode dF_i/dx_i = c du/dx; in definite mode nothing (du/dx is neither symmetric
+  /// nor definite: its trace is zero), so baraff_witkin treats the swirl explicitly.
+  bool hasJacobian() const override { return true; }
+  void addJacobian(const ParticleState& state, double t, ForceJacobian& jacobian) const override;
   const CurlNoise& field() const { return field_; }
 
  private:

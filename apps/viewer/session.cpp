@@ -98,8 +98,8 @@ int Session::advance(double simulated, int maxSteps) {
   try {
     taken = errorControlled() ? integrateInterval(maxSteps) : stepByStep(maxSteps);
   } catch (const std::invalid_argument& e) {
-    // A method that cannot run on this system (baraff_witkin on a force without a Jacobian, a
-    // symplectic one on a first-order system) refuses before its first step: the state is as
+    // A method that cannot run on this system (baraff_witkin or a symplectic one on a
+    // first-order system) refuses before its first step: the state is as
     // it was, and the window stays, saying why, for another choice or a reset.
     divergence = settings_.integrator + ": " + e.what();
     refused_ = true;

@@ -78,8 +78,8 @@ void BaraffWitkin::step(OdeSystem& system, double t, double h) {
   if (mechanical == nullptr || !mechanical->hasForceJacobians()) {
     throw std::invalid_argument(
         "integrator 'baraff_witkin' needs a mechanical system (masses and force Jacobians, "
-        "see MechanicalSystem); this system is not one, or a force has no Jacobian: choose "
-        "backward_euler or rosenbrock23, which need only f");
+        "see MechanicalSystem); this system is not one, or cannot linearise its forces: "
+        "choose backward_euler or rosenbrock23, which need only f");
   }
   const std::size_t n = system.dimension();
   if (n != n_ || system_ != &system) setUp(*mechanical, n);
@@ -317,7 +317,7 @@ void addBaraffWitkinSteppers(std::vector<StepperEntry>& registry) {
   registry.push_back(
       {{"baraff_witkin", 1,
         "Baraff-Witkin linearised backward Euler on velocities, filtered PCG, order 1, "
-        "mechanical systems (cloth at frame-sized steps)",
+        "mechanical systems (cloth at frame-sized steps); forces without a Jacobian explicit",
         false, "mechanical system", std::move(specs)},
        [](const MethodOptions& given) {
          const OptionReader r("baraff_witkin", given);

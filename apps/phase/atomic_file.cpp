@@ -33,6 +33,7 @@ AtomicFile::~AtomicFile() {
 }
 
 void AtomicFile::write(std::string_view text) {
+  if (text.empty()) return;  // an empty view's data() may be null, which fwrite must not get
   if (std::fwrite(text.data(), 1, text.size(), file_) != text.size()) failed_ = true;
 }
 

@@ -148,7 +148,8 @@ TEST_F(RenderEffects, SmokeBehindASolidIsHiddenAndInFrontTintsIt) {
   Scene inFront;
   inFront.spheres.push_back({Vec3f(0, 0, 0.5f), 0.3f});
   inFront.sprites.push_back({Vec3f(0, 0, 1.5f), 0.6f, Vec3f(1, 0, 0), 0.9f});
-  const std::uint8_t* p = pixel(draw(inFront), c, c);
+  const Image tinted = draw(inFront);  // kept alive: pixel() points into it
+  const std::uint8_t* p = pixel(tinted, c, c);
   EXPECT_GT(p[0], 200);
   EXPECT_LT(p[1], 60);
 }

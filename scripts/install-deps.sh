@@ -18,12 +18,13 @@ set -euo pipefail
 # CLI11 and fmt for the command line), and what the command line links to see a simulation:
 # OpenGL through glvnd (libOpenGL and EGL) with Mesa's software rasteriser (no GPU, no display
 # needed), GLFW and Dear ImGui for the viewer, stb for PNG, ffmpeg for video, OpenVDB for
-# smoke volumes (`--format vdb`; the build leaves it out with a clear message when absent).
+# smoke volumes (`--format vdb`; the build leaves it out with a clear message when absent) with
+# the Boost headers its own headers include (libopenvdb-dev does not pull them in).
 demo=(
   build-essential cmake pkg-config
   libeigen3-dev libtomlplusplus-dev libcli11-dev libfmt-dev
   libgl-dev libopengl-dev libegl-dev libegl-mesa0 libgl1-mesa-dri
-  libglfw3-dev libimgui-dev libstb-dev ffmpeg libopenvdb-dev
+  libglfw3-dev libimgui-dev libstb-dev ffmpeg libopenvdb-dev libboost-dev
 )
 # The tests: GoogleTest, an X server and xdotool for the viewer tests (the mouse drag), gnuplot
 # for the plot test, and the readers users open our files with: xmllint, VTK's Python reader,

@@ -129,6 +129,11 @@ int runCommand(const SimulationSettings& settings, std::ostream& out,
                result.stats.jacobians, result.stats.factorizations, result.stats.linearIterations,
                static_cast<double>(result.stats.linearIterations) / static_cast<double>(steps));
   }
+  if (s.integrator == "auto") {
+    fmt::print(out, "  auto: {} switch{}, {} of {} steps and {:.3g} of {} s by the stiff method\n",
+               result.stats.switches, result.stats.switches == 1 ? "" : "es",
+               result.stats.stiffSteps, result.stats.steps, result.stats.stiffTime, s.duration);
+  }
   if (result.scene.contacts + result.scene.born + result.scene.expired > 0) {
     fmt::print(out, "  contacts {}, particles born {}, expired {}\n", result.scene.contacts,
                result.scene.born, result.scene.expired);

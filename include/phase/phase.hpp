@@ -5,6 +5,7 @@
 
 // The solver side: knows only X, t and f.
 #include "phase/ode/algebra.hpp"
+#include "phase/ode/auto_switching.hpp"
 #include "phase/ode/baraff_witkin.hpp"
 #include "phase/ode/block_sparse_matrix.hpp"
 #include "phase/ode/controller.hpp"

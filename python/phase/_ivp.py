@@ -248,7 +248,7 @@ def solve_ivp(fun, t_span, y0, method="RK45", t_eval=None, dense_output=False, e
                          y_events=[np.zeros(0) for _ in evs] if evs else None,
                          nfev=0, njev=0, nlu=0, status=0,
                          message="The solver successfully reached the end of the integration "
-                                 "interval.", success=True)
+                                 "interval.", success=True, failure="none")
 
     r = _phase._solve_ivp_core(fun, args, direction * t0, direction * tf, list(y0), direction,
                                name, opts, output_times, bool(dense_output), evs, first_step,
@@ -272,4 +272,5 @@ def solve_ivp(fun, t_span, y0, method="RK45", t_eval=None, dense_output=False, e
     status = r["status"]
     return OdeResult(t=ts, y=ys, sol=sol, t_events=t_events, y_events=y_events,
                      nfev=int(r["nfev"]), njev=int(r["njev"]), nlu=int(r["nlu"]),
-                     status=status, message=r["message"], success=status >= 0)
+                     status=status, message=r["message"], success=status >= 0,
+                     failure=r["failure"])

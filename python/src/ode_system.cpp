@@ -130,6 +130,11 @@ void bindOdeSystem(py::module_& m) {
                              [](const IntegrateReport& r) { return statusName(r.result.status); })
       .def_property_readonly("ok", [](const IntegrateReport& r) { return r.result.ok(); })
       .def_property_readonly("message", [](const IntegrateReport& r) { return r.result.message; })
+      .def_property_readonly(
+          "failure",
+          [](const IntegrateReport& r) { return std::string(toString(r.result.failure)); },
+          "Why the run failed: none, diverged, step_too_small, too_many_steps, solver_failed, "
+          "newton_failed or singular_matrix.")
       .def_property_readonly("steps", [](const IntegrateReport& r) { return r.result.stats.steps; })
       .def_property_readonly("rejected",
                              [](const IntegrateReport& r) { return r.result.stats.rejected; })

@@ -90,6 +90,7 @@ py::object runOne(Scene& scene, std::optional<double> duration, std::optional<do
                   : r.status == IntegrateStatus::event  ? "event"
                                                         : "failed";
   out["message"] = r.message;
+  out["failure"] = std::string(toString(r.failure));
   out["steps"] = r.stats.steps;
   out["evaluations"] = r.stats.evaluations;
   out["contacts"] = r.scene.contacts;

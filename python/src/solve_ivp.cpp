@@ -199,6 +199,7 @@ py::dict solveIvpCore(py::object fun, py::tuple args, double s0, double s1, std:
           ? std::string("The solver successfully reached the end of the integration interval.")
       : r.status == IntegrateStatus::event ? std::string("A termination event occurred.")
                                            : r.message;
+  out["failure"] = std::string(toString(r.failure));
   out["t_final"] = r.t;
   out["y_final"] = copyToArray(system.state());
   out["nfev"] = system.evaluations();

@@ -141,3 +141,30 @@ def test_a_failing_run_reports_status_minus_one():
     assert res.status == -1 and not res.success
     assert "below the resolution of t" in res.message
     assert res.t[-1] < 1.0
+    assert res.failure == "step_too_small"
+    assert phase.solve_ivp(decay, [0, 1], [1.0]).failure == "none"
+
+
+def test_a_newton_failure_is_named():
+    # Backward Euler's z = 1 + 0.6 z^2 has no real root: Newton fails at the first step.
+    class Square(phase.OdeSystem):
+        def __init__(self):
+            super().__init__()
+            self.y = np.array([1.0])
+
+        def dimension(self):
+            return 1
+
+        def get_state(self, x):
+            x[:] = self.y
+
+        def set_state(self, x):
+            self.y[:] = x
+
+        def evaluate_derivatives(self, x, t, dxdt):
+            dxdt[:] = x * x
+
+    r = phase.integrate(Square(), 0.0, 0.9, method="backward_euler", dt=0.6)
+    assert not r.ok
+    assert r.failure == "newton_failed"
+    assert "Newton's method did not converge" in r.message

@@ -24,7 +24,8 @@ def test_integration(method, t_span, jac):
     assert res.t[0] == t_span[0] and res.t[-1] == t_span[1]
     assert res.t_events is None and res.y_events is None
     assert res.success and res.status == 0
-    if method in EXPLICIT:
+    if method in EXPLICIT or method == "LSODA":
+        # SciPy's own limits; LSODA (phase's auto) stays explicit on this non-stiff problem.
         assert res.nfev < (50 if method == "DOP853" else 40)
         assert res.njev == 0 and res.nlu == 0
     else:

@@ -9,6 +9,7 @@
 
 #include "drivers.hpp"
 #include "phase/ode/algebra.hpp"
+#include "phase/ode/auto_switching.hpp"
 #include "phase/ode/controller.hpp"
 #include "phase/ode/number_format.hpp"
 #include "root_finding.hpp"
@@ -19,10 +20,10 @@ namespace {
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 
 std::string tooSmallMessage(double t, double h) {
-  char buffer[200];
+  char buffer[320];
   std::snprintf(buffer, sizeof buffer,
                 "step size h = %.3g at t = %.17g is below the resolution of t: the solution "
-                "may be singular there, or the problem stiff (try a stiff method or looser "
+                "may be singular there, or the problem stiff (try a stiff method, auto, or looser "
                 "tolerances)",
                 h, t);
   return buffer;
@@ -47,6 +48,7 @@ class AdaptiveRun {
         output_(o),
         controller_(makeController(controllerSettings(stepper.controller(), o))),
         q_(stepper.errorOrder()),
+        switching_(dynamic_cast<const SwitchesMethods*>(&stepper)),
         gOld_(o.events.size()),
         gNew_(o.events.size()),
         ignoreUntil_(o.events.size(), -std::numeric_limits<double>::infinity()) {}
@@ -83,6 +85,8 @@ class AdaptiveRun {
   OutputSchedule output_;
   std::unique_ptr<StepSizeController> controller_;
   int q_;
+  const SwitchesMethods* switching_;  // auto: restart the controller when it switches method
+  std::uint64_t switchesSeen_ = 0;
   std::size_t n_ = 0;
   std::vector<double> x_, xNew_, error_, scale_, dense_, f0_, f1_;
   std::vector<double> xEvent_;  // the state at the event that stopped the step
@@ -245,6 +249,7 @@ IntegrateResult AdaptiveRun::run(double t0, double t1) {
   evaluateEvents(t0, x_, gOld_);
 
   double t = t0;
+  int failuresInARow = 0;  // StepFailures since the last completed attempt
   double h = t1 > t0 ? (o_.dt > 0 ? std::min({o_.dt, o_.hmax}) : initialStep(t0, t1)) : 0.0;
   while (t < t1) {
     if (result_.stats.steps >= o_.maxSteps) {
@@ -252,7 +257,7 @@ IntegrateResult AdaptiveRun::run(double t0, double t1) {
       result_.failure = IntegrateFailure::tooManySteps;
       result_.message = "too many steps: maxSteps = " + std::to_string(o_.maxSteps) +
                         " reached at t = " + formatNumber(t) +
-                        " (raise maxSteps, loosen the tolerances or try a stiff method)";
+                        " (raise maxSteps, loosen the tolerances or try a stiff method or auto)";
       break;
     }
     if (system_.dimension() != n_ && !adoptNewDimension()) break;
@@ -268,8 +273,18 @@ IntegrateResult AdaptiveRun::run(double t0, double t1) {
     bool attempted = true;
     try {
       stepper_.attempt(system_, t, x_, h, xNew_, error_);
-    } catch (const StepFailure&) {  // e.g. a singular iteration matrix: retry with a smaller h
+      failuresInARow = 0;
+    } catch (const StepFailure& e) {  // e.g. Newton did not converge: retry with a smaller h
       attempted = false;
+      if (++failuresInARow >= kMaxConsecutiveStepFailures) {
+        result_.status = IntegrateStatus::failed;
+        result_.failure = integrateFailureOf(e.kind());
+        result_.message = std::string(e.what()) + " [" +
+                          std::to_string(kMaxConsecutiveStepFailures) +
+                          " failed attempts in a row at t = " + formatNumber(t) +
+                          ", the last with h = " + formatNumber(h) + "]";
+        break;
+      }
     }
     double err = std::numeric_limits<double>::infinity();
     if (attempted && allFinite(xNew_) && allFinite(error_)) {
@@ -284,6 +299,13 @@ IntegrateResult AdaptiveRun::run(double t0, double t1) {
     }
     stepper_.accept(system_);
     denseReady_ = false;
+    if (switching_ != nullptr && switching_->switching().switches != switchesSeen_) {
+      // The next step is the other method's: its order and controller (this allocates, once
+      // per switch).
+      switchesSeen_ = switching_->switching().switches;
+      q_ = stepper_.errorOrder();
+      controller_ = makeController(controllerSettings(stepper_.controller(), o_));
+    }
     ++result_.stats.steps;
     const double tNew = last ? t1 : t + h;
     if (handleEvents(t, tNew)) {

@@ -85,7 +85,7 @@ IntegrateResult integrateFixed(OdeSystem& system, Stepper& stepper, double t0, d
     try {
       stepper.step(system, tBegin, tEnd - tBegin);
     } catch (const StepFailure& e) {  // the stepper left the state as it was
-      fail(IntegrateFailure::solverFailed, e.what());
+      fail(integrateFailureOf(e.kind()), e.what());
       return false;
     }
     system.getState(after);

@@ -114,8 +114,9 @@ class ImplicitStepper final : public Stepper, public CountsSolverWork {
     matrix_.setScale(weights_, h);
     matrix_.evaluateJacobian(system, x0_, t, f0_);
     if (!matrix_.factorize(1.0, gamma * h)) {
-      throw NewtonFailure(failureMessage(info_.name, t, h, 0, NAN, options_.newtonTolerance,
-                                         "the iteration matrix I - gamma h J is singular"));
+      throw StepFailure(failureMessage(info_.name, t, h, 0, NAN, options_.newtonTolerance,
+                                       "the iteration matrix I - gamma h J is singular"),
+                        StepFailureKind::singularMatrix);
     }
     solveNewton(system, t, h, gamma, tau);
     evaluations_ += matrix_.jacobianEvaluations() - jacobianEvaluationsBefore;
@@ -159,8 +160,9 @@ class ImplicitStepper final : public Stepper, public CountsSolverWork {
 
   void solveOrFail(std::span<const double> r, std::span<double> dz, double t, double h, int k) {
     if (!matrix_.solve(r, dz)) {
-      throw NewtonFailure(failureMessage(info_.name, t, h, k, NAN, options_.newtonTolerance,
-                                         "the linear solver did not converge"));
+      throw StepFailure(failureMessage(info_.name, t, h, k, NAN, options_.newtonTolerance,
+                                       "the linear solver did not converge"),
+                        StepFailureKind::linearSolver);
     }
   }
 
@@ -219,8 +221,9 @@ class ImplicitStepper final : public Stepper, public CountsSolverWork {
       if (options_.refreshJacobian && (lambda < 1 || maxAbs(dz_) > 0.25 * full)) {
         matrix_.evaluateJacobian(system, z_, tau, fz_);  // fz_ = f(z_) from the last trial
         if (!matrix_.factorize(1.0, gammaH)) {
-          throw NewtonFailure(failureMessage(info_.name, t, h, k, NAN, options_.newtonTolerance,
-                                             "the iteration matrix I - gamma h J is singular"));
+          throw StepFailure(failureMessage(info_.name, t, h, k, NAN, options_.newtonTolerance,
+                                           "the iteration matrix I - gamma h J is singular"),
+                            StepFailureKind::singularMatrix);
         }
         solveOrFail(r_, dz_, t, h, k);
       }

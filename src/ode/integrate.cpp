@@ -6,6 +6,7 @@
 #include <string>
 
 #include "drivers.hpp"
+#include "phase/ode/auto_switching.hpp"
 #include "phase/ode/implicit.hpp"
 #include "phase/ode/stepper.hpp"
 
@@ -56,6 +57,11 @@ void recordSolverWork(const Stepper& stepper, IntegrateStats& stats) {
     stats.factorizations = c.factorizations;
     stats.linearIterations = c.linearIterations;
   }
+  if (const auto* switching = dynamic_cast<const SwitchesMethods*>(&stepper)) {
+    stats.switches = switching->switching().switches;
+    stats.stiffSteps = switching->switching().stiffSteps;
+    stats.stiffTime = switching->switching().stiffTime;
+  }
 }
 
 std::string divergenceMessage(double t, std::uint64_t step) {
@@ -64,6 +70,39 @@ std::string divergenceMessage(double t, std::uint64_t step) {
                 "diverged at t = %.6g, step %llu: try a smaller step or another integrator", t,
                 static_cast<unsigned long long>(step));
   return buffer;
+}
+
+IntegrateFailure integrateFailureOf(StepFailureKind kind) {
+  switch (kind) {
+    case StepFailureKind::newton:
+      return IntegrateFailure::newtonFailed;
+    case StepFailureKind::singularMatrix:
+      return IntegrateFailure::singularMatrix;
+    case StepFailureKind::other:
+    case StepFailureKind::linearSolver:
+      break;
+  }
+  return IntegrateFailure::solverFailed;
+}
+
+std::string_view toString(IntegrateFailure failure) {
+  switch (failure) {
+    case IntegrateFailure::none:
+      return "none";
+    case IntegrateFailure::diverged:
+      return "diverged";
+    case IntegrateFailure::stepTooSmall:
+      return "step_too_small";
+    case IntegrateFailure::tooManySteps:
+      return "too_many_steps";
+    case IntegrateFailure::solverFailed:
+      return "solver_failed";
+    case IntegrateFailure::newtonFailed:
+      return "newton_failed";
+    case IntegrateFailure::singularMatrix:
+      return "singular_matrix";
+  }
+  return "unknown";
 }
 
 IntegrateResult integrate(OdeSystem& system, Stepper& stepper, double t0, double t1,

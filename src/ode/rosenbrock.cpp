@@ -120,8 +120,9 @@ class RosenbrockBase : public ErrorControlledStepper, public CountsSolverWork {
     evaluations_ += matrix_.jacobianEvaluations() - before;
     if (!matrix_.factorize(alpha, beta)) {
       throw StepFailure(std::string(name()) +
-                        ": the matrix I - gamma h J is singular at t = " + formatNumber(t) +
-                        " (h = " + formatNumber(1 / alpha) + "): try a smaller step");
+                            ": the matrix I - gamma h J is singular at t = " + formatNumber(t) +
+                            " (h = " + formatNumber(1 / alpha) + "): try a smaller step",
+                        StepFailureKind::singularMatrix);
     }
   }
   void evaluate(const OdeSystem& system, std::span<const double> x, double t,
@@ -132,7 +133,8 @@ class RosenbrockBase : public ErrorControlledStepper, public CountsSolverWork {
   void solve(std::span<const double> b, std::span<double> x) {
     if (!matrix_.solve(b, x)) {
       throw StepFailure(std::string(name()) + ": the linear solver did not converge at t = " +
-                        formatNumber(t0_) + ": use a direct linear solver");
+                            formatNumber(t0_) + ": use a direct linear solver",
+                        StepFailureKind::linearSolver);
     }
   }
   /// Keeps f(x1, t1) for the next step's first stage.

@@ -29,6 +29,9 @@ void addImplicitSteppers(std::vector<StepperEntry>& registry);
 /// rosenbrock23 and rodas4.
 void addRosenbrockSteppers(std::vector<StepperEntry>& registry);
 
+/// auto: an explicit pair and a stiff method, switched by a stiffness estimate.
+void addAutoSteppers(std::vector<StepperEntry>& registry);
+
 /// baraff_witkin (mechanical systems only).
 void addBaraffWitkinSteppers(std::vector<StepperEntry>& registry);
 

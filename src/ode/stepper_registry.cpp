@@ -20,11 +20,21 @@ const std::vector<detail::StepperEntry>& registry() {
     detail::addImplicitSteppers(all);
     detail::addRosenbrockSteppers(all);
     detail::addBaraffWitkinSteppers(all);
+    detail::addAutoSteppers(all);
     // Every error-controlled method takes the controller's settings, its own as defaults.
+    // auto builds its methods through makeStepper, not usable yet: it takes its explicit
+    // method's (dopri5's, the first it runs), which then apply to both of its methods.
+    ControllerSettings explicitDefaults;
     for (auto& e : all) {
       if (!e.info.adaptive) continue;
+      if (e.info.name == "auto") {
+        e.info.options = detail::joined(std::move(e.info.options),
+                                        detail::controllerOptionSpecs(explicitDefaults));
+        continue;
+      }
       const auto method = e.make({});
       const auto& controlled = dynamic_cast<const ErrorControlledStepper&>(*method);
+      if (e.info.name == "dopri5") explicitDefaults = controlled.controller();
       e.info.options = detail::joined(std::move(e.info.options),
                                       detail::controllerOptionSpecs(controlled.controller()));
     }

@@ -147,7 +147,7 @@ TEST(IntegrateFailures, EachFailureSaysWhichItIs) {
   options.method = "backward_euler";
   options.dt = 0.6;
   r = integrate(noRoot, 0.0, 0.9, options);
-  EXPECT_EQ(r.failure, IntegrateFailure::solverFailed);
+  EXPECT_EQ(r.failure, IntegrateFailure::newtonFailed);
   EXPECT_EQ(r.status, IntegrateStatus::failed);
   EXPECT_EQ(noRoot.state()[0], 1.0);
 }

@@ -73,6 +73,8 @@ TEST(Stepper, CountsEvaluations) {
   for (const auto& info : stepperInfos()) {
     if (!info.needs.empty()) continue;  // the circle is first-order only
     const std::string& name = info.name;
+    // auto adds 3 every check_interval steps (AutoSwitching tests count them).
+    if (name == "auto") continue;
     auto system = circle();
     auto stepper = makeStepper(name);
     for (int k = 0; k < 10; ++k)

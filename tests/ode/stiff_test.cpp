@@ -249,7 +249,7 @@ TEST(StiffMethods, NewtonFailureSaysWhatWhereAndWhatToTry) {
 TEST(StiffMethods, SingularIterationMatrixEndsTheRunAndSaysSo) {
   // y' = lambda y with the step that makes the iteration matrix exactly zero: backward Euler
   // 1 - h lambda (h = 1, lambda = 1), rodas4 1/(gamma h) - lambda (gamma = 1/4, lambda = 4).
-  // A fixed-step run stops with solverFailed, the message naming the singular matrix and t;
+  // A fixed-step run stops with singularMatrix, the message naming the matrix and t;
   // the state is the one before the failed step.
   for (const auto& [name, lambda] :
        std::vector<std::pair<std::string, double>>{{"backward_euler", 1.0}, {"rodas4", 4.0}}) {
@@ -261,7 +261,7 @@ TEST(StiffMethods, SingularIterationMatrixEndsTheRunAndSaysSo) {
     options.dt = 1.0;
     options.adaptive = false;
     const auto r = integrate(system, 0.0, 2.0, options);
-    EXPECT_EQ(r.failure, IntegrateFailure::solverFailed) << name;
+    EXPECT_EQ(r.failure, IntegrateFailure::singularMatrix) << name;
     for (const char* word : {"singular", "t = 0"})
       EXPECT_NE(r.message.find(word), std::string::npos) << name << ": " << r.message;
     EXPECT_EQ(system.state()[0], 1.0) << name;

@@ -140,7 +140,7 @@ TEST(MethodOptionsScene, OneNewtonIterationFailsWhereTheDefaultSucceeds) {
   ASSERT_EQ(oneIteration.settings.options.values.at("newton_iterations"), "1");
   const SceneRunResult bad = run(oneIteration);
   EXPECT_FALSE(bad.ok());
-  EXPECT_EQ(bad.failure, IntegrateFailure::solverFailed);
+  EXPECT_EQ(bad.failure, IntegrateFailure::newtonFailed);
   EXPECT_TRUE(contains(bad.message, "backward_euler: Newton's method did not converge"))
       << bad.message;
   EXPECT_TRUE(contains(bad.message, "after 1 iteration ")) << bad.message;

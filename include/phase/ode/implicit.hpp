@@ -24,7 +24,8 @@ namespace phase {
 /// keeps its state from before the step.
 class NewtonFailure : public StepFailure {
  public:
-  using StepFailure::StepFailure;
+  explicit NewtonFailure(const std::string& message)
+      : StepFailure(message, StepFailureKind::newton) {}
 };
 
 /// Work counters of methods that use Jacobians and linear systems.

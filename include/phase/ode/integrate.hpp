@@ -8,6 +8,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "phase/ode/controller.hpp"
@@ -99,14 +100,25 @@ struct IntegrateOptions {
 
 /// Why a run failed (IntegrateResult::failure); r.message says it in words.
 enum class IntegrateFailure {
-  none,          ///< the run did not fail
-  diverged,      ///< the state became non-finite (fixed steps); the last good state is kept
-  stepTooSmall,  ///< an adaptive step fell below the resolution of t: a stiff problem, or a
-                 ///< singularity
-  tooManySteps,  ///< maxSteps steps were taken without reaching t1
-  solverFailed,  ///< the method could not complete a step (a StepFailure: Newton did not
-                 ///< converge), or the run could not go on (tolerances that no longer fit)
+  none,            ///< the run did not fail
+  diverged,        ///< the state became non-finite (fixed steps); the last good state is kept
+  stepTooSmall,    ///< an adaptive step fell below the resolution of t: a stiff problem, or a
+                   ///< singularity
+  tooManySteps,    ///< maxSteps steps were taken without reaching t1
+  solverFailed,    ///< the method could not complete a step for a reason not named below (an
+                   ///< iterative linear solver did not converge), or the run could not go on
+                   ///< (tolerances that no longer fit)
+  newtonFailed,    ///< Newton's iteration did not converge: at a fixed step, or at an adaptive
+                   ///< one kMaxConsecutiveStepFailures times in a row, each with a smaller step
+  singularMatrix,  ///< the iteration matrix (I - gamma h J and the like) was singular, as above
 };
+
+/// The IntegrateFailure a step failure of this kind ends a run with.
+IntegrateFailure integrateFailureOf(StepFailureKind kind);
+
+/// "none", "diverged", "step_too_small", "too_many_steps", "solver_failed", "newton_failed",
+/// "singular_matrix": the name the command line and Python report a failure by.
+std::string_view toString(IntegrateFailure failure);
 
 enum class IntegrateStatus {
   finished,  ///< reached t1
@@ -126,6 +138,11 @@ struct IntegrateStats {
   std::uint64_t jacobians = 0;
   std::uint64_t factorizations = 0;
   std::uint64_t linearIterations = 0;
+  /// auto only (see auto_switching.hpp): changes of method, and the accepted steps and the
+  /// length of t the stiff method took.
+  std::uint64_t switches = 0;
+  std::uint64_t stiffSteps = 0;
+  double stiffTime = 0;
 };
 
 struct IntegrateResult {

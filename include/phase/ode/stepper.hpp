@@ -15,15 +15,35 @@
 
 namespace phase {
 
+/// What kind of trouble stopped a step: each maps to its own IntegrateFailure when the run
+/// cannot get past it.
+enum class StepFailureKind {
+  other,           ///< any other reason (IntegrateFailure::solverFailed)
+  newton,          ///< Newton's iteration did not converge (IntegrateFailure::newtonFailed)
+  singularMatrix,  ///< the iteration matrix is singular (IntegrateFailure::singularMatrix)
+  linearSolver,    ///< an iterative linear solver did not converge (solverFailed)
+};
+
 /// Thrown by Stepper::step when the method cannot complete the step: Newton's iteration did not
-/// converge, a linear solve failed. The system keeps the state it had before the step, so the
-/// caller may stop there or retry with a smaller step; phase::integrate does one or the other
-/// (IntegrateFailure::solverFailed, or a rejected step for an adaptive method). The message
-/// says which method failed, where, and what to try.
+/// converge, the iteration matrix is singular, a linear solve failed (kind() says which). The
+/// system keeps the state it had before the step, so the caller may stop there or retry with a
+/// smaller step; phase::integrate does one or the other (a fixed-step run fails with the
+/// IntegrateFailure of the kind; an adaptive run rejects the step, and fails only after
+/// kMaxConsecutiveStepFailures in a row at one time). The message says which method failed,
+/// where, and what to try.
 class StepFailure : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit StepFailure(const std::string& message, StepFailureKind kind = StepFailureKind::other)
+      : std::runtime_error(message), kind_(kind) {}
+  StepFailureKind kind() const noexcept { return kind_; }
+
+ private:
+  StepFailureKind kind_;
 };
+
+/// An adaptive run gives up after this many failed attempts in a row at one time, each with a
+/// smaller step (CVODE's MXNCF: 10 convergence failures in one step).
+inline constexpr int kMaxConsecutiveStepFailures = 10;
 
 class Stepper {
  public:

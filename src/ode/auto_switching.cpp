@@ -1,0 +1,299 @@
+#include "phase/ode/auto_switching.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include "common_options.hpp"
+#include "phase/ode/implicit.hpp"
+#include "phase/ode/integrate.hpp"
+#include "phase/ode/ode_system.hpp"
+#include "phase/ode/rosenbrock.hpp"
+#include "stepper_families.hpp"
+
+namespace phase {
+
+double realStabilityBoundary(ErrorControlledStepper& method) {
+  double lambda = 0;
+  auto test = makeOdeSystem(
+      [&lambda](std::span<const double> y, double, std::span<double> f) { f[0] = -lambda * y[0]; },
+      {1.0});
+  const auto amplification = [&](double x) {
+    lambda = x;
+    const double y0[] = {1.0};
+    double y1 = 0, error = 0;
+    method.reset();
+    method.attempt(test, 0.0, y0, 1.0, {&y1, 1}, {&error, 1});
+    return std::abs(y1);
+  };
+  const auto stable = [&](double x) { return amplification(x) <= 1 + 1e-12; };
+  // Every explicit method's boundary is below 100 (it grows at most linearly with the number
+  // of stages); a method stable at every one of these points is taken as stable throughout.
+  double x = 0;
+  for (int k = 1; k <= 1000; ++k) {
+    const double next = 0.1 * k;
+    if (!stable(next)) {
+      double lo = x, hi = next;
+      for (int i = 0; i < 50; ++i)
+        (stable(0.5 * (lo + hi)) ? lo : hi) = 0.5 * (lo + hi);
+      method.reset();
+      return lo;
+    }
+    x = next;
+    if (k == 10) {  // a method stable at 1 and at 10^2 ... 10^6 is not explicit: stop early
+      bool all = true;
+      for (double big = 100; big <= 1e6 && all; big *= 10)
+        all = stable(big);
+      if (all) {
+        method.reset();
+        return std::numeric_limits<double>::infinity();
+      }
+    }
+  }
+  method.reset();
+  return x;
+}
+
+namespace {
+
+class AutoSwitching final : public ErrorControlledStepper,
+                            public CountsSolverWork,
+                            public SwitchesMethods {
+ public:
+  /// `explicitProbe` and `stiffProbe` are other instances of the two methods, used once to
+  /// measure their stability (so that the counters of the two that run stay clean).
+  AutoSwitching(std::unique_ptr<ErrorControlledStepper> explicitMethod,
+                std::unique_ptr<ErrorControlledStepper> stiffMethod,
+                ErrorControlledStepper& explicitProbe, ErrorControlledStepper& stiffProbe,
+                const AutoOptions& options)
+      : explicit_(std::move(explicitMethod)),
+        stiff_(std::move(stiffMethod)),
+        interval_(options.checkInterval),
+        current_(options.startStiff ? stiff_.get() : explicit_.get()),
+        stepped_(current_) {
+    beta_ = realStabilityBoundary(explicitProbe);
+    if (!std::isfinite(beta_)) {
+      throw std::invalid_argument("auto: '" + options.explicitMethod +
+                                  "' is stable at every step, so it is not explicit");
+    }
+    if (std::isfinite(realStabilityBoundary(stiffProbe))) {
+      throw std::invalid_argument("auto: '" + options.stiffMethod +
+                                  "' is not stable on the whole negative real axis, so it "
+                                  "cannot be the stiff method");
+    }
+  }
+
+  std::string_view name() const override { return "auto"; }
+  int order() const override { return current_->order(); }
+  int errorOrder() const override { return current_->errorOrder(); }
+  ControllerSettings controllerDefaults() const override { return current_->controller(); }
+
+  void attempt(const OdeSystem& system, double t, std::span<const double> x, double h,
+               std::span<double> xNew, std::span<double> error) override {
+    resize(x.size());
+    current_->attempt(system, t, x, h, xNew, error);
+    syncEvaluations();
+    lastT_ = t;
+    lastH_ = h;
+    lastXNew_ = xNew;
+    lastError_ = error;
+  }
+
+  double errorNorm(std::span<const double> error, std::span<const double> scale) const override {
+    lastScale_ = scale;
+    return current_->errorNorm(error, scale);
+  }
+
+  void accept(const OdeSystem& system) override {
+    current_->accept(system);
+    stepped_ = current_;
+    if (current_ == stiff_.get()) {
+      ++counts_.stiffSteps;
+      counts_.stiffTime += std::abs(lastH_);
+    }
+    if (++sinceCheck_ >= interval_) {
+      sinceCheck_ = 0;
+      check(system, lastT_ + lastH_, lastXNew_, lastError_, lastScale_, lastH_);
+    }
+    syncEvaluations();
+  }
+
+  void prepareInterpolation(const OdeSystem& system) override {
+    stepped_->prepareInterpolation(system);
+    syncEvaluations();
+  }
+  void interpolate(double tau, std::span<double> out) const override {
+    stepped_->interpolate(tau, out);
+  }
+
+  void step(OdeSystem& system, double t, double h) override {
+    requireStepSize(h);
+    resize(system.dimension());
+    current_->step(system, t, h);
+    stepped_ = current_;
+    if (++sinceCheck_ >= interval_) {
+      sinceCheck_ = 0;
+      system.getState(x_);
+      for (std::size_t i = 0; i < x_.size(); ++i)
+        weights_[i] = IntegrateOptions{}.rtol * std::abs(x_[i]) + IntegrateOptions{}.atol;
+      check(system, t + h, x_, {}, weights_, h);
+    }
+    syncEvaluations();
+  }
+
+  void reset() override {
+    explicit_->reset();
+    stiff_->reset();
+    sinceCheck_ = 0;
+  }
+
+  const SolverCounters& solverCounters() const override {
+    const auto* counting = dynamic_cast<const CountsSolverWork*>(stiff_.get());
+    return counting ? counting->solverCounters() : none_;
+  }
+  const MethodSwitching& switching() const override { return counts_; }
+  bool stiff() const override { return current_ == stiff_.get(); }
+
+ private:
+  /// Estimates rho at (x, t) and switches when the last few checks agree.
+  void check(const OdeSystem& system, double t, std::span<const double> x,
+             std::span<const double> start, std::span<const double> weights, double h) {
+    ++counts_.stiffnessChecks;
+    const double hRho = std::abs(h) * spectralRadius(system, t, x, start, weights);
+    const bool explicitNow = current_ == explicit_.get();
+    const bool vote = explicitNow ? hRho > 0.9 * beta_ : hRho < 0.5 * beta_;
+    votes_ = vote ? votes_ + 1 : 0;
+    if (votes_ < 3) return;
+    votes_ = 0;
+    current_ = explicitNow ? stiff_.get() : explicit_.get();
+    current_->reset();
+    ++counts_.switches;
+  }
+
+  /// Two steps of a power iteration on J v ~ (f(x + d v) - f(x)) / d in the weighted norm.
+  double spectralRadius(const OdeSystem& system, double t, std::span<const double> x,
+                        std::span<const double> start, std::span<const double> weights) {
+    const std::size_t n = x.size();
+    const bool weighted = weights.size() == n;
+    const auto norm = [&](const std::vector<double>& v) {
+      double sum = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        const double r = weighted ? v[i] / weights[i] : v[i];
+        sum += r * r;
+      }
+      return std::sqrt(sum / static_cast<double>(std::max<std::size_t>(n, 1)));
+    };
+    system.evaluateDerivatives(x, t, f0_);
+    ++own_;
+    if (start.size() == n) {
+      std::copy(start.begin(), start.end(), v_.begin());
+    } else {
+      std::copy(f0_.begin(), f0_.end(), v_.begin());
+    }
+    std::copy(x.begin(), x.end(), y_.begin());
+    const double size = std::max(norm(y_), 1.0);
+    double rho = 0;
+    for (int k = 0; k < 2; ++k) {
+      const double nv = norm(v_);
+      if (!(nv > 0) || !std::isfinite(nv)) break;
+      const double d = std::sqrt(std::numeric_limits<double>::epsilon()) * size / nv;
+      for (std::size_t i = 0; i < n; ++i)
+        y_[i] = x[i] + d * v_[i];
+      system.evaluateDerivatives(y_, t, f1_);
+      ++own_;
+      for (std::size_t i = 0; i < n; ++i)
+        v_[i] = (f1_[i] - f0_[i]) / d;
+      rho = norm(v_) / nv;
+    }
+    return std::isfinite(rho) ? rho : 0.0;
+  }
+
+  /// Work vectors, sized on the first step and when the dimension changes, so that checks
+  /// allocate nothing.
+  void resize(std::size_t n) {
+    if (f0_.size() == n) return;
+    for (auto* v : {&f0_, &f1_, &v_, &y_, &x_, &weights_})
+      v->resize(n);
+  }
+
+  void syncEvaluations() { evaluations_ = own_ + explicit_->evaluations() + stiff_->evaluations(); }
+
+  std::unique_ptr<ErrorControlledStepper> explicit_, stiff_;
+  int interval_;
+  ErrorControlledStepper* current_;
+  ErrorControlledStepper* stepped_;  // took the last accepted step: its interpolant is valid
+  double beta_ = 0;
+  int sinceCheck_ = 0;
+  int votes_ = 0;
+  std::uint64_t own_ = 0;
+  double lastT_ = 0, lastH_ = 0;
+  std::span<const double> lastXNew_, lastError_;
+  mutable std::span<const double> lastScale_;
+  std::vector<double> f0_, f1_, v_, y_, x_, weights_;
+  MethodSwitching counts_;
+  SolverCounters none_;
+};
+
+}  // namespace
+
+std::unique_ptr<ErrorControlledStepper> makeAutoStepper(const AutoOptions& options,
+                                                        const MethodOptions& stiffOptions) {
+  if (options.checkInterval < 1) throw std::invalid_argument("auto: check_interval must be >= 1");
+  const auto adaptive = [](const std::string& name, const MethodOptions& o) {
+    if (name == "auto" || !isAdaptive(name)) {
+      throw std::invalid_argument("auto: '" + name +
+                                  "' has no error estimate (valid: an "
+                                  "adaptive method, see phase methods)");
+    }
+    std::unique_ptr<Stepper> stepper = makeStepper(name, o);
+    if (dynamic_cast<ErrorControlledStepper*>(stepper.get()) == nullptr)
+      throw std::invalid_argument("auto: '" + name + "' has no error estimate");
+    return std::unique_ptr<ErrorControlledStepper>(
+        static_cast<ErrorControlledStepper*>(stepper.release()));
+  };
+  const auto explicitProbe = adaptive(options.explicitMethod, {});
+  const auto stiffProbe = adaptive(options.stiffMethod, {});
+  return std::make_unique<AutoSwitching>(adaptive(options.explicitMethod, {}),
+                                         adaptive(options.stiffMethod, stiffOptions),
+                                         *explicitProbe, *stiffProbe, options);
+}
+
+}  // namespace phase
+
+namespace phase::detail {
+
+void addAutoSteppers(std::vector<StepperEntry>& registry) {
+  const AutoOptions defaults;
+  std::vector<MethodOptionSpec> specs = {
+      {"explicit", defaults.explicitMethod, "the explicit pair used while not stiff"},
+      {"stiff", defaults.stiffMethod, "the stiff method used while stiff"},
+      {"check_interval", std::to_string(defaults.checkInterval),
+       "accepted steps between stiffness checks, >= 1"},
+      {"start_stiff", defaults.startStiff ? "true" : "false", "start with the stiff method"}};
+  const RosenbrockOptions linear;
+  specs = joined(std::move(specs), linearAlgebraOptionSpecs(linear.jacobian, linear.linear));
+  registry.push_back(
+      {{"auto", 5,
+        "switches between an explicit pair (dopri5) and a stiff method (rodas4) as the "
+        "problem's stiffness, estimated from f, changes",
+        true, "", specs},
+       [](const MethodOptions& given) {
+         AutoOptions o;
+         const auto text = [&](const char* key, std::string& out) {
+           if (const auto it = given.values.find(key); it != given.values.end()) out = it->second;
+         };
+         text("explicit", o.explicitMethod);
+         text("stiff", o.stiffMethod);
+         const OptionReader r("auto", given);
+         o.checkInterval = r.whole("check_interval", o.checkInterval, 1);
+         o.startStiff = r.boolean("start_stiff", o.startStiff);
+         const RosenbrockOptions linear;
+         const MethodOptions stiffOptions =
+             given.only(linearAlgebraOptionSpecs(linear.jacobian, linear.linear));
+         return makeAutoStepper(o, stiffOptions);
+       }});
+}
+
+}  // namespace phase::detail

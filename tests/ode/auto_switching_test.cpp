@@ -1,0 +1,133 @@
+// auto: an explicit pair while the problem is not stiff, a stiff method while it is. Checked
+// against the stability boundaries of the explicit methods' own stability polynomials, a
+// non-stiff problem (where auto must be dopri5 step for step), and stiff reference problems.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <vector>
+
+#include "phase/ode/auto_switching.hpp"
+#include "phase/ode/integrate.hpp"
+#include "phase/ode/stepper.hpp"
+#include "stiff_problems.hpp"
+#include "support/reference.hpp"
+
+namespace phase {
+namespace {
+
+/// The x > 0 where |R(-x)| = 1 for the polynomial R(z) = sum c_k z^k, by bisection on [lo, hi]
+/// (|R| < 1 at lo, > 1 at hi).
+double polynomialBoundary(const std::vector<double>& c, double lo, double hi) {
+  const auto r = [&](double x) {
+    double sum = 0, power = 1;
+    for (double ck : c) {
+      sum += ck * power;
+      power *= -x;
+    }
+    return std::abs(sum) - 1;
+  };
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (r(mid) < 0 ? lo : hi) = mid;
+  }
+  return lo;
+}
+
+std::unique_ptr<ErrorControlledStepper> adaptive(const char* name) {
+  std::unique_ptr<Stepper> s = makeStepper(name);
+  return std::unique_ptr<ErrorControlledStepper>(static_cast<ErrorControlledStepper*>(s.release()));
+}
+
+TEST(AutoSwitching, StabilityBoundariesMatchTheMethodsPolynomials) {
+  // bs3's propagated solution is order 3 with 3 stages that count: R = 1 + z + z^2/2 + z^3/6.
+  EXPECT_NEAR(realStabilityBoundary(*adaptive("bs3")),
+              polynomialBoundary({1, 1, 1.0 / 2, 1.0 / 6}, 2, 3), 1e-9);
+  // DOPRI5 (Hairer, Norsett & Wanner I, IV.2): R = sum_{k<=5} z^k/k! + z^6/600, whose
+  // boundary is where R(-x) comes back up to +1.
+  EXPECT_NEAR(realStabilityBoundary(*adaptive("dopri5")),
+              polynomialBoundary({1, 1, 1.0 / 2, 1.0 / 6, 1.0 / 24, 1.0 / 120, 1.0 / 600}, 3, 3.5),
+              1e-9);
+  EXPECT_EQ(realStabilityBoundary(*adaptive("rodas4")), std::numeric_limits<double>::infinity());
+}
+
+TEST(AutoSwitching, OnANonStiffProblemItIsDopri5StepForStep) {
+  // The harmonic oscillator: h rho = h stays far below dopri5's boundary, so auto never
+  // switches; its steps and states are dopri5's, plus 3 evaluations per 5 steps for the checks.
+  const auto run = [](const char* method, IntegrateStats& stats) {
+    auto system = makeOdeSystem(
+        [](std::span<const double> y, double, std::span<double> f) {
+          f[0] = y[1];
+          f[1] = -y[0];
+        },
+        {1.0, 0.0});
+    IntegrateOptions options;
+    options.method = method;
+    options.rtol = 1e-8;
+    options.atol = 1e-10;
+    const IntegrateResult r = integrate(system, 0.0, 20.0, options);
+    EXPECT_TRUE(r.ok()) << r.message;
+    stats = r.stats;
+    const auto x = system.state();
+    return std::vector<double>(x.begin(), x.end());
+  };
+  IntegrateStats dopri5, automatic;
+  const std::vector<double> a = run("dopri5", dopri5);
+  const std::vector<double> b = run("auto", automatic);
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(automatic.steps, dopri5.steps);
+  EXPECT_EQ(automatic.switches, 0u);
+  EXPECT_EQ(automatic.stiffSteps, 0u);
+  EXPECT_EQ(automatic.evaluations, dopri5.evaluations + 3 * (automatic.steps / 5));
+}
+
+TEST(AutoSwitching, RobertsonSwitchesToTheStiffMethodAndStaysThere) {
+  // Robertson to 1e11, no Jacobian: dopri5 alone needs millions of steps here.
+  auto system = test::robertsonWithoutJacobian();
+  IntegrateOptions options;
+  options.method = "auto";
+  options.rtol = 1e-6;
+  options.atolPerComponent = {1e-12, 1e-18, 1e-6};
+  options.maxSteps = 20'000;
+  const IntegrateResult r = integrate(system, 0.0, 1e11, options);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(r.stats.switches, 1u);
+  EXPECT_GT(r.stats.stiffTime, 0.999 * 1e11);
+  EXPECT_LT(r.stats.steps, 2'000u);
+  const std::vector<double> reference = test::referenceArray({"robertson", "y_end"});
+  const auto y = system.state();
+  for (int i = 0; i < 3; ++i)
+    EXPECT_NEAR(y[i], reference[i], 1e-4 * std::abs(reference[i])) << i;
+}
+
+TEST(AutoSwitching, VanDerPolSwitchesBackAndForthAcrossItsFastTransition) {
+  // epsilon = 1e-6 on [0, 2]: stiff on the slow branches, not stiff (h tiny) in the jump near
+  // t = 0.8, where the stiff method's steps are small enough for dopri5.
+  auto system = test::vanDerPol();
+  IntegrateOptions options;
+  options.method = "auto";
+  options.rtol = 1e-6;
+  options.atol = 1e-6;
+  options.maxSteps = 200'000;
+  const IntegrateResult r = integrate(system, 0.0, 2.0, options);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_GE(r.stats.switches, 2u);
+  EXPECT_GT(r.stats.stiffTime, 1.5);
+  const auto y = system.state();
+  EXPECT_NEAR(y[0], test::kVanDerPolAt2[0], 1e-4);
+  EXPECT_NEAR(y[1], test::kVanDerPolAt2[1], 1e-3);
+}
+
+TEST(AutoSwitching, BadChoicesAreRefused) {
+  EXPECT_THROW(makeStepper("auto", MethodOptions{}.set("stiff", "dopri5")), std::invalid_argument);
+  EXPECT_THROW(makeStepper("auto", MethodOptions{}.set("explicit", "rodas4")),
+               std::invalid_argument);
+  EXPECT_THROW(makeStepper("auto", MethodOptions{}.set("explicit", "rk4")), std::invalid_argument);
+  EXPECT_THROW(makeStepper("auto", MethodOptions{}.set("check_interval", "0")),
+               std::invalid_argument);
+  EXPECT_NO_THROW(makeStepper("auto", MethodOptions{}.set("stiff", "rosenbrock23")));
+}
+
+}  // namespace
+}  // namespace phase

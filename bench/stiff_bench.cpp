@@ -185,7 +185,7 @@ void stiffTables() {
     std::printf("|---|---|---|---|---|---|---|---|---|\n");
     for (double rtol : {1e-4, 1e-6, 1e-8}) {
       std::vector<Row> rows{best([&] { return runCvode(p, rtol); })};
-      for (const std::string method : {"rodas4", "rosenbrock23"}) {
+      for (const std::string method : {"bdf", "rodas4", "rosenbrock23"}) {
         if (method == "rosenbrock23" && rtol < 1e-6) continue;
         rows.push_back(best([&] { return runPhase(p, method, rtol); }));
       }

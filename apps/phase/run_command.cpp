@@ -129,6 +129,10 @@ int runCommand(const SimulationSettings& settings, std::ostream& out,
                result.stats.jacobians, result.stats.factorizations, result.stats.linearIterations,
                static_cast<double>(result.stats.linearIterations) / static_cast<double>(steps));
   }
+  if (result.stats.newtonIterations > 0) {
+    fmt::print(out, "  Newton iterations {}, convergence failures {}\n",
+               result.stats.newtonIterations, result.stats.convergenceFailures);
+  }
   if (result.scene.contacts + result.scene.born + result.scene.expired > 0) {
     fmt::print(out, "  contacts {}, particles born {}, expired {}\n", result.scene.contacts,
                result.scene.born, result.scene.expired);

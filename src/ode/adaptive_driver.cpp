@@ -236,6 +236,7 @@ IntegrateResult AdaptiveRun::run(double t0, double t1) {
                                 " values, the system's dimension is " + std::to_string(n_));
   }
   system_.getState(x_);
+  stepper_.setTolerances(o_.rtol, o_.atol, o_.atolPerComponent);
   stepper_.reset();
   if (output_.active()) {
     if (output_.everyStep()) output_.emit(t0, x_);
@@ -279,7 +280,11 @@ IntegrateResult AdaptiveRun::run(double t0, double t1) {
     }
     if (!(err <= 1)) {  // rejected (a non-finite attempt too: shrink as far as allowed)
       ++result_.stats.rejected;
-      h *= std::isfinite(err) ? controller_->rejected(err, q_) : controller_->limits().minFactor;
+      if (const auto proposal = stepper_.proposeStep(h, err, false)) {
+        h = *proposal;  // a method that chooses its own steps (bdf)
+      } else {
+        h *= std::isfinite(err) ? controller_->rejected(err, q_) : controller_->limits().minFactor;
+      }
       continue;
     }
     stepper_.accept(system_);
@@ -314,7 +319,11 @@ IntegrateResult AdaptiveRun::run(double t0, double t1) {
     t = tNew;
     result_.t = t;
     system_.setState(x_);
-    h = std::min(h * controller_->accepted(err, q_), o_.hmax);
+    if (const auto proposal = stepper_.proposeStep(h, err, true)) {
+      h = std::min(*proposal, o_.hmax);
+    } else {
+      h = std::min(h * controller_->accepted(err, q_), o_.hmax);
+    }
     if (hook) {
       if (o_.betweenSteps(tStart, t)) {
         // Changed from outside: restart from the system's state, as after an event's action.

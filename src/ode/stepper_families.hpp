@@ -29,6 +29,9 @@ void addImplicitSteppers(std::vector<StepperEntry>& registry);
 /// rosenbrock23 and rodas4.
 void addRosenbrockSteppers(std::vector<StepperEntry>& registry);
 
+/// bdf (variable order 1-5, variable step).
+void addBdfSteppers(std::vector<StepperEntry>& registry);
+
 /// baraff_witkin (mechanical systems only).
 void addBaraffWitkinSteppers(std::vector<StepperEntry>& registry);
 

@@ -19,12 +19,14 @@ const std::vector<detail::StepperEntry>& registry() {
     detail::addSymplecticSteppers(all);
     detail::addImplicitSteppers(all);
     detail::addRosenbrockSteppers(all);
+    detail::addBdfSteppers(all);
     detail::addBaraffWitkinSteppers(all);
     // Every error-controlled method takes the controller's settings, its own as defaults.
     for (auto& e : all) {
       if (!e.info.adaptive) continue;
       const auto method = e.make({});
       const auto& controlled = dynamic_cast<const ErrorControlledStepper&>(*method);
+      if (controlled.choosesOwnSteps()) continue;  // bdf: no controller to configure
       e.info.options = detail::joined(std::move(e.info.options),
                                       detail::controllerOptionSpecs(controlled.controller()));
     }

@@ -71,6 +71,30 @@ class ErrorControlledStepper : public Stepper {
   /// extension (or a cubic Hermite one where the method has none).
   virtual void interpolate(double tau, std::span<double> out) const = 0;
 
+  /// Optional, for a method that chooses its own steps (a multistep method also chooses its
+  /// order: bdf). The driver calls it after every attempt, after accept() when accepted, with
+  /// the attempt's h and error norm (infinite when attempt threw a StepFailure or gave a
+  /// non-finite result). A value is the next step (the driver still caps it at hmax and
+  /// stretches it to t1); nullopt, the default, leaves the step to the controller.
+  virtual std::optional<double> proposeStep(double h, double err, bool accepted) {
+    (void)h;
+    (void)err;
+    (void)accepted;
+    return std::nullopt;
+  }
+  /// True for a method whose proposeStep() always answers: the controller's options do not
+  /// apply to it (the registry then offers none). Default false.
+  virtual bool choosesOwnSteps() const { return false; }
+
+  /// The run's tolerances, given by the driver before its first attempt (atolPerComponent
+  /// empty: atol for every component), for a method that needs them inside a step (Newton's
+  /// convergence test of bdf). Default: ignored.
+  virtual void setTolerances(double rtol, double atol, std::span<const double> atolPerComponent) {
+    (void)rtol;
+    (void)atol;
+    (void)atolPerComponent;
+  }
+
  private:
   std::optional<ControllerSettings> controller_;
 };

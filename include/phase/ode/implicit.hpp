@@ -33,6 +33,10 @@ struct SolverCounters {
   std::uint64_t factorizations = 0;    ///< iteration matrices factorised (or prepared, for CG)
   std::uint64_t linearSolves = 0;      ///< linear solves
   std::uint64_t linearIterations = 0;  ///< CG iterations (one per solve for a direct solver)
+  std::uint64_t newtonIterations = 0;  ///< Newton iterations (bdf; 0 for methods that do not count)
+  /// Newton iterations that did not converge and made the step fail (bdf: the step is retried
+  /// with a smaller h), as CVODE's ncfn.
+  std::uint64_t convergenceFailures = 0;
 };
 
 /// Implemented by every stepper that has SolverCounters.

@@ -20,10 +20,14 @@ namespace phase {
 namespace {
 
 constexpr int kMaxOrder = detail::BackwardDifferences::kMaxOrder;
-constexpr int kNewtonIterations = 4;        // SciPy's NEWTON_MAXITER
-constexpr double kRefactorChange = 0.3;     // CVODE's DGMAX: |c / c_factorised - 1| above this
-constexpr int kStepsPerFactorization = 20;  // CVODE's MSBP
-constexpr int kStepsPerJacobian = 50;       // CVODE's MSBJ (51)
+constexpr int kNewtonIterations = 4;          // SciPy's NEWTON_MAXITER
+constexpr double kNewtonCoefficient = 0.003;  // see newtonTolerance()
+constexpr double kRefactorChange = 0.3;       // CVODE's DGMAX: |c / c_factorised - 1| above this
+constexpr int kStepsPerFactorization = 20;    // CVODE's MSBP
+// CVODE's MSBJ (51). Never refreshing J by age (SciPy) lost Van der Pol at rtol 1e-4 (error
+// 1.75): an old J slows Newton until its first-iteration test, which trusts the contraction of
+// earlier steps, lets a poor iterate through.
+constexpr int kStepsPerJacobian = 50;
 constexpr double kMinFactor = 0.2, kMaxFactor = 10;
 constexpr double kNewtonFailureFactor = 0.25;  // CVODE's ETACF
 // A step that would grow by less than this keeps its size (CVODE's THRESH is 1.5): a change
@@ -121,11 +125,14 @@ class Bdf final : public ErrorControlledStepper, public CountsSolverWork {
     }
     return v.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(v.size()));
   }
-  /// Newton's tolerance on the weighted norm of the remaining correction (SciPy's BDF).
-  double newtonTolerance() const {
-    const double eps = std::numeric_limits<double>::epsilon();
-    return std::max(10 * eps / rtol_, std::min(0.03, std::sqrt(rtol_)));
-  }
+  /// Newton's tolerance on the weighted norm of the remaining correction: CVODE's form (a
+  /// fraction of the largest correction the error test accepts, 1 / errorConstant), with
+  /// 0.003 for CVODE's 0.1. Measured on the four stiff reference problems at rtol 1e-4 .. 1e-8:
+  /// 0.1 takes 1.3 to 1.6 times the steps (Newton's leftovers disturb the estimates); 0.01 lets
+  /// the result depend on J (differences reached up to 10 times the analytic error on OREGO);
+  /// SciPy's max(10 eps / rtol, min(0.03, sqrt(rtol))) takes the same steps with up to 1.4
+  /// times the f evaluations and 4 times the Jacobians.
+  double newtonTolerance() const { return kNewtonCoefficient / errorConstant(order_); }
   void newJacobian(const OdeSystem& system, double tNew, double h);
   void factorize(double c, double t, double h);
   /// Modified Newton on d = c f(t_new, y_pred + d) - psi from d = 0; true when it converged.

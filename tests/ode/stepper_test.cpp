@@ -78,8 +78,14 @@ TEST(Stepper, CountsEvaluations) {
     for (int k = 0; k < 10; ++k)
       stepper->step(system, 0.0, 0.01);
     const std::uint64_t perStep = stepper->evaluations() / 10;
-    EXPECT_EQ(stepper->evaluations(), 10 * perStep) << name;
-    EXPECT_GE(perStep, static_cast<std::uint64_t>(std::max(1, stepper->order() - 0))) << name;
+    if (name == "bdf") {
+      // Multistep with J kept over steps: the first step also differences J, and the Newton
+      // iterations vary, so the count per step is not constant; at least one per step.
+      EXPECT_GE(perStep, 1u) << name;
+    } else {
+      EXPECT_EQ(stepper->evaluations(), 10 * perStep) << name;
+      EXPECT_GE(perStep, static_cast<std::uint64_t>(std::max(1, stepper->order() - 0))) << name;
+    }
     stepper->resetEvaluations();
     EXPECT_EQ(stepper->evaluations(), 0u);
   }

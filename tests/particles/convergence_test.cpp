@@ -61,9 +61,17 @@ double marginFor(int order) {
   return order >= 9 ? 0.35 : 0.15;
 }
 
+/// bdf at a fixed step starts at order 1 and raises its order from its own estimates, so its
+/// global error keeps the O(h^2) of the start; its orders are measured one by one, with
+/// max_order pinned, in tests/ode/bdf_test.cpp.
+bool variableOrder(const StepperInfo& info) {
+  return info.name == "bdf";
+}
+
 TEST(Convergence, EveryStepperOnTheCircle) {
   for (const auto& info : stepperInfos()) {
     if (!info.needs.empty()) continue;  // the circle is first-order only
+    if (variableOrder(info)) continue;
     const double p = observedOrder(circleError, info.name, stepFor(info.order, 0.01));
     EXPECT_NEAR(p, info.order, marginFor(info.order)) << info.name;
   }
@@ -71,6 +79,7 @@ TEST(Convergence, EveryStepperOnTheCircle) {
 
 TEST(Convergence, EveryStepperOnAParticleOscillator) {
   for (const auto& info : stepperInfos()) {
+    if (variableOrder(info)) continue;
     const double p = observedOrder(oscillatorError, info.name, stepFor(info.order, 0.005));
     EXPECT_NEAR(p, info.order, marginFor(info.order)) << info.name;
   }

@@ -74,6 +74,17 @@ class Bdf final : public ErrorControlledStepper, public CountsSolverWork {
 
   void attempt(const OdeSystem& system, double t, std::span<const double> x, double h,
                std::span<double> xNew, std::span<double> error) override;
+  /// The weighted RMS norm with the weights atol_i + rtol |xNew_i| of SciPy's BDF (the new
+  /// state only: the driver's max(|x_i|, |xNew_i|) is looser on a decaying solution).
+  double errorNorm(std::span<const double> error, std::span<const double> scale) const override {
+    if (y_.size() != error.size()) return ErrorControlledStepper::errorNorm(error, scale);
+    double sum = 0;
+    for (std::size_t i = 0; i < error.size(); ++i) {
+      const double r = error[i] / (atol(i) + rtol_ * std::abs(y_[i]));
+      sum += r * r;
+    }
+    return error.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(error.size()));
+  }
   void accept(const OdeSystem& system) override;
   std::optional<double> proposeStep(double h, double err, bool accepted) override;
 

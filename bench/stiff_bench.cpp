@@ -1,5 +1,5 @@
 // Stiff problems side by side in one binary: SUNDIALS CVODE (BDF, dense direct solver) against
-// phase's Rosenbrock methods on Robertson (to t = 1e11) and HIRES at rtol 1e-4, 1e-6, 1e-8,
+// phase's bdf and Rosenbrock methods on Robertson (to t = 1e11) and HIRES at rtol 1e-4, 1e-6, 1e-8,
 // then the Baraff-Witkin cloth step at 32x32 and 64x64. Prints markdown tables.
 //
 // phase's Rosenbrock methods run through phase::integrate (the library's adaptive driver:

@@ -203,7 +203,7 @@ TEST(Bdf, DenseOutputFollowsTheClosedForm) {
   }
 }
 
-TEST(Bdf, DenseOutputPassesThroughTheStepsAndIsOfOrderKPlusOne) {
+TEST(Bdf, DenseOutputOfAnOrderOneStepIsTheLineThroughItsEnds) {
   // One order-1 step from the start is backward Euler; after it the interpolant is the line
   // through both ends, so at the middle it matches (y0 + y1) / 2 exactly.
   auto stepper = makeBdfStepper();
@@ -302,6 +302,26 @@ TEST(Bdf, FixedStepsRunAtTheGivenStep) {
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_EQ(r.stats.steps, 100u);
   EXPECT_NEAR(system.state()[0], std::cos(1.0), 1e-3);
+}
+
+TEST(Bdf, SingularIterationMatrixIsNamed) {
+  // y' = y at a fixed step h = 1: the first (order-1) step's I - c J = 1 - h is zero. A fixed
+  // step cannot be retried, so the run stops there with the reason; the state is kept.
+  auto system = test::withJacobian(
+      makeOdeSystem([](std::span<const double> y, double, std::span<double> f) { f[0] = y[0]; },
+                    {1.0}),
+      [](std::span<const double>, double* J) { J[0] = 1; });
+  IntegrateOptions o;
+  o.method = "bdf";
+  o.adaptive = false;
+  o.dt = 1.0;
+  const auto r = integrate(system, 0.0, 2.0, o);
+  EXPECT_EQ(r.failure, IntegrateFailure::solverFailed);
+  for (const char* word : {"bdf", "singular", "t = 0"})
+    EXPECT_NE(r.message.find(word), std::string::npos) << r.message;
+  std::vector<double> y(1);
+  system.getState(y);
+  EXPECT_EQ(y[0], 1.0);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 // The solver side: knows only X, t and f.
 #include "phase/ode/algebra.hpp"
 #include "phase/ode/baraff_witkin.hpp"
+#include "phase/ode/bdf.hpp"
 #include "phase/ode/block_sparse_matrix.hpp"
 #include "phase/ode/controller.hpp"
 #include "phase/ode/error_controlled.hpp"

@@ -134,6 +134,10 @@ int runCommand(const SimulationSettings& settings, std::ostream& out,
                result.stats.switches, result.stats.switches == 1 ? "" : "es",
                result.stats.stiffSteps, result.stats.steps, result.stats.stiffTime, s.duration);
   }
+  if (result.stats.newtonIterations > 0) {
+    fmt::print(out, "  Newton iterations {}, convergence failures {}\n",
+               result.stats.newtonIterations, result.stats.convergenceFailures);
+  }
   if (result.scene.contacts + result.scene.born + result.scene.expired > 0) {
     fmt::print(out, "  contacts {}, particles born {}, expired {}\n", result.scene.contacts,
                result.scene.born, result.scene.expired);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -109,6 +110,7 @@ class AutoSwitching final : public ErrorControlledStepper,
   void accept(const OdeSystem& system) override {
     current_->accept(system);
     stepped_ = current_;
+    switchedAtLastAccept_ = false;
     if (current_ == stiff_.get()) {
       ++counts_.stiffSteps;
       counts_.stiffTime += std::abs(lastH_);
@@ -118,6 +120,17 @@ class AutoSwitching final : public ErrorControlledStepper,
       check(system, lastT_ + lastH_, lastXNew_, lastError_, lastScale_, lastH_);
     }
     syncEvaluations();
+  }
+
+  /// The method that stepped chooses the next step if it does (bdf), unless the step was the
+  /// last before a switch: the driver's restarted controller then takes over.
+  std::optional<double> proposeStep(double h, double err, bool accepted) override {
+    if (accepted && switchedAtLastAccept_) return std::nullopt;
+    return current_->proposeStep(h, err, accepted);
+  }
+  void setTolerances(double rtol, double atol, std::span<const double> atolPerComponent) override {
+    explicit_->setTolerances(rtol, atol, atolPerComponent);
+    stiff_->setTolerances(rtol, atol, atolPerComponent);
   }
 
   void prepareInterpolation(const OdeSystem& system) override {
@@ -170,6 +183,7 @@ class AutoSwitching final : public ErrorControlledStepper,
     current_ = explicitNow ? stiff_.get() : explicit_.get();
     current_->reset();
     ++counts_.switches;
+    switchedAtLastAccept_ = true;
   }
 
   /// Two steps of a power iteration on J v ~ (f(x + d v) - f(x)) / d in the weighted norm.
@@ -227,6 +241,7 @@ class AutoSwitching final : public ErrorControlledStepper,
   double beta_ = 0;
   int sinceCheck_ = 0;
   int votes_ = 0;
+  bool switchedAtLastAccept_ = false;
   std::uint64_t own_ = 0;
   double lastT_ = 0, lastH_ = 0;
   std::span<const double> lastXNew_, lastError_;

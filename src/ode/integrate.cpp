@@ -56,6 +56,8 @@ void recordSolverWork(const Stepper& stepper, IntegrateStats& stats) {
     stats.jacobians = c.jacobians;
     stats.factorizations = c.factorizations;
     stats.linearIterations = c.linearIterations;
+    stats.newtonIterations = c.newtonIterations;
+    stats.convergenceFailures = c.convergenceFailures;
   }
   if (const auto* switching = dynamic_cast<const SwitchesMethods*>(&stepper)) {
     stats.switches = switching->switching().switches;

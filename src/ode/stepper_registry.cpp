@@ -19,6 +19,7 @@ const std::vector<detail::StepperEntry>& registry() {
     detail::addSymplecticSteppers(all);
     detail::addImplicitSteppers(all);
     detail::addRosenbrockSteppers(all);
+    detail::addBdfSteppers(all);
     detail::addBaraffWitkinSteppers(all);
     detail::addAutoSteppers(all);
     // Every error-controlled method takes the controller's settings, its own as defaults.
@@ -35,6 +36,7 @@ const std::vector<detail::StepperEntry>& registry() {
       const auto method = e.make({});
       const auto& controlled = dynamic_cast<const ErrorControlledStepper&>(*method);
       if (e.info.name == "dopri5") explicitDefaults = controlled.controller();
+      if (controlled.choosesOwnSteps()) continue;  // bdf: no controller to configure
       e.info.options = detail::joined(std::move(e.info.options),
                                       detail::controllerOptionSpecs(controlled.controller()));
     }

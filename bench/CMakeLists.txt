@@ -28,3 +28,7 @@ target_link_libraries(phase_bench_stiff PRIVATE phase::phase phase_options SUNDI
 target_include_directories(phase_bench_stiff PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(phase_bench_stiff PRIVATE
   PHASE_REFERENCE_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+
+# 1 against 2 threads on the cloth (baraff_witkin) and a large smoke plume (rk4).
+add_executable(phase_bench_threads threads_bench.cpp)
+target_link_libraries(phase_bench_threads PRIVATE phase::phase fmt::fmt phase_options)

@@ -1,9 +1,13 @@
 // The String demo stepped with rk4 by phase and by Boost.Odeint's runge_kutta4, with the same
 // system and the same force code, in one binary. Reported as ns per particle-step.
 //
-// phase pays for the lecture's black box on every step: getState copies the state out and
-// setState copies it back. Odeint steps its std::vector in place. Both evaluate f through
+// The particle system offers its state in place (StateView), so phase's rk4 advances it where
+// it lies, as Odeint steps its std::vector; without the view it would pay getState and
+// setState, two copies of the state per step. Both evaluate f through
 // ParticleSystem::evaluateDerivatives, so the difference is the stepper's own work.
+//
+// The second argument is the thread count (phase::setThreads), which f's loops use in both;
+// phase's vector operations use it too, Odeint's (range_algebra) run on one thread.
 #include <benchmark/benchmark.h>
 
 #include <boost/numeric/odeint.hpp>
@@ -27,8 +31,23 @@ void reportPerParticleStep(benchmark::State& state, std::int64_t particles) {
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
+/// Sets the thread count of the benchmark's second argument for its run.
+class BenchThreads {
+ public:
+  explicit BenchThreads(const benchmark::State& state) : saved_(phase::threads()) {
+    phase::setThreads(static_cast<int>(state.range(1)));
+  }
+  ~BenchThreads() { phase::setThreads(saved_); }
+  BenchThreads(const BenchThreads&) = delete;
+  BenchThreads& operator=(const BenchThreads&) = delete;
+
+ private:
+  int saved_;
+};
+
 void BM_phase_rk4(benchmark::State& state) {
   const auto particles = state.range(0);
+  const BenchThreads threads(state);
   auto system = makeBenchString(particles);
   auto stepper = phase::makeStepper("rk4");
   stepper->step(*system, 0.0, kStep);  // sizes the work vectors, outside the timing
@@ -43,6 +62,7 @@ void BM_phase_rk4(benchmark::State& state) {
 
 void BM_odeint_rk4(benchmark::State& state) {
   const auto particles = state.range(0);
+  const BenchThreads threads(state);
   auto system = makeBenchString(particles);
   std::vector<double> x(system->dimension());
   system->getState(x);
@@ -63,6 +83,7 @@ void BM_odeint_rk4(benchmark::State& state) {
 // The physical floor of one step: four evaluations of f and nothing else.
 void BM_four_evaluations(benchmark::State& state) {
   const auto particles = state.range(0);
+  const BenchThreads threads(state);
   auto system = makeBenchString(particles);
   std::vector<double> x(system->dimension()), dxdt(system->dimension());
   system->getState(x);
@@ -75,7 +96,12 @@ void BM_four_evaluations(benchmark::State& state) {
 }
 
 void sizes(benchmark::internal::Benchmark* b) {
-  b->Arg(1'000)->Arg(100'000)->Arg(1'000'000)->Unit(benchmark::kMicrosecond);
+  b->ArgNames({"particles", "threads"});
+  for (std::int64_t particles : {1'000, 100'000, 1'000'000}) {
+    for (std::int64_t threads : {1, 2})
+      b->Args({particles, threads});
+  }
+  b->Unit(benchmark::kMicrosecond);
 }
 
 BENCHMARK(BM_phase_rk4)->Apply(sizes);

@@ -15,6 +15,7 @@
 #include "export_npz.hpp"
 #include "frame_export.hpp"
 #include "phase/ode/stepper.hpp"
+#include "phase/ode/threads.hpp"
 #include "phase/scene/run_scene.hpp"
 #include "progress.hpp"
 
@@ -114,9 +115,10 @@ int runCommand(const SimulationSettings& settings, std::ostream& out,
   const std::string stepping = isAdaptive(s.integrator) && !scene.actsBetweenSteps()
                                    ? fmt::format("adaptive, rtol = {}, atol = {}", s.rtol, s.atol)
                                    : fmt::format("dt = {} s", s.dt);
-  fmt::print(out, "phase run: {} (dimension {}{}), {}, {}, duration {} s\n", scene.source,
-             initialDimension, varied ? fmt::format(", up to {}", widest) : "", s.integrator,
-             stepping, s.duration);
+  const int threadCount = threads();
+  fmt::print(out, "phase run: {} (dimension {}{}), {}, {}, duration {} s, 1 rank, {} thread{}\n",
+             scene.source, initialDimension, varied ? fmt::format(", up to {}", widest) : "",
+             s.integrator, stepping, s.duration, threadCount, threadCount == 1 ? "" : "s");
   fmt::print(out,
              "  steps {} ({} rejected), f evaluations {}, frames {}, wall {:.3g} s ({:.3g}x "
              "real time)\n",

@@ -5,6 +5,7 @@
 
 #include "errors.hpp"
 #include "phase/ode/stepper.hpp"
+#include "phase/ode/threads.hpp"
 #include "phase/scene/load_scene.hpp"
 #include "phase/scene/scene.hpp"
 
@@ -77,6 +78,8 @@ Scene loadSimulation(const SimulationSettings& settings) {
   } catch (const std::invalid_argument& e) {
     throw UsageError(scene.source + ": " + e.what());
   }
+  // The library's loops take the run's thread count (scene or --threads); unset: every core.
+  setThreads(scene.settings.threads > 0 ? scene.settings.threads : hardwareThreads());
   return scene;
 }
 

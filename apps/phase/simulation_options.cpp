@@ -1,6 +1,10 @@
 #include "simulation_options.hpp"
 
+#include <string>
+
+#include "errors.hpp"
 #include "phase/ode/number_format.hpp"
+#include "phase/ode/threads.hpp"
 #include "settings.hpp"
 
 namespace phase::cli {
@@ -34,6 +38,17 @@ SimulationOptions::SimulationOptions(CLI::App& command, SimulationSettings& s) :
            formatNumber(defaults.duration));
   optional(command, "--fps", o.fps, "output frames per simulated second (> 0)",
            formatNumber(defaults.fps));
+  command
+      .add_option_function<int>(
+          "--threads",
+          [&o](int n) {
+            if (n < 1) {
+              throw UsageError("--threads must be a whole number >= 1, got " + std::to_string(n));
+            }
+            o.threads = n;
+          },
+          "threads of the simulation's loops (>= 1; default: the scene's, else every core)")
+      ->default_str(std::to_string(hardwareThreads()));
   command
       .add_option_function<std::vector<std::string>>(
           "--option",

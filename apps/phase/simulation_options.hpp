@@ -10,7 +10,8 @@ namespace phase::cli {
 
 class SimulationOptions {
  public:
-  /// Adds system, --integrator, --dt, --rtol, --atol, --duration, --fps, --option and --set to
+  /// Adds system, --integrator, --dt, --rtol, --atol, --duration, --fps, --threads, --option
+  /// and --set to
   /// `command`.
   SimulationOptions(CLI::App& command, SimulationSettings& settings);
 

@@ -20,9 +20,11 @@
 #include "phase/ode/ode_system.hpp"
 #include "phase/ode/rosenbrock.hpp"
 #include "phase/ode/second_order_system.hpp"
+#include "phase/ode/state_view.hpp"
 #include "phase/ode/stepper.hpp"
 #include "phase/ode/symplectic.hpp"
 #include "phase/ode/tableau.hpp"
+#include "phase/ode/threads.hpp"
 
 // The particle side: knows nothing of solvers.
 #include "phase/particles/collider.hpp"

@@ -8,6 +8,8 @@
 #include <emmintrin.h>
 #endif
 
+#include "phase/ode/threads.hpp"
+
 namespace phase {
 namespace {
 
@@ -15,6 +17,10 @@ namespace {
 // the cache anyway, and a streaming store skips reading each cache line before writing it,
 // which otherwise costs a third of a stage's memory traffic.
 constexpr std::size_t kStreamingBytes = std::size_t{16} << 20;
+
+// Elements per chunk of a parallel vector operation: below twice this a vector is one chunk,
+// on the calling thread (sharing out a few microseconds of work costs more than it saves).
+constexpr std::size_t kGrain = 8192;
 
 // K terms at once: with K a compile-time constant the inner sum unrolls and the loop
 // vectorises.
@@ -39,11 +45,12 @@ struct Combination {
 };
 
 template <std::size_t K>
-void combineFixed(double* out, const double* base, const Term* terms, std::size_t n) {
+void combineFixed(double* out, const double* base, const Term* terms, std::size_t begin,
+                  std::size_t n, bool streaming) {
   const Combination<K> f(base, terms);
-  std::size_t i = 0;
+  std::size_t i = begin;
 #if defined(__SSE2__)
-  if (n * sizeof(double) >= kStreamingBytes) {
+  if (streaming) {
     for (; i < n && (reinterpret_cast<std::uintptr_t>(out + i) & 15) != 0; ++i)
       out[i] = f.at(i);
     for (; i + 2 <= n; i += 2)
@@ -53,6 +60,8 @@ void combineFixed(double* out, const double* base, const Term* terms, std::size_
     _mm_sfence();  // the streamed stores are visible before anyone reads `out`
     return;
   }
+#else
+  (void)streaming;
 #endif
   // out[i] depends on element i of the inputs alone, and out is either base itself or
   // disjoint from every input: no dependence between iterations, whatever the compiler fears.
@@ -63,25 +72,26 @@ void combineFixed(double* out, const double* base, const Term* terms, std::size_
     out[i] = f.at(i);
 }
 
+// Elements [begin, n) of the combination of k <= 8 terms.
 void combineUpTo8(double* out, const double* base, const Term* terms, std::size_t k,
-                  std::size_t n) {
+                  std::size_t begin, std::size_t n, bool streaming) {
   switch (k) {
     case 1:
-      return combineFixed<1>(out, base, terms, n);
+      return combineFixed<1>(out, base, terms, begin, n, streaming);
     case 2:
-      return combineFixed<2>(out, base, terms, n);
+      return combineFixed<2>(out, base, terms, begin, n, streaming);
     case 3:
-      return combineFixed<3>(out, base, terms, n);
+      return combineFixed<3>(out, base, terms, begin, n, streaming);
     case 4:
-      return combineFixed<4>(out, base, terms, n);
+      return combineFixed<4>(out, base, terms, begin, n, streaming);
     case 5:
-      return combineFixed<5>(out, base, terms, n);
+      return combineFixed<5>(out, base, terms, begin, n, streaming);
     case 6:
-      return combineFixed<6>(out, base, terms, n);
+      return combineFixed<6>(out, base, terms, begin, n, streaming);
     case 7:
-      return combineFixed<7>(out, base, terms, n);
+      return combineFixed<7>(out, base, terms, begin, n, streaming);
     default:
-      return combineFixed<8>(out, base, terms, n);
+      return combineFixed<8>(out, base, terms, begin, n, streaming);
   }
 }
 
@@ -91,27 +101,63 @@ void linearCombination(double* out, const double* base, std::span<const Term> te
                        std::size_t n) {
   if (terms.empty()) {
     if (out != base) {
-      for (std::size_t i = 0; i < n; ++i)
-        out[i] = base[i];
+      parallelFor(n, kGrain, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; ++i)
+          out[i] = base[i];
+      });
     }
     return;
   }
-  // Eight terms per pass; a method with more stages (dop853 has 12) takes a second pass that
-  // adds to the partial result.
-  std::size_t done = 0;
-  while (done < terms.size()) {
-    const std::size_t k = std::min<std::size_t>(8, terms.size() - done);
-    combineUpTo8(out, done == 0 ? base : out, terms.data() + done, k, n);
-    done += k;
-  }
+  // Each element depends on the same element of the inputs alone, so chunks are independent.
+  const bool streaming = n * sizeof(double) >= kStreamingBytes;
+  parallelFor(n, kGrain, [&](std::size_t begin, std::size_t end) {
+    // Eight terms per pass; a method with more stages (dop853 has 12) takes a second pass that
+    // adds to the partial result.
+    std::size_t done = 0;
+    while (done < terms.size()) {
+      const std::size_t k = std::min<std::size_t>(8, terms.size() - done);
+      combineUpTo8(out, done == 0 ? base : out, terms.data() + done, k, begin, end, streaming);
+      done += k;
+    }
+  });
+}
+
+void copyVector(std::span<const double> from, std::span<double> to) {
+  parallelFor(from.size(), kGrain, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i)
+      to[i] = from[i];
+  });
+}
+
+double weightedSquareSum(std::span<const double> error, std::span<const double> scale) {
+  return parallelSum(error.size(), kGrain, [&](std::size_t begin, std::size_t end) {
+    double sum = 0;
+    for (std::size_t i = begin; i < end; ++i) {
+      const double r = error[i] / scale[i];
+      sum += r * r;
+    }
+    return sum;
+  });
+}
+
+double dotProduct(std::span<const double> x, std::span<const double> y) {
+  return parallelSum(x.size(), kGrain, [&](std::size_t begin, std::size_t end) {
+    double sum = 0;
+    for (std::size_t i = begin; i < end; ++i)
+      sum += x[i] * y[i];
+    return sum;
+  });
 }
 
 bool allFinite(std::span<const double> values) {
   // Summing multiplies by zero: x * 0 is NaN exactly when x is NaN or infinite, and one pass
   // with no branch is faster than testing each value.
-  double probe = 0;
-  for (double x : values)
-    probe += x * 0.0;
+  const double probe = parallelSum(values.size(), kGrain, [&](std::size_t begin, std::size_t end) {
+    double sum = 0;
+    for (std::size_t i = begin; i < end; ++i)
+      sum += values[i] * 0.0;
+    return sum;
+  });
   return probe == 0.0;
 }
 

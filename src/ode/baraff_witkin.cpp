@@ -9,11 +9,17 @@
 #include "block_jacobi.hpp"
 #include "block_sweeps.hpp"
 #include "option_reader.hpp"
+#include "phase/ode/algebra.hpp"
 #include "phase/ode/block_sparse_matrix.hpp"
 #include "phase/ode/second_order_system.hpp"
+#include "phase/ode/threads.hpp"
 #include "stepper_families.hpp"
 
 namespace phase {
+namespace {
+// Values per chunk of the vector loops shared among threads (threads.hpp).
+constexpr std::size_t kGrain = 8192;
+}  // namespace
 
 struct BaraffWitkin::Matrices {
   // The force Jacobians in the block layout of A (upper blocks); a system without
@@ -139,8 +145,10 @@ void BaraffWitkin::assemble(double h) {
   const double* kv = m.dFdv.values().data();
   const auto a = m.A.values();
   const double h2 = h * h;
-  for (std::size_t k = 0; k < a.size(); ++k)
-    a[k] = -h * kv[k] - h2 * kq[k];
+  parallelFor(a.size(), kGrain, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t k = begin; k < end; ++k)
+      a[k] = -h * kv[k] - h2 * kq[k];
+  });
   const std::size_t w = m.A.blockWidth(), dofs = mass_.size();
   for (std::size_t d = 0; d < dofs; ++d)
     m.A.block(m.A.diagonalBlock(d / w))[(d % w) * (w + 1)] += mass_[d];
@@ -201,24 +209,25 @@ int conjugateGradients(const Product& product, const Precondition& precondition,
       break;
     }
     const double alpha = delta / cq;
-    for (std::size_t d = 0; d < n; ++d) {
-      x[d] += alpha * c[d];
-      r[d] -= alpha * q[d];
-    }
+    parallelFor(n, kGrain, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t d = begin; d < end; ++d) {
+        x[d] += alpha * c[d];
+        r[d] -= alpha * q[d];
+      }
+    });
     const double previous = delta;
     delta = precondition(r, z);
     const double beta = delta / previous;
-    for (std::size_t d = 0; d < n; ++d)
-      c[d] = z[d] + beta * c[d];
+    parallelFor(n, kGrain, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t d = begin; d < end; ++d)
+        c[d] = z[d] + beta * c[d];
+    });
   }
   return iterations;
 }
 
 double dot(const std::vector<double>& x, const std::vector<double>& y) {
-  double sum = 0;
-  for (std::size_t d = 0; d < x.size(); ++d)
-    sum += x[d] * y[d];
-  return sum;
+  return dotProduct(x, y);  // in fixed chunks: the same for every thread count
 }
 
 }  // namespace

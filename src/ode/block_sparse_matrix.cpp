@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "double2.hpp"
+#include "phase/ode/threads.hpp"
 
 namespace phase {
 
@@ -48,6 +49,25 @@ void BlockSparseMatrix::build(const Eigen::SparseMatrix<double>& pattern, std::s
     column_.insert(column_.end(), row.begin(), row.end());
   }
   rowStart_[blockCount] = column_.size();
+  transposeStart_.assign(blockCount + 1, 0);
+  transposeBlock_.clear();
+  transposeRow_.clear();
+  if (upper) {
+    for (std::size_t k = 0; k < column_.size(); ++k)
+      ++transposeStart_[column_[k] + 1];
+    for (std::size_t b = 0; b < blockCount; ++b)
+      transposeStart_[b + 1] += transposeStart_[b] - 1;  // less the diagonal block
+    transposeBlock_.resize(transposeStart_[blockCount]);
+    transposeRow_.resize(transposeStart_[blockCount]);
+    std::vector<std::size_t> next(transposeStart_.begin(), transposeStart_.end() - 1);
+    for (std::size_t b = 0; b < blockCount; ++b) {
+      for (std::size_t k = rowStart_[b]; k < rowStart_[b + 1]; ++k) {
+        if (column_[k] == b) continue;
+        transposeRow_[next[column_[k]]] = static_cast<std::uint32_t>(b);
+        transposeBlock_[next[column_[k]]++] = k;
+      }
+    }
+  }
   values_.assign(column_.size() * w * w, 0.0);
   patternNonZeros_ = pattern.nonZeros();
   slotOfEntry_.resize(static_cast<std::size_t>(pattern.nonZeros()));
@@ -187,12 +207,42 @@ void multiplyUpper3(std::span<const std::size_t> rowStart, const std::uint32_t* 
   }
 }
 
+// Block rows per chunk of a product shared among threads.
+constexpr std::size_t kRowGrain = 512;
+
+// multiplyUpper3 for rows [begin, end), each gathering its transposed parts from the column
+// structure: y_b is 0, plus B^T x_r for the blocks (r, b) above the diagonal in the order of r,
+// plus row b's sum, the very additions, in the same order, that multiplyUpper3 makes.
+void gatherUpper3(std::span<const std::size_t> rowStart, const std::uint32_t* column,
+                  const std::size_t* transposeStart, const std::size_t* transposeBlock,
+                  const std::uint32_t* transposeRow, const double* value, const double* x,
+                  double* y, std::size_t begin, std::size_t end) {
+  for (std::size_t b = begin; b < end; ++b) {
+    double* yb = y + 3 * b;
+    yb[0] = yb[1] = yb[2] = 0.0;
+    for (std::size_t e = transposeStart[b]; e < transposeStart[b + 1]; ++e)
+      detail::addTransposed3(value + 9 * transposeBlock[e], x + 3 * transposeRow[e], 1.0, yb);
+    detail::BlockRowSum3 sum;
+    for (std::size_t k = rowStart[b]; k < rowStart[b + 1]; ++k)
+      sum.add(value + 9 * k, x + 3 * column[k]);
+    yb[0] += sum.sum0();
+    yb[1] += sum.sum1();
+    yb[2] += sum.sum2();
+  }
+}
+
 }  // namespace
 
 void BlockSparseMatrix::multiply(std::span<const double> x, std::span<double> y) const {
   const bool upper = storage_ == BlockStorage::upper;
-  if (w_ == 3 && upper) {
-    multiplyUpper3(rowStart_, column_.data(), values_.data(), x.data(), y.data(), blockRows());
+  const std::size_t rows = blockRows();
+  if (w_ == 3 && upper && threads() > 1 && chunkCount(rows, kRowGrain) > 1) {
+    parallelFor(rows, kRowGrain, [&](std::size_t begin, std::size_t end) {
+      gatherUpper3(rowStart_, column_.data(), transposeStart_.data(), transposeBlock_.data(),
+                   transposeRow_.data(), values_.data(), x.data(), y.data(), begin, end);
+    });
+  } else if (w_ == 3 && upper) {
+    multiplyUpper3(rowStart_, column_.data(), values_.data(), x.data(), y.data(), rows);
   } else if (w_ == 3) {
     multiplyFull<3>(x, y);
   } else {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "phase/ode/state_view.hpp"
+
 namespace phase {
 
 ExplicitRungeKutta::ExplicitRungeKutta(const ButcherTableau& tableau) : tableau_(tableau) {
@@ -104,18 +106,32 @@ void ExplicitRungeKutta::evaluateStages(const OdeSystem& system, std::span<const
 void ExplicitRungeKutta::step(OdeSystem& system, double t, double h) {
   requireStepSize(h);
   resize(system.dimension());
-  system.getState(x_);
+  // A system that offers its state in place (StateView) is advanced there: no copy out and
+  // back. Stages read it as any X (f never changes the system), and only the last pass writes.
+  auto* view = dynamic_cast<StateView*>(&system);
+  std::span<double> x = x_;
+  if (view) {
+    x = view->stateData();
+    requireSize(x.size(), n_, "ExplicitRungeKutta::step (StateView::stateData)");
+  } else {
+    system.getState(x_);
+  }
   // FSAL: f at the end of the previous step is this step's first stage, provided the step
   // starts where that one ended and nobody changed the state in between.
-  const bool reuse = tableau_.fsal && fsalValid_ && t == fsalT_ && x_ == xEnd_;
+  const bool reuse =
+      tableau_.fsal && fsalValid_ && t == fsalT_ && std::equal(x.begin(), x.end(), xEnd_.begin());
   if (reuse) std::copy(fsal_.begin(), fsal_.end(), k_.begin());
-  evaluateStages(system, x_, t, h, reuse ? 1 : 0, tableau_.stages);
-  linearCombination(x_.data(), x_.data(), scaledTerms(weights_, h), n_);
-  system.setState(x_);
+  evaluateStages(system, x, t, h, reuse ? 1 : 0, tableau_.stages);
+  linearCombination(x.data(), x.data(), scaledTerms(weights_, h), n_);
+  if (view) {
+    view->stateChanged();
+  } else {
+    system.setState(x_);
+  }
   if (tableau_.fsal) {
     const auto last = stage(tableau_.stages - 1);
-    std::copy(last.begin(), last.end(), fsal_.begin());
-    std::copy(x_.begin(), x_.end(), xEnd_.begin());
+    copyVector(last, fsal_);
+    copyVector(x, xEnd_);
     fsalValid_ = true;
     fsalT_ = t + h;
   }

@@ -1,10 +1,14 @@
 #include "phase/particles/forces/gravity.hpp"
 
+#include "phase/ode/threads.hpp"
+
 namespace phase {
 
 void Gravity::accumulate(const ParticleState& state, double, ForceAccumulator& forces) const {
-  for (std::size_t i = 0; i < state.size(); ++i)
-    forces.add(i, state.mass(i) * g_);
+  parallelFor(state.size(), kParticleGrain, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i)
+      forces.add(i, state.mass(i) * g_);
+  });
 }
 
 void Gravity::addJacobian(const ParticleState&, double, ForceJacobian&) const {}

@@ -5,7 +5,9 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include "phase/ode/algebra.hpp"
 #include "phase/ode/number_format.hpp"
+#include "phase/ode/threads.hpp"
 
 namespace phase {
 
@@ -185,12 +187,12 @@ void ParticleSystem::addForceImpl(std::unique_ptr<Force> force) {
 
 void ParticleSystem::getState(std::span<double> X) const {
   requireSize(X.size(), state_.size(), "ParticleSystem::getState");
-  std::copy(state_.begin(), state_.end(), X.begin());
+  copyVector(state_, X);
 }
 
 void ParticleSystem::setState(std::span<const double> X) {
   requireSize(X.size(), state_.size(), "ParticleSystem::setState");
-  std::copy(X.begin(), X.end(), state_.begin());
+  copyVector(X, state_);
 }
 
 void ParticleSystem::evaluateDerivatives(std::span<const double> X, double t,
@@ -199,28 +201,32 @@ void ParticleSystem::evaluateDerivatives(std::span<const double> X, double t,
   requireSize(dXdt.size(), state_.size(), "ParticleSystem::evaluateDerivatives (dXdt)");
   const std::size_t n = particleCount();
   // Stage 1: dx/dt = v, and clear the force accumulators (the acceleration slots).
-  for (std::size_t i = 0; i < n; ++i) {
-    const double* x = X.data() + kParticleStride * i;
-    double* d = dXdt.data() + kParticleStride * i;
-    d[0] = x[3];
-    d[1] = x[4];
-    d[2] = x[5];
-    d[3] = d[4] = d[5] = 0;
-  }
-  // Stage 2: every force adds its share for this X.
+  parallelFor(n, kParticleGrain, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const double* x = X.data() + kParticleStride * i;
+      double* d = dXdt.data() + kParticleStride * i;
+      d[0] = x[3];
+      d[1] = x[4];
+      d[2] = x[5];
+      d[3] = d[4] = d[5] = 0;
+    }
+  });
+  // Stage 2: every force adds its share for this X (each shares its own loops, threads.hpp).
   const ParticleState state(X, mass_);
   ForceAccumulator accumulator(dXdt);
   for (const auto& force : forces_)
     force->accumulate(state, t, accumulator);
   // Stage 3: dv/dt = F / m; a pinned particle neither moves nor accelerates.
-  for (std::size_t i = 0; i < n; ++i) {
-    double* d = dXdt.data() + kParticleStride * i;
-    const double scale = pinned_[i] ? 0.0 : inverseMass_[i];
-    if (pinned_[i]) d[0] = d[1] = d[2] = 0;
-    d[3] *= scale;
-    d[4] *= scale;
-    d[5] *= scale;
-  }
+  parallelFor(n, kParticleGrain, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      double* d = dXdt.data() + kParticleStride * i;
+      const double scale = pinned_[i] ? 0.0 : inverseMass_[i];
+      if (pinned_[i]) d[0] = d[1] = d[2] = 0;
+      d[3] *= scale;
+      d[4] *= scale;
+      d[5] *= scale;
+    }
+  });
 }
 
 Energy ParticleSystem::energy(std::span<const double> X) const {

@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "phase/ode/threads.hpp"
+
 namespace phase {
 
 Turbulence::Turbulence(CurlNoise field, double coefficient)
@@ -10,9 +12,11 @@ Turbulence::Turbulence(CurlNoise field, double coefficient)
 }
 
 void Turbulence::accumulate(const ParticleState& state, double t, ForceAccumulator& forces) const {
-  for (std::size_t i = 0; i < state.size(); ++i) {
-    forces.add(i, c_ * field_.velocity(state.position(i), t));
-  }
+  // Curl noise costs far more per particle than the other forces: a smaller grain.
+  parallelFor(state.size(), kParticleGrain / 8, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i)
+      forces.add(i, c_ * field_.velocity(state.position(i), t));
+  });
 }
 
 void Turbulence::addJacobian(const ParticleState& state, double t, ForceJacobian& jacobian) const {

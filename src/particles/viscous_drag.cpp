@@ -5,6 +5,8 @@
 #include <string>
 #include "phase/ode/number_format.hpp"
 
+#include "phase/ode/threads.hpp"
+
 namespace phase {
 
 ViscousDrag::ViscousDrag(double coefficient) : kd_(coefficient) {
@@ -14,8 +16,10 @@ ViscousDrag::ViscousDrag(double coefficient) : kd_(coefficient) {
 }
 
 void ViscousDrag::accumulate(const ParticleState& state, double, ForceAccumulator& forces) const {
-  for (std::size_t i = 0; i < state.size(); ++i)
-    forces.add(i, -kd_ * state.velocity(i));
+  parallelFor(state.size(), kParticleGrain, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i)
+      forces.add(i, -kd_ * state.velocity(i));
+  });
 }
 
 void ViscousDrag::addJacobian(const ParticleState& state, double, ForceJacobian& jacobian) const {

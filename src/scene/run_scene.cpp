@@ -5,6 +5,7 @@
 
 #include "phase/ode/algebra.hpp"
 #include "phase/ode/stepper.hpp"
+#include "phase/ode/threads.hpp"
 
 namespace phase {
 
@@ -50,6 +51,7 @@ std::vector<double> frameTimes(double duration, double fps) {
 
 SceneRunResult runScene(Scene& scene, const FrameObserver& frame, const StepObserver& afterStep) {
   checkSettings(scene.settings);
+  if (scene.settings.threads > 0) setThreads(scene.settings.threads);
   auto stepper = makeStepper(scene.settings.integrator, scene.settings.options);
   IntegrateOptions options;
   options.rtol = scene.settings.rtol;

@@ -1,6 +1,7 @@
 // The one check of a scene's run settings, and the command line's overrides applied over them.
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "phase/ode/number_format.hpp"
 #include "phase/scene/scene.hpp"
@@ -25,6 +26,9 @@ void checkSettings(const SceneSettings& s) {
   requirePositive(s.fps, "fps", "positive and finite");
   requirePositive(s.rtol, "rtol", "a positive finite tolerance");
   requirePositive(s.atol, "atol", "a positive finite tolerance");
+  if (s.threads < 0) {
+    throw SettingError("threads", "must be a whole number >= 1, got " + std::to_string(s.threads));
+  }
   (void)makeStepper(s.integrator, s.options);  // the name, and the options it has
   // Named as the command line's flag, the only way a bad voxel size gets past the scene reader.
   requirePositive(s.volume.voxelSize, "voxel-size", "a positive finite length in metres");
@@ -45,6 +49,7 @@ void applyOverrides(SceneSettings& s, const SettingsOverrides& o) {
   if (o.atol) s.atol = *o.atol;
   if (o.duration) s.duration = *o.duration;
   if (o.fps) s.fps = *o.fps;
+  if (o.threads) s.threads = *o.threads;
   if (o.output) s.output = *o.output;
   if (o.voxelSize) s.volume.voxelSize = *o.voxelSize;
   checkSettings(s);

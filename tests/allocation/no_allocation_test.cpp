@@ -60,6 +60,26 @@ TEST(NoAllocation, EveryStepperOnTheStringAfterTheFirstStep) {
   }
 }
 
+TEST(NoAllocation, SharedAmongThreadsAfterTheFirstStep) {
+  // Long enough that forces, springs, vector operations and CG products run in chunks on
+  // several threads (threads.hpp): the chunking itself allocates nothing either. (OpenMP's
+  // own pool is made at the first parallel loop, in the step outside the count.)
+  const int saved = threads();
+  setThreads(3);
+  for (const char* name : {"rk4", "dopri5", "baraff_witkin"}) {
+    SCOPED_TRACE(name);
+    auto system = makeString({.particles = 20'000});
+    auto stepper = makeStepper(name);
+    stepper->step(*system, 0.0, 1e-4);
+    EXPECT_EQ(allocationsDuring([&] {
+                for (int k = 1; k <= 3; ++k)
+                  stepper->step(*system, k * 1e-4, 1e-4);
+              }),
+              0);
+  }
+  setThreads(saved);
+}
+
 TEST(NoAllocation, CallableSystemAfterTheFirstStep) {
   auto system = makeOdeSystem(
       [](std::span<const double> y, double, std::span<double> dy) {

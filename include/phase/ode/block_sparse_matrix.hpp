@@ -68,7 +68,8 @@ class BlockSparseMatrix {
   void assign(const Eigen::SparseMatrix<double>& m);
 
   /// y = A x (x and y must not overlap; an upper matrix multiplies as the symmetric matrix it
-  /// stands for); allocates nothing.
+  /// stands for); allocates nothing. Shared among threads by block rows for large matrices,
+  /// with the same result for every thread count (threads.hpp).
   void multiply(std::span<const double> x, std::span<double> y) const;
 
  private:
@@ -83,6 +84,13 @@ class BlockSparseMatrix {
   std::vector<std::uint32_t> column_;     // block column of each stored block (ascending per row)
   std::vector<std::size_t> diagonal_;     // stored index of each diagonal block
   std::vector<std::size_t> slotOfEntry_;  // slot in values_ of each pattern entry, or npos
+  // Upper storage, by columns: the blocks above the diagonal in block column j are
+  // transposeBlock_[transposeStart_[j] .. [j + 1]], rows ascending, in rows transposeRow_[..].
+  // A row of the symmetric product then gathers its transposed parts instead of scattering
+  // them, so that rows can be shared among threads.
+  std::vector<std::size_t> transposeStart_;
+  std::vector<std::size_t> transposeBlock_;
+  std::vector<std::uint32_t> transposeRow_;
   Eigen::Index patternNonZeros_ = 0;
   std::vector<double> values_;
 };

@@ -10,6 +10,7 @@
 #include <optional>
 #include <span>
 
+#include "phase/ode/algebra.hpp"
 #include "phase/ode/controller.hpp"
 #include "phase/ode/stepper.hpp"
 
@@ -50,11 +51,7 @@ class ErrorControlledStepper : public Stepper {
   /// norm sqrt(mean((error_i / scale_i)^2)) with scale_i = atol_i + rtol max(|x_i|, |xNew_i|).
   /// A method with a combined estimate (dop853) overrides it.
   virtual double errorNorm(std::span<const double> error, std::span<const double> scale) const {
-    double sum = 0;
-    for (std::size_t i = 0; i < error.size(); ++i) {
-      const double r = error[i] / scale[i];
-      sum += r * r;
-    }
+    const double sum = weightedSquareSum(error, scale);
     return error.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(error.size()));
   }
 

@@ -15,6 +15,10 @@ using Vec3 = Eigen::Vector3d;
 /// Doubles per particle in a state vector: position and velocity, three each.
 inline constexpr std::size_t kParticleStride = 6;
 
+/// Particles per chunk of a per-particle loop shared among threads (phase/ode/threads.hpp):
+/// below twice this, such a loop runs on the calling thread.
+inline constexpr std::size_t kParticleGrain = 2048;
+
 /// Read-only view of any state X (not only the system's current one) with the masses.
 class ParticleState {
  public:

@@ -24,6 +24,7 @@
 
 #include "phase/ode/jacobian.hpp"
 #include "phase/ode/second_order_system.hpp"
+#include "phase/ode/state_view.hpp"
 #include "phase/particles/force.hpp"
 #include "phase/particles/particle_state.hpp"
 #include "phase/particles/physical_system.hpp"
@@ -56,7 +57,12 @@ struct Surface {
   std::vector<std::array<double, 2>> uv;  ///< uv[k] belongs to particles[k]
 };
 
-class ParticleSystem : public PhysicalSystem, public MechanicalSystem, public JacobianProvider {
+/// It offers its state in place (StateView): the state is one contiguous vector, so steppers
+/// that use the view advance it without copying it out and back.
+class ParticleSystem : public PhysicalSystem,
+                       public MechanicalSystem,
+                       public JacobianProvider,
+                       public StateView {
  public:
   /// Adds a particle and returns its index. Throws std::invalid_argument for a mass that is
   /// not positive and finite or a non-finite position or velocity.
@@ -117,6 +123,10 @@ class ParticleSystem : public PhysicalSystem, public MechanicalSystem, public Ja
   void evaluateDerivatives(std::span<const double> X, double t,
                            std::span<double> dXdt) const override;
   Energy energy(std::span<const double> X) const override;
+
+  // StateView: the state vector itself; nothing is derived from it, so a change needs nothing.
+  std::span<double> stateData() override { return state_; }
+  void stateChanged() override {}
 
   // MechanicalSystem
   std::size_t blockWidth() const override { return 3; }

@@ -39,7 +39,10 @@ struct SceneSettings {
   double atol = 1e-9;   ///< absolute tolerance of adaptive methods (> 0)
   double duration = 5;  ///< s of simulated time (>= 0)
   double fps = 30;      ///< frames written per simulated second (> 0)
-  std::string output;   ///< output folder; empty: the command line's default
+  /// Threads of the library's loops ([simulation] threads, --threads; phase/ode/threads.hpp):
+  /// >= 1, or 0 for "not set", which leaves phase::threads() as it is (every core by default).
+  int threads = 0;
+  std::string output;  ///< output folder; empty: the command line's default
   /// Frame files written besides states.csv and energy.csv: "vtk" (ParaView), "obj".
   std::vector<std::string> formats;
   VolumeSettings volume;  ///< for the "vdb" format
@@ -50,6 +53,7 @@ struct SceneSettings {
 struct SettingsOverrides {
   std::optional<std::string> integrator;
   std::optional<double> dt, rtol, atol, duration, fps;
+  std::optional<int> threads;  ///< --threads
   std::optional<std::string> output;
   std::optional<double> voxelSize;  ///< --voxel-size (run)
   /// --option NAME=VALUE, applied over the scene file's options for the same integrator.
@@ -69,8 +73,8 @@ class SettingError : public std::invalid_argument {
 };
 
 /// Throws SettingError for the first bad setting: dt, rtol or atol not positive and finite, a
-/// negative or non-finite duration, fps not positive; and std::invalid_argument (makeStepper's
-/// message) for an unknown integrator or an option it does not have.
+/// negative or non-finite duration, fps not positive, threads negative; and std::invalid_argument
+/// (makeStepper's message) for an unknown integrator or an option it does not have.
 void checkSettings(const SceneSettings& settings);
 
 /// `overrides` over `settings`, then checkSettings. A new integrator drops the scene file's

@@ -36,7 +36,17 @@ class Springs final : public Force {
   const std::vector<Spring>& springs() const { return springs_; }
 
  private:
+  void buildIncidence(std::size_t particleCount) const;
+
   std::vector<Spring> springs_;
+  // For several threads (springs.cpp): each spring's force, then each particle gathers those of
+  // its springs in spring order, which is the serial loop's order of additions. Rebuilt when
+  // the springs or the particle count change; scratch, so evaluation stays const.
+  mutable std::vector<double> springForce_;            // 3 per spring
+  mutable std::vector<std::uint32_t> incidenceStart_;  // per particle, and one past the last
+  mutable std::vector<std::uint32_t> incidence_;       // 2 s + (1 if the particle is s's j end)
+  mutable std::size_t incidenceParticles_ = 0;
+  mutable bool incidenceValid_ = false;
 };
 
 }  // namespace phase

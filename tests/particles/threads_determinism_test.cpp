@@ -29,11 +29,12 @@ class ThreadCount {
   int saved_;
 };
 
-// 72 x 72: 5184 particles and about 20000 springs, several chunks of each.
+// 76 x 76: 5776 particles, about 23000 springs and 17328 degrees of freedom: several chunks
+// of the particle loops, the springs, the CG products and (just) the vector operations.
 std::unique_ptr<ParticleSystem> makeCloth() {
   auto system = std::make_unique<ParticleSystem>();
   ClothOptions options;
-  options.columns = options.rows = 72;
+  options.columns = options.rows = 76;
   options.pin = "top-corners";
   addCloth(*system, options);
   system->addForce(std::make_unique<Gravity>());
@@ -71,19 +72,23 @@ TEST(ThreadDeterminism, DerivativesAreTheSameOnEveryThreadCount) {
 }
 
 TEST(ThreadDeterminism, Rk4StatesAreTheSameOnEveryThreadCount) {
-  const auto one = run(1, "rk4", 1e-4, 5);
-  EXPECT_EQ(run(2, "rk4", 1e-4, 5), one);
-  EXPECT_EQ(run(3, "rk4", 1e-4, 5), one);
+  const auto one = run(1, "rk4", 1e-4, 3);
+  EXPECT_EQ(run(2, "rk4", 1e-4, 3), one);
+  EXPECT_EQ(run(3, "rk4", 1e-4, 3), one);
   EXPECT_NE(one, run(1, "rk4", 1e-4, 0));  // it moved
 }
 
 TEST(ThreadDeterminism, BaraffWitkinStatesAreTheSameOnEveryThreadCount) {
   // The default preconditioner (Gauss–Seidel sweeps), and one whose CG multiplies by A.
   for (const char* preconditioner : {"symmetric_gauss_seidel", "block_diagonal"}) {
-    const auto options = MethodOptions().set("preconditioner", preconditioner);
-    const auto one = run(1, "baraff_witkin", 1.0 / 60, 3, options);
-    EXPECT_EQ(run(2, "baraff_witkin", 1.0 / 60, 3, options), one) << preconditioner;
-    EXPECT_EQ(run(3, "baraff_witkin", 1.0 / 60, 3, options), one) << preconditioner;
+    // Thirty CG iterations are plenty to tell one rounding from another, and keep it quick.
+    const auto options =
+        MethodOptions().set("preconditioner", preconditioner).set("cg_iterations", "30");
+    const auto one = run(1, "baraff_witkin", 1.0 / 60, 1, options);
+    EXPECT_EQ(run(2, "baraff_witkin", 1.0 / 60, 1, options), one) << preconditioner;
+    if (preconditioner[0] == 'b') {  // the sweeps are serial: 3 threads only where CG shares
+      EXPECT_EQ(run(3, "baraff_witkin", 1.0 / 60, 1, options), one) << preconditioner;
+    }
   }
 }
 

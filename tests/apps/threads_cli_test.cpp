@@ -62,10 +62,10 @@ TEST_F(ThreadsCli, TheSummarySaysTheThreadsAndTheStatesDoNotDependOnThem) {
   // A scene's own count, overridden by the flag.
   const fs::path scene = dir_ / "three.toml";
   std::ofstream(scene) << "[simulation]\nthreads = 3\nduration = 0.01\n" << kString;
-  const Outcome three = runTo(scene.string(), dir_ / "three");
+  const Outcome three = runTo("run " + scene.string(), dir_ / "three");
   ASSERT_EQ(three.code, 0) << three.err;
   EXPECT_NE(three.out.find("1 rank, 3 threads\n"), std::string::npos) << three.out;
-  const Outcome flag = runTo(scene.string() + " --threads 1", dir_ / "flag");
+  const Outcome flag = runTo("run " + scene.string() + " --threads 1", dir_ / "flag");
   ASSERT_EQ(flag.code, 0) << flag.err;
   EXPECT_NE(flag.out.find("1 rank, 1 thread\n"), std::string::npos) << flag.out;
 }

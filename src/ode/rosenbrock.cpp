@@ -19,8 +19,8 @@ namespace {
 const double kDefaultRtol = IntegrateOptions{}.rtol;
 const double kDefaultAtol = IntegrateOptions{}.atol;
 
-/// What rosenbrock23 and rodas4 share: J and df/dt at the step's start (kept while a rejected
-/// step is retried from the same point), the linear solver, counters, and step().
+/// What rosenbrock23 and the RODAS methods share: J and df/dt at the step's start (kept while a
+/// rejected step is retried from the same point), the linear solver, counters, and step().
 class RosenbrockBase : public ErrorControlledStepper, public CountsSolverWork {
  public:
   explicit RosenbrockBase(const RosenbrockOptions& options)
@@ -228,114 +228,94 @@ class Rosenbrock23 final : public RosenbrockBase {
   bool accepted_ = false;
 };
 
-/// RODAS coefficients from Hairer & Wanner's rodas.f (subroutine ROCOE, METH = 1), in the
-/// form of Solving ODEs II, (VI.4.8): (1/(gamma h) I - J) u_i = f(t + alpha_i h,
-/// x + sum a_ij u_j) + sum (c_ij / h) u_j + gamma_i h df/dt.
-namespace rodas {
-constexpr double gamma = 0.25;
-constexpr double alpha[6] = {0, 0.386, 0.21, 0.63, 1, 1};
-constexpr double gammaSum[6] = {0.25, -0.1043, 0.1035, -0.3620000000000023e-01, 0, 0};
-constexpr double a[6][5] = {
-    {0, 0, 0, 0, 0},
-    {0.1544000000000000e+01, 0, 0, 0, 0},
-    {0.9466785280815826e+00, 0.2557011698983284e+00, 0, 0, 0},
-    {0.3314825187068521e+01, 0.2896124015972201e+01, 0.9986419139977817e+00, 0, 0},
-    {0.1221224509226641e+01, 0.6019134481288629e+01, 0.1253708332932087e+02,
-     -0.6878860361058950e+00, 0},
-    {0.1221224509226641e+01, 0.6019134481288629e+01, 0.1253708332932087e+02,
-     -0.6878860361058950e+00, 1},
-};
-constexpr double c[6][5] = {
-    {0, 0, 0, 0, 0},
-    {-0.5668800000000000e+01, 0, 0, 0, 0},
-    {-0.2430093356833875e+01, -0.2063599157091915e+00, 0, 0, 0},
-    {-0.1073529058151375e+00, -0.9594562251023355e+01, -0.2047028614809616e+02, 0, 0},
-    {0.7496443313967647e+01, -0.1024680431464352e+02, -0.3399990352819905e+02,
-     0.1170890893206160e+02, 0},
-    {0.8083246795921522e+01, -0.7981132988064893e+01, -0.3152159432874371e+02,
-     0.1631930543123136e+02, -0.6058818238834054e+01},
-};
-// Dense output: x(s) = (1 - s) x0 + s (x1 + (1 - s) (d2 + s d3)), d_r = sum_j dr_j u_j.
-constexpr double d2[5] = {0.1012623508344586e+02, -0.7487995877610167e+01, -0.3480091861555747e+02,
-                          -0.7992771707568823e+01, 0.1025137723295662e+01};
-constexpr double d3[5] = {-0.6762803392801253e+00, 0.6087714651680015e+01, 0.1643084320892478e+02,
-                          0.2476722511418386e+02, -0.6594389125716872e+01};
-}  // namespace rodas
-
-class Rodas4 final : public RosenbrockBase {
+/// A RODAS-type method from its tableau (RodasTableau, rodas_tableaux.cpp): stiffly accurate,
+/// so the solution is the last stage's argument plus its increment, and that increment is
+/// the error estimate; dense output from tableau.dense.
+class RodasStepper final : public RosenbrockBase {
  public:
-  using RosenbrockBase::RosenbrockBase;
-  std::string_view name() const override { return "rodas4"; }
-  int order() const override { return 4; }
-  int errorOrder() const override { return 3; }
+  RodasStepper(const RodasTableau& tableau, const RosenbrockOptions& options)
+      : RosenbrockBase(options), t_(tableau) {}
+  std::string_view name() const override { return t_.name; }
+  int order() const override { return t_.order; }
+  int errorOrder() const override { return t_.embeddedOrder; }
 
   void attempt(const OdeSystem& system, double t, std::span<const double> x, double h,
                std::span<double> xNew, std::span<double> error) override {
     requireStepSize(h);
     const std::size_t n = x.size();
-    requireSize(xNew.size(), n, "rodas4 attempt (xNew)");
-    requireSize(error.size(), n, "rodas4 attempt (error)");
-    resize(n, 6);
-    if (dense2_.size() != n) {
-      dense2_.resize(n);
-      dense3_.resize(n);
+    const auto stages = static_cast<std::size_t>(t_.stages);
+    requireSize(xNew.size(), n, "rodas attempt (xNew)");
+    requireSize(error.size(), n, "rodas attempt (error)");
+    resize(n, stages);
+    if (dense_.size() != t_.dense.size() * n) {
+      dense_.resize(t_.dense.size() * n);
       pendingX1_.resize(n);
     }
-    prepare(system, t, x, h, 1.0 / (rodas::gamma * h), 1.0);
+    prepare(system, t, x, h, 1.0 / (t_.gamma * h), 1.0);
     h_ = h;
-    for (std::size_t s = 0; s < 6; ++s) {
+    for (std::size_t s = 0; s < stages; ++s) {
       std::span<const double> argument = x;
       if (s > 0) {
         for (std::size_t i = 0; i < n; ++i) {
           double sum = x[i];
           for (std::size_t j = 0; j < s; ++j)
-            sum += rodas::a[s][j] * k(j)[i];
+            sum += t_.a[s][j] * k(j)[i];
           y_[i] = sum;
         }
         argument = y_;
-        evaluate(system, argument, t + rodas::alpha[s] * h, fy_);
+        evaluate(system, argument, t + t_.alpha[s] * h, fy_);
       }
       const std::span<const double> f = s == 0 ? std::span<const double>(f0_) : fy_;
       for (std::size_t i = 0; i < n; ++i) {
-        double sum = f[i] + rodas::gammaSum[s] * h * ft_[i];
+        double sum = f[i] + t_.gammaSum[s] * h * ft_[i];
         for (std::size_t j = 0; j < s; ++j)
-          sum += rodas::c[s][j] / h * k(j)[i];
+          sum += t_.c[s][j] / h * k(j)[i];
         rhs_[i] = sum;
       }
       solve(rhs_, k(s));
     }
-    // Stiffly accurate: x1 = y6 + u6, the embedded solution is y6, so the error is u6.
+    // Stiffly accurate: x1 = y_s + u_s, the embedded solution is y_s, so the error is u_s.
+    const auto last = k(stages - 1);
     for (std::size_t i = 0; i < n; ++i) {
-      xNew[i] = y_[i] + k(5)[i];
-      error[i] = k(5)[i];
+      xNew[i] = y_[i] + last[i];
+      error[i] = last[i];
     }
     std::copy(xNew.begin(), xNew.end(), pendingX1_.begin());
   }
 
   void accept(const OdeSystem&) override {
     const std::size_t n = x0_.size();
-    for (std::size_t i = 0; i < n; ++i) {
-      double s2 = 0, s3 = 0;
-      for (std::size_t j = 0; j < 5; ++j) {
-        s2 += rodas::d2[j] * k(j)[i];
-        s3 += rodas::d3[j] * k(j)[i];
+    const auto columns = static_cast<std::size_t>(t_.denseColumns);
+    for (std::size_t r = 0; r < t_.dense.size(); ++r) {
+      for (std::size_t i = 0; i < n; ++i) {
+        double sum = 0;
+        for (std::size_t j = 0; j < columns; ++j)
+          sum += t_.dense[r][j] * k(j)[i];
+        dense_[r * n + i] = sum;
       }
-      dense2_[i] = s2;
-      dense3_[i] = s3;
     }
     std::copy(pendingX1_.begin(), pendingX1_.end(), x1_.begin());
     accepted_ = true;
   }
 
+  /// x(s) = (1 - s) x0 + s (x1 + (1 - s) (d_1 + s (d_2 + s (...)))).
   void interpolate(double tau, std::span<double> out) const override {
-    if (!accepted_) throw std::logic_error("rodas4: interpolate before any accepted step");
+    if (!accepted_) {
+      throw std::logic_error(std::string(t_.name) + ": interpolate before any accepted step");
+    }
     const double s = (tau - t0_) / h_;
-    for (std::size_t i = 0; i < out.size(); ++i)
-      out[i] = (1 - s) * x0_[i] + s * (x1_[i] + (1 - s) * (dense2_[i] + s * dense3_[i]));
+    const std::size_t n = out.size(), rows = t_.dense.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      double inner = dense_[(rows - 1) * n + i];
+      for (std::size_t r = rows - 1; r-- > 0;)
+        inner = dense_[r * n + i] + s * inner;
+      out[i] = (1 - s) * x0_[i] + s * (x1_[i] + (1 - s) * inner);
+    }
   }
 
  private:
-  std::vector<double> dense2_, dense3_, pendingX1_;
+  const RodasTableau& t_;
+  std::vector<double> dense_, pendingX1_;
   bool accepted_ = false;
 };
 
@@ -344,9 +324,11 @@ class Rodas4 final : public RosenbrockBase {
 std::unique_ptr<ErrorControlledStepper> makeRosenbrockStepper(std::string_view name,
                                                               const RosenbrockOptions& options) {
   if (name == "rosenbrock23") return std::make_unique<Rosenbrock23>(options);
-  if (name == "rodas4") return std::make_unique<Rodas4>(options);
+  if (name == "rodas4" || name == "rodas5p") {
+    return std::make_unique<RodasStepper>(rodasTableau(name), options);
+  }
   throw std::invalid_argument("unknown Rosenbrock method '" + std::string(name) +
-                              "'; valid: rosenbrock23, rodas4");
+                              "'; valid: rosenbrock23, rodas4, rodas5p");
 }
 
 namespace detail {
@@ -371,7 +353,16 @@ void addRosenbrockSteppers(std::vector<StepperEntry>& registry) {
                        "L-stable, stiffly accurate: stiff problems at tight tolerances",
                        true, "", specs},
                       [read](const MethodOptions& given) {
-                        return std::make_unique<Rodas4>(read("rodas4", given));
+                        return std::make_unique<RodasStepper>(rodasTableau("rodas4"),
+                                                              read("rodas4", given));
+                      }});
+  registry.push_back({{"rodas5p", 5,
+                       "Rosenbrock Rodas5P (Steinebach 2023), order 5, embedded order 4, "
+                       "L-stable, stiffly accurate: stiff problems at 1e-8 ... 1e-2",
+                       true, "", specs},
+                      [read](const MethodOptions& given) {
+                        return std::make_unique<RodasStepper>(rodasTableau("rodas5p"),
+                                                              read("rodas5p", given));
                       }});
 }
 

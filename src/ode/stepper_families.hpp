@@ -26,7 +26,7 @@ void addSymplecticSteppers(std::vector<StepperEntry>& registry);
 /// backward_euler, implicit_midpoint, crank_nicolson, bdf2 (ImplicitOptions as options).
 void addImplicitSteppers(std::vector<StepperEntry>& registry);
 
-/// rosenbrock23 and rodas4.
+/// rosenbrock23, rodas4 and rodas5p.
 void addRosenbrockSteppers(std::vector<StepperEntry>& registry);
 
 /// baraff_witkin (mechanical systems only).

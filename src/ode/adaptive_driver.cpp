@@ -237,6 +237,7 @@ IntegrateResult AdaptiveRun::run(double t0, double t1) {
   }
   system_.getState(x_);
   stepper_.reset();
+  stepper_.setTolerances(o_.rtol, o_.atol, o_.atolPerComponent);
   if (output_.active()) {
     if (output_.everyStep()) output_.emit(t0, x_);
     while (output_.due(t0))

@@ -11,8 +11,11 @@
 
 namespace phase::detail {
 
-inline constexpr std::array<Choice<ControllerKind>, 3> kControllerKinds = {
-    {{"i", ControllerKind::i}, {"pi", ControllerKind::pi}, {"pid", ControllerKind::pid}}};
+inline constexpr std::array<Choice<ControllerKind>, 4> kControllerKinds = {
+    {{"i", ControllerKind::i},
+     {"pi", ControllerKind::pi},
+     {"pid", ControllerKind::pid},
+     {"gustafsson", ControllerKind::gustafsson}}};
 
 inline constexpr std::array<Choice<JacobianSource>, 4> kJacobianSources = {
     {{"automatic", JacobianSource::automatic},

@@ -55,6 +55,8 @@ void recordSolverWork(const Stepper& stepper, IntegrateStats& stats) {
     stats.jacobians = c.jacobians;
     stats.factorizations = c.factorizations;
     stats.linearIterations = c.linearIterations;
+    stats.newtonIterations = c.newtonIterations;
+    stats.convergenceFailures = c.convergenceFailures;
   }
 }
 

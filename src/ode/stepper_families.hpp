@@ -29,6 +29,9 @@ void addImplicitSteppers(std::vector<StepperEntry>& registry);
 /// rosenbrock23, rodas4 and rodas5p.
 void addRosenbrockSteppers(std::vector<StepperEntry>& registry);
 
+/// radau5 (RadauOptions as options).
+void addRadauSteppers(std::vector<StepperEntry>& registry);
+
 /// baraff_witkin (mechanical systems only).
 void addBaraffWitkinSteppers(std::vector<StepperEntry>& registry);
 

@@ -19,6 +19,7 @@ const std::vector<detail::StepperEntry>& registry() {
     detail::addSymplecticSteppers(all);
     detail::addImplicitSteppers(all);
     detail::addRosenbrockSteppers(all);
+    detail::addRadauSteppers(all);
     detail::addBaraffWitkinSteppers(all);
     // Every error-controlled method takes the controller's settings, its own as defaults.
     for (auto& e : all) {

@@ -35,6 +35,13 @@ class StepSizeController {
   const ControllerLimits& limits() const { return limits_; }
 
  protected:
+  /// The ratio of the step now being judged to the last accepted one, as implied by the
+  /// factors this controller returned since (the driver's cuts to hmax or t1 are not seen);
+  /// 0 before the first accepted step.
+  double stepRatio() const { return stepRatio_; }
+  /// A last say on an accepted step's factor, after the bounds. Default: none.
+  virtual double finalFactor(double factor) const { return factor; }
+
   /// The controller's own factor, before safety and bounds; err > 0. `previous` and
   /// `beforePrevious` are the error norms of the last two accepted steps (1 when unknown).
   virtual double rawFactor(double err, double previous, double beforePrevious, int q) const = 0;
@@ -42,6 +49,7 @@ class StepSizeController {
  private:
   ControllerLimits limits_;
   double previous_ = 1, beforePrevious_ = 1;
+  double stepRatio_ = 0;
   bool justRejected_ = false;
 };
 
@@ -83,7 +91,20 @@ class PIDController final : public StepSizeController {
   double b1_, b2_, b3_;
 };
 
-enum class ControllerKind { i, pi, pid };
+/// Gustafsson's predictive controller as in Hairer's RADAU5 (HNW II, section IV.8):
+/// min(err^(-1/k), (h_n / h_{n-1}) (err_{n-1} / err_n)^(1/k) err_n^(-1/k)), k = q + 1,
+/// err_{n-1} floored at 1e-2; a proposed growth by a factor in [1, 1.2] keeps the step as it
+/// is (so that the method may keep its factorised matrices).
+class GustafssonController final : public StepSizeController {
+ public:
+  using StepSizeController::StepSizeController;
+
+ protected:
+  double rawFactor(double err, double previous, double, int q) const override;
+  double finalFactor(double factor) const override;
+};
+
+enum class ControllerKind { i, pi, pid, gustafsson };
 
 /// A complete controller choice: its kind, its coefficient and its limits. Each method carries
 /// the one its authors' code uses (ButcherTableau::controller); IntegrateOptions can override

@@ -37,6 +37,15 @@ class ErrorControlledStepper : public Stepper {
   }
   void setController(const ControllerSettings& settings) { controller_ = settings; }
 
+  /// The run's tolerances, given once by integrate() before the first attempt (atol empty:
+  /// `atolScalar` for every component). For a method whose own iterations need them (radau5's
+  /// Newton tolerance and weights); the default ignores them.
+  virtual void setTolerances(double rtol, double atolScalar, std::span<const double> atol) {
+    (void)rtol;
+    (void)atolScalar;
+    (void)atol;
+  }
+
   /// One trial step of size h from state x at time t: writes the candidate state at t + h to
   /// xNew and the local error estimate (solution minus embedded solution) to error. Only
   /// evaluates `system`; changes neither x nor the system. Nothing is kept until accept().

@@ -29,10 +29,12 @@ class NewtonFailure : public StepFailure {
 
 /// Work counters of methods that use Jacobians and linear systems.
 struct SolverCounters {
-  std::uint64_t jacobians = 0;         ///< Jacobian evaluations (analytic or differences)
-  std::uint64_t factorizations = 0;    ///< iteration matrices factorised (or prepared, for CG)
-  std::uint64_t linearSolves = 0;      ///< linear solves
-  std::uint64_t linearIterations = 0;  ///< CG iterations (one per solve for a direct solver)
+  std::uint64_t jacobians = 0;            ///< Jacobian evaluations (analytic or differences)
+  std::uint64_t factorizations = 0;       ///< iteration matrices factorised (or prepared, for CG)
+  std::uint64_t linearSolves = 0;         ///< linear solves
+  std::uint64_t linearIterations = 0;     ///< CG iterations (one per solve for a direct solver)
+  std::uint64_t newtonIterations = 0;     ///< Newton iterations (methods that count them)
+  std::uint64_t convergenceFailures = 0;  ///< attempts whose Newton iteration failed
 };
 
 /// Implemented by every stepper that has SolverCounters.

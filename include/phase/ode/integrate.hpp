@@ -126,6 +126,9 @@ struct IntegrateStats {
   std::uint64_t jacobians = 0;
   std::uint64_t factorizations = 0;
   std::uint64_t linearIterations = 0;
+  /// Newton iterations, and attempts whose Newton iteration did not converge (radau5).
+  std::uint64_t newtonIterations = 0;
+  std::uint64_t convergenceFailures = 0;
 };
 
 struct IntegrateResult {

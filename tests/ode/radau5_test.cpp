@@ -181,5 +181,15 @@ TEST(Radau5, StiffReferenceProblemsWithAnalyticAndDifferenceJacobians) {
   }
 }
 
+// The table of docs/stiff.md (run with --gtest_also_run_disabled_tests; wall times depend on
+// the machine). Analytic Jacobians.
+TEST(Radau5, DISABLED_PrintsTheDocsTable) {
+  for (const auto& problem : test::stiffProblemNames())
+    for (double rtol : {1e-4, 1e-6, 1e-8, 1e-10})
+      for (const std::string method : {"radau5", "rodas5p", "rodas4"})
+        test::printStiffRun(problem, method, rtol,
+                            test::runStiffProblem(problem, method, rtol, true));
+}
+
 }  // namespace
 }  // namespace phase

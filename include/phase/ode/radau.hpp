@@ -6,7 +6,7 @@
 ///   - simplified Newton on the stage system transformed by the eigenvectors of A^-1: one real
 ///     n x n matrix (gamma/h I - J) and one complex one ((alpha - i beta)/h I - J) per
 ///     factorisation, J kept over many steps (re-evaluated only after a step whose Newton
-///     iteration contracted by less than `jacobianReuse`, or when a step failed);
+///     contraction rate exceeded `jacobianReuse`, or when a step failed);
 ///   - its own error estimate of order 3, filtered by (gamma/h I - J)^-1, filtered once more
 ///     on the first step and after a rejection;
 ///   - dense output from the collocation polynomial;

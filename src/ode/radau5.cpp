@@ -109,10 +109,22 @@ class Radau5 final : public ErrorControlledStepper, public CountsSolverWork {
   }
   const SolverCounters& solverCounters() const override { return matrix_.counters(); }
 
+  /// RADAU5 works with rtol' = 0.1 rtol^(2/3) and atol' = atol rtol' / rtol: its error
+  /// estimate is of order 3 for a method of order 5, and it overestimates the error of the
+  /// step by about that much (HNW II, section IV.8). The driver's scale is the user's; the
+  /// norm is rescaled in errorNorm().
   void setTolerances(double rtol, double atol, std::span<const double> perComponent) override {
-    adaptive_.rtol = rtol;
-    adaptive_.atol = atol;
+    const double inner = 0.1 * std::pow(rtol, 2.0 / 3.0);
+    normFactor_ = rtol / inner;
+    adaptive_.rtol = inner;
+    adaptive_.atol = atol / normFactor_;
     adaptive_.perComponent.assign(perComponent.begin(), perComponent.end());
+    for (double& a : adaptive_.perComponent)
+      a /= normFactor_;
+  }
+  double errorNorm(std::span<const double> error, std::span<const double> scale) const override {
+    // scale_i = atol_i + rtol max(...) times rtol' / rtol is RADAU5's own.
+    return ErrorControlledStepper::errorNorm(error, scale) * normFactor_;
   }
 
   void reset() override {
@@ -405,6 +417,7 @@ class Radau5 final : public ErrorControlledStepper, public CountsSolverWork {
   detail::IterationMatrix matrix_;
   detail::ComplexIterationMatrix complex_;
   Tolerances adaptive_, fixed_;
+  double normFactor_ = 1;  // rtol / rtol' (see setTolerances)
   const Tolerances* tolerances_ = &adaptive_;
   std::size_t n_ = static_cast<std::size_t>(-1);
   // The attempt's data: start, stage increments Z (3 blocks of n) and their transform W.

@@ -12,8 +12,10 @@
 ///   - dense output from the collocation polynomial;
 ///   - Gustafsson's predictive step control (ControllerKind::gustafsson), RADAU5's limits.
 /// A Newton iteration that does not converge throws NewtonFailure; the driver retries with a
-/// smaller step. Unlike RADAU5 the tolerances are used as given (as SciPy's Radau does), not
-/// mapped to 0.1 rtol^(2/3).
+/// smaller step. As RADAU5 does, the method works internally with rtol' = 0.1 rtol^(2/3) and
+/// atol' = atol rtol'/rtol (its order-3 estimate overstates the order-5 step's error), so the
+/// error reached is near rtol rather than far below it; fixed steps (step()) iterate Newton to
+/// rtol 1e-10, atol 1e-12.
 
 #include <memory>
 #include <string_view>

@@ -18,6 +18,7 @@
 #include "phase/ode/method_options.hpp"
 #include "phase/ode/number_format.hpp"
 #include "phase/ode/ode_system.hpp"
+#include "phase/ode/radau.hpp"
 #include "phase/ode/rosenbrock.hpp"
 #include "phase/ode/second_order_system.hpp"
 #include "phase/ode/stepper.hpp"

@@ -11,6 +11,7 @@
 #include "phase/ode/integrate.hpp"
 #include "phase/ode/radau.hpp"
 #include "stiff_runs.hpp"
+#include "support/reference.hpp"
 
 namespace phase {
 namespace {
@@ -179,6 +180,33 @@ TEST(Radau5, StiffReferenceProblemsWithAnalyticAndDifferenceJacobians) {
           << problem << " rtol " << rtol;
     }
   }
+}
+
+TEST(Radau5, SparseLUGivesTheDenseRun) {
+  // HIRES with both matrices factorised by sparse LU (the complex one included) takes the
+  // steps of the dense run and reaches its error.
+  const std::vector<double> reference = test::referenceArray({"hires", "y_end"});
+  std::vector<IntegrateResult> runs;
+  std::vector<double> errors;
+  for (const char* kind : {"dense_lu", "sparse_lu"}) {
+    auto system = test::hiresWithJacobian();
+    auto stepper = makeStepper("radau5", MethodOptions{}.set("linear_solver", kind));
+    IntegrateOptions options;
+    options.rtol = 1e-6;
+    options.atolPerComponent.assign(8, 1e-10);
+    runs.push_back(integrate(system, *stepper, 0.0, 321.8122, options));
+    ASSERT_TRUE(runs.back().ok()) << kind << ": " << runs.back().message;
+    std::vector<double> y(8);
+    system.getState(y);
+    double worst = 0;
+    for (std::size_t i = 0; i < 8; ++i)
+      worst = std::max(worst, std::abs(y[i] - reference[i]) / reference[i]);
+    errors.push_back(worst);
+  }
+  EXPECT_NEAR(static_cast<double>(runs[1].stats.steps), static_cast<double>(runs[0].stats.steps),
+              0.02 * static_cast<double>(runs[0].stats.steps));
+  EXPECT_LT(errors[1], 2 * errors[0] + 1e-12);
+  EXPECT_LT(errors[1], 100 * 1e-6);
 }
 
 // The table of docs/stiff.md (run with --gtest_also_run_disabled_tests; wall times depend on

@@ -77,6 +77,8 @@ Sparse withDiagonal(const Sparse& pattern) {
 void JacobianEvaluator::Impl::setUp(const OdeSystem& sys) {
   system = &sys;
   n = sys.dimension();
+  // setScale's copy must not allocate on a later step (the first Jacobian may be unweighted).
+  weights.reserve(n);
   provider = dynamic_cast<const JacobianProvider*>(&sys);
   mechanical = dynamic_cast<const MechanicalSystem*>(&sys);
   fromProvider = false;

@@ -51,9 +51,9 @@ double observedOrder(double (*error)(const std::string&, double), const std::str
 /// steps so that both errors stay well above rounding (1e-16 per step).
 double stepFor(const StepperInfo& info, double base) {
   if (info.order <= 4) return base;
-  // rodas5p on these linear problems: about 6 at 10x the base step, 4 at 5x (rounding, its
-  // coefficients reach 112 / h), so it is measured at 10x and only held to at least 5 (its
-  // order on nonlinear problems is checked in tests/ode/rodas5p_test.cpp).
+  // rodas5p is of order 6 on linear problems (its stability function matches e^z to z^6:
+  // b (alpha + Gamma)^5 1 = 1/720 holds), so its errors reach rounding (its coefficients
+  // reach 112 / h) at 5x the base step: measured at 10x, against order 6.
   if (info.name == "rodas5p") return 10 * base;
   return info.order <= 5 ? 5 * base : 40 * base;
 }
@@ -66,11 +66,8 @@ double marginFor(int order) {
 }
 
 void expectOrder(double p, const StepperInfo& info) {
-  if (info.name == "rodas5p") {
-    EXPECT_GT(p, info.order - marginFor(info.order)) << info.name;
-  } else {
-    EXPECT_NEAR(p, info.order, marginFor(info.order)) << info.name;
-  }
+  const int order = info.name == "rodas5p" ? 6 : info.order;  // see stepFor
+  EXPECT_NEAR(p, order, marginFor(order)) << info.name;
 }
 
 TEST(Convergence, EveryStepperOnTheCircle) {

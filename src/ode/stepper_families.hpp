@@ -26,8 +26,11 @@ void addSymplecticSteppers(std::vector<StepperEntry>& registry);
 /// backward_euler, implicit_midpoint, crank_nicolson, bdf2 (ImplicitOptions as options).
 void addImplicitSteppers(std::vector<StepperEntry>& registry);
 
-/// rosenbrock23 and rodas4.
+/// rosenbrock23, rodas4 and rodas5p.
 void addRosenbrockSteppers(std::vector<StepperEntry>& registry);
+
+/// radau5 (RadauOptions as options).
+void addRadauSteppers(std::vector<StepperEntry>& registry);
 
 /// bdf (variable order 1-5, variable step).
 void addBdfSteppers(std::vector<StepperEntry>& registry);

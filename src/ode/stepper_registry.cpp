@@ -20,6 +20,7 @@ const std::vector<detail::StepperEntry>& registry() {
     detail::addImplicitSteppers(all);
     detail::addRosenbrockSteppers(all);
     detail::addBdfSteppers(all);
+    detail::addRadauSteppers(all);
     detail::addBaraffWitkinSteppers(all);
     detail::addAutoSteppers(all);
     // Every error-controlled method takes the controller's settings, its own as defaults.

@@ -49,9 +49,13 @@ double observedOrder(double (*error)(const std::string&, double), const std::str
 
 /// The coarser of the two steps: `base` for methods up to order 4; higher orders need larger
 /// steps so that both errors stay well above rounding (1e-16 per step).
-double stepFor(int order, double base) {
-  if (order <= 4) return base;
-  return order <= 5 ? 5 * base : 40 * base;
+double stepFor(const StepperInfo& info, double base) {
+  if (info.order <= 4) return base;
+  // rodas5p is of order 6 on linear problems (its stability function matches e^z to z^6:
+  // b (alpha + Gamma)^5 1 = 1/720 holds), so its errors reach rounding (its coefficients
+  // reach 112 / h) at 5x the base step: measured at 10x, against order 6.
+  if (info.name == "rodas5p") return 10 * base;
+  return info.order <= 5 ? 5 * base : 40 * base;
 }
 
 /// Within 0.15 of the order, except order 9 (vern9): its rate settles from above and meets
@@ -68,20 +72,25 @@ bool variableOrder(const StepperInfo& info) {
   return info.name == "bdf";
 }
 
+void expectOrder(double p, const StepperInfo& info) {
+  const int order = info.name == "rodas5p" ? 6 : info.order;  // see stepFor
+  EXPECT_NEAR(p, order, marginFor(order)) << info.name;
+}
+
 TEST(Convergence, EveryStepperOnTheCircle) {
   for (const auto& info : stepperInfos()) {
     if (!info.needs.empty()) continue;  // the circle is first-order only
     if (variableOrder(info)) continue;
-    const double p = observedOrder(circleError, info.name, stepFor(info.order, 0.01));
-    EXPECT_NEAR(p, info.order, marginFor(info.order)) << info.name;
+    const double p = observedOrder(circleError, info.name, stepFor(info, 0.01));
+    expectOrder(p, info);
   }
 }
 
 TEST(Convergence, EveryStepperOnAParticleOscillator) {
   for (const auto& info : stepperInfos()) {
     if (variableOrder(info)) continue;
-    const double p = observedOrder(oscillatorError, info.name, stepFor(info.order, 0.005));
-    EXPECT_NEAR(p, info.order, marginFor(info.order)) << info.name;
+    const double p = observedOrder(oscillatorError, info.name, stepFor(info, 0.005));
+    expectOrder(p, info);
   }
 }
 

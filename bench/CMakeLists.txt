@@ -18,6 +18,10 @@ target_compile_definitions(phase_bench_work_precision PRIVATE
 add_executable(phase_bench_cloth cloth_bench.cpp)
 target_link_libraries(phase_bench_cloth PRIVATE phase::phase fmt::fmt phase_options)
 
+# The cloth strain limit: stretch without and with it, and its cost per step (docs/cloth.md).
+add_executable(phase_bench_strain_limit strain_limit_bench.cpp)
+target_link_libraries(phase_bench_strain_limit PRIVATE phase::phase fmt::fmt phase_options)
+
 # Stiff problems against SUNDIALS CVODE (linked here only, never into the library), and the
 # Baraff-Witkin cloth step. Uses the test-local step loop and problems under tests/.
 find_package(SUNDIALS REQUIRED CONFIG PATHS /usr/lib/x86_64-linux-gnu/cmake/sundials)

@@ -110,7 +110,7 @@ int runCommand(const SimulationSettings& settings, std::ostream& out,
   if (npz) npz->commit();
 
   const SceneSettings& s = scene.settings;
-  // Scenes with colliders or emitters run every method at a fixed step (run_scene.hpp).
+  // Scenes with colliders, emitters or cloth run every method at a fixed step (run_scene.hpp).
   const std::string stepping = isAdaptive(s.integrator) && !scene.actsBetweenSteps()
                                    ? fmt::format("adaptive, rtol = {}, atol = {}", s.rtol, s.atol)
                                    : fmt::format("dt = {} s", s.dt);
@@ -132,6 +132,15 @@ int runCommand(const SimulationSettings& settings, std::ostream& out,
   if (result.scene.contacts + result.scene.born + result.scene.expired > 0) {
     fmt::print(out, "  contacts {}, particles born {}, expired {}\n", result.scene.contacts,
                result.scene.born, result.scene.expired);
+  }
+  if (result.scene.strainSweeps > 0) {
+    const auto steps = std::max<std::uint64_t>(result.stats.steps, 1);
+    fmt::print(out,
+               "  strain limit: {} corrections, {:.3g} sweeps per step, {} steps left above "
+               "tolerance\n",
+               result.scene.strainCorrections,
+               static_cast<double>(result.scene.strainSweeps) / static_cast<double>(steps),
+               result.scene.strainUnconverged);
   }
   fmt::print(out, "  energy {:.9g} J at the start, {:.9g} J at the end (change {:.3g} J)\n",
              first.total(), last.total(), last.total() - first.total());

@@ -94,6 +94,7 @@ py::object runOne(Scene& scene, std::optional<double> duration, std::optional<do
   out["evaluations"] = r.stats.evaluations;
   out["contacts"] = r.scene.contacts;
   out["born"] = r.scene.born;
+  out["strain_corrections"] = r.scene.strainCorrections;
   return out;
 }
 

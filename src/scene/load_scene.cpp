@@ -169,6 +169,7 @@ void readCloth(TableReader& r, ParticleSystem& system) {
   o.structural = readFamily(r, "structural", o.structural);
   o.shear = readFamily(r, "shear", o.shear);
   o.flex = readFamily(r, "flex", o.flex);
+  o.maxStretch = r.number("max_stretch", o.maxStretch, Range::positive);
   o.origin = r.vector("origin", o.origin);
   o.orientation = r.text("orientation", o.orientation);
   if (o.orientation != "vertical" && o.orientation != "horizontal") {

@@ -12,8 +12,12 @@ SceneRunStats actBetweenSteps(Scene& scene, double t0, double t1) {
   SceneRunStats acted;
   ParticleSystem* particles = scene.particles;
   if (particles == nullptr) return acted;  // a system without particles: nothing can act
-  // Collisions, then births and deaths.
+  // Collisions, the strain limit, then births and deaths.
   acted.contacts = scene.colliders.resolve(*particles, t1);
+  const StrainLimitStats limited = particles->limitStrain();
+  acted.strainCorrections = limited.corrections;
+  acted.strainSweeps = limited.sweeps;
+  acted.strainUnconverged = limited.unconverged;
   for (Emitter& emitter : scene.emitters)
     acted.born += emitter.emit(*particles, t0, t1);
   acted.expired = particles->removeExpired(t1);
@@ -65,9 +69,7 @@ SceneRunResult runScene(Scene& scene, const FrameObserver& frame, const StepObse
     options.stepsEndOnOutputTimes = true;
     options.betweenSteps = [&](double t0, double t1) {
       const SceneRunStats acted = actBetweenSteps(scene, t0, t1);
-      result.scene.contacts += acted.contacts;
-      result.scene.born += acted.born;
-      result.scene.expired += acted.expired;
+      result.scene += acted;
       if (afterStep) afterStep(t1);
       return acted.acted();
     };

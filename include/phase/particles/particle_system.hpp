@@ -27,6 +27,7 @@
 #include "phase/particles/force.hpp"
 #include "phase/particles/particle_state.hpp"
 #include "phase/particles/physical_system.hpp"
+#include "phase/particles/strain_limit.hpp"
 
 namespace phase {
 
@@ -108,6 +109,15 @@ class ParticleSystem : public PhysicalSystem, public MechanicalSystem, public Ja
   /// surface with their uv, and the triangle ranges follow the triangles that remain.
   const std::vector<Surface>& surfaces() const { return surfaces_; }
 
+  /// The links whose stretch is limited between steps (a cloth's structural and shear
+  /// springs); removing particles drops and renumbers them too.
+  StrainLimiter& strainLimiter() { return strainLimiter_; }
+  const StrainLimiter& strainLimiter() const { return strainLimiter_; }
+  /// Applies the strain limiter to the current state (pinned particles as infinite mass).
+  StrainLimitStats limitStrain() {
+    return strainLimiter_.apply(state_, mass_, inverseMass_, pinned_);
+  }
+
   /// When an emitter made particle i (Particle::bornAt), NaN for one that was not emitted.
   double bornAt(std::size_t i) const { return bornAt_[i]; }
 
@@ -163,6 +173,7 @@ class ParticleSystem : public PhysicalSystem, public MechanicalSystem, public Ja
   std::vector<Triangle> triangles_;
   std::vector<Surface> surfaces_;
   std::vector<std::unique_ptr<Force>> forces_;
+  StrainLimiter strainLimiter_;
 };
 
 }  // namespace phase

@@ -4,9 +4,10 @@
 ///
 /// Every scene goes through phase::integrate. Where nothing acts between steps, frames are
 /// interpolated and an adaptive method runs at the scene's rtol/atol, ignoring dt. A scene with
-/// colliders or emitters passes actBetweenSteps as integrate's between-steps hook: after each
-/// step the colliders push particles back out and respond, emitters add particles and expired
-/// ones are removed; the step is rounded down so that a whole number of steps fills each frame,
+/// colliders, emitters or cloth (its strain limit) passes actBetweenSteps as integrate's
+/// between-steps hook: after each step the colliders push particles back out and respond, the
+/// strain limiter shortens overstretched cloth springs, emitters add particles and expired ones
+/// are removed; the step is rounded down so that a whole number of steps fills each frame,
 /// and the method runs at that fixed step (an adaptive method too).
 
 #include <functional>
@@ -29,8 +30,22 @@ struct SceneRunStats {
   std::uint64_t contacts = 0;  ///< collider contacts resolved
   std::uint64_t born = 0;      ///< particles emitted
   std::uint64_t expired = 0;   ///< particles removed at the end of their lifetime
+  /// The cloth strain limiter: links shortened, sweeps over the links, and steps after which
+  /// it stopped at its sweep limit with a link still past its limit (see StrainLimiter).
+  std::uint64_t strainCorrections = 0;
+  std::uint64_t strainSweeps = 0;
+  std::uint64_t strainUnconverged = 0;
   /// Anything acted (the state changed from outside the method).
-  bool acted() const { return contacts + born + expired > 0; }
+  bool acted() const { return contacts + born + expired + strainCorrections > 0; }
+  SceneRunStats& operator+=(const SceneRunStats& o) {
+    contacts += o.contacts;
+    born += o.born;
+    expired += o.expired;
+    strainCorrections += o.strainCorrections;
+    strainSweeps += o.strainSweeps;
+    strainUnconverged += o.strainUnconverged;
+    return *this;
+  }
 };
 
 struct SceneRunResult : IntegrateResult {
@@ -46,8 +61,9 @@ struct SceneStep {
 };
 
 /// What acts on a scene between the steps t0 -> t1 and the next: the colliders push particles
-/// back out at t1, the emitters add those born in (t0, t1], and particles that expired by t1
-/// are removed. runScene and the viewer pass it to integrate() as the between-steps hook.
+/// back out at t1, the cloth strain limiter shortens overstretched springs, the emitters add
+/// those born in (t0, t1], and particles that expired by t1 are removed. runScene and the viewer
+/// pass it to integrate() as the between-steps hook.
 SceneRunStats actBetweenSteps(Scene& scene, double t0, double t1);
 
 /// One step by hand: `stepper` advances `scene.system` from t0 to t1, then, if the state is

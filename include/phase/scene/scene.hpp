@@ -96,8 +96,12 @@ struct Scene {
   /// The scene file's [camera], if it has one.
   std::optional<SceneCamera> camera;
 
-  /// True when something acts between steps, so the run goes step by step.
-  bool actsBetweenSteps() const { return !colliders.empty() || !emitters.empty(); }
+  /// True when something acts between steps (colliders, emitters, a cloth's strain limit), so
+  /// the run goes step by step.
+  bool actsBetweenSteps() const {
+    return !colliders.empty() || !emitters.empty() ||
+           (particles != nullptr && !particles->strainLimiter().empty());
+  }
 };
 
 }  // namespace phase

@@ -41,6 +41,7 @@ std::size_t addCloth(ParticleSystem& system, const ClothOptions& o) {
   check(o.width > 0 && o.height > 0 && std::isfinite(o.width) && std::isfinite(o.height),
         "width and height must be positive");
   check(o.mass > 0 && std::isfinite(o.mass), "mass must be positive");
+  check(o.maxStretch > 0 && std::isfinite(o.maxStretch), "max_stretch must be positive");
   check(o.orientation == "vertical" || o.orientation == "horizontal",
         "orientation must be \"vertical\" or \"horizontal\", got \"" + o.orientation + "\"");
   const std::string name = !o.name.empty() ? o.name
@@ -73,22 +74,28 @@ std::size_t addCloth(ParticleSystem& system, const ClothOptions& o) {
     }
   }
 
+  std::vector<std::uint32_t> members(count);
+  for (std::size_t k = 0; k < count; ++k)
+    members[k] = static_cast<std::uint32_t>(first + k);
+  StrainLimiter& limiter = system.strainLimiter();
+  limiter.beginGroup(std::move(members));
   auto springs = std::make_unique<Springs>();
-  auto link = [&](int r0, int c0, int r1, int c1, const SpringFamily& family) {
+  auto link = [&](int r0, int c0, int r1, int c1, const SpringFamily& family, bool limited) {
     if (r1 < 0 || r1 >= o.rows || c1 < 0 || c1 >= o.columns) return;
     const auto i = static_cast<std::uint32_t>(first + clothIndex(o, r0, c0));
     const auto j = static_cast<std::uint32_t>(first + clothIndex(o, r1, c1));
     const double rest = std::hypot((c1 - c0) * dx, (r1 - r0) * dy);
     springs->add({i, j, family.stiffness, family.damping, rest});
+    if (limited) limiter.addLink(i, j, rest, o.maxStretch);
   };
   for (int r = 0; r < o.rows; ++r) {
     for (int c = 0; c < o.columns; ++c) {
-      link(r, c, r, c + 1, o.structural);
-      link(r, c, r + 1, c, o.structural);
-      link(r, c, r + 1, c + 1, o.shear);
-      link(r, c, r + 1, c - 1, o.shear);
-      link(r, c, r, c + 2, o.flex);
-      link(r, c, r + 2, c, o.flex);
+      link(r, c, r, c + 1, o.structural, true);
+      link(r, c, r + 1, c, o.structural, true);
+      link(r, c, r + 1, c + 1, o.shear, true);
+      link(r, c, r + 1, c - 1, o.shear, true);
+      link(r, c, r, c + 2, o.flex, false);
+      link(r, c, r + 2, c, o.flex, false);
     }
   }
   system.addForce(std::move(springs));

@@ -26,6 +26,10 @@ struct ClothOptions {
   SpringFamily structural{400, 0.2};
   SpringFamily shear{100, 0.1};
   SpringFamily flex{20, 0.02};
+  /// The structural and shear springs are never longer than (1 + maxStretch) times their rest
+  /// length after a step (ParticleSystem::strainLimiter); > 0. Flex springs follow: each is at
+  /// most two structural springs long.
+  double maxStretch = 0.1;
   Vec3 origin = Vec3::Zero();  ///< m, position of the first particle (row 0, column 0)
   /// "vertical": rows go down -y from the origin (a hanging flag); "horizontal": rows go along
   /// +z (a sheet lying flat, to drop on something).
@@ -46,7 +50,8 @@ inline std::size_t clothIndex(const ClothOptions& o, int row, int column) {
 /// Grid indices of a named pin set; throws std::invalid_argument naming the valid sets.
 std::vector<std::size_t> clothPinSet(const ClothOptions& options);
 
-/// Adds the cloth's particles, springs (one Springs force), triangles and its Surface (uv of
+/// Adds the cloth's particles, springs (one Springs force), strain-limited links (a group of
+/// the system's StrainLimiter), triangles and its Surface (uv of
 /// the particle at (row, column): (column / (columns - 1), row / (rows - 1))) to `system` and
 /// returns the index of its first particle. Throws std::invalid_argument for values out of
 /// range (the message names the field).

@@ -1,0 +1,135 @@
+// The cloth strain limit in scenes: `max_stretch` is read and checked like every key, and no
+// spring of any shipped cloth scene is ever longer than (1 + max_stretch) times its rest length
+// by more than 0.5 % of it, after any step, with each of a representative set of integrators.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "phase/particles/forces/springs.hpp"
+#include "phase/scene/load_scene.hpp"
+#include "phase/scene/run_scene.hpp"
+#include "phase/scene/scene_error.hpp"
+
+namespace phase {
+namespace {
+
+std::string clothScene(const std::string& extra) {
+  return "[[cloth]]\ncolumns = 4\nrows = 3\n" + extra + "\n";
+}
+
+TEST(MaxStretch, DefaultsToTenPercentOnStructuralAndShearSprings) {
+  const Scene scene = parseScene(clothScene(""), "cloth.toml");
+  const auto& links = scene.particles->strainLimiter().links();
+  // structural 3 * 3 + 4 * 2 = 17, shear 2 * 3 * 2 = 12; flex springs are not limited.
+  ASSERT_EQ(links.size(), 29u);
+  for (const auto& link : links)
+    EXPECT_NEAR(link.maxLength, 1.1 * link.restLength, 1e-15);
+  EXPECT_TRUE(scene.actsBetweenSteps());
+}
+
+TEST(MaxStretch, TakesTheSceneValue) {
+  const Scene scene = parseScene(clothScene("max_stretch = 0.02"), "cloth.toml");
+  for (const auto& link : scene.particles->strainLimiter().links())
+    EXPECT_NEAR(link.maxLength, 1.02 * link.restLength, 1e-15);
+}
+
+TEST(MaxStretch, ZeroNegativeOrNotANumberIsALocatedError) {
+  for (const std::string value : {"0", "-0.1", "\"ten\"", "[0.1]", "true"}) {
+    SCOPED_TRACE(value);
+    try {
+      (void)parseScene(clothScene("max_stretch = " + value), "cloth.toml");
+      FAIL() << "accepted max_stretch = " << value;
+    } catch (const SceneError& e) {
+      const std::string message = e.what();
+      EXPECT_NE(message.find("cloth.toml:4:"), std::string::npos) << message;
+      EXPECT_NE(message.find("max_stretch"), std::string::npos) << message;
+    }
+  }
+}
+
+/// Largest (length - (1 + max_stretch) rest) / rest over every spring of the scene's cloth:
+/// flex springs too, which the bound reaches through the structural ones.
+double worstExcess(const ParticleSystem& system, double maxStretch) {
+  const ParticleState state(system.state(), system.masses());
+  double worst = -1;
+  for (const auto& force : system.forces()) {
+    const auto* springs = dynamic_cast<const Springs*>(force.get());
+    if (!springs) continue;
+    for (const Spring& s : springs->springs()) {
+      const double length = (state.position(s.i) - state.position(s.j)).norm();
+      worst = std::max(worst, (length - (1 + maxStretch) * s.restLength) / s.restLength);
+    }
+  }
+  return worst;
+}
+
+std::vector<std::filesystem::path> shippedClothScenes() {
+  std::vector<std::filesystem::path> files;
+  for (const auto& entry : std::filesystem::directory_iterator(PHASE_SCENES_DIR)) {
+    if (entry.path().extension() != ".toml") continue;
+    std::ifstream in(entry.path());
+    std::stringstream text;
+    text << in.rdbuf();
+    if (text.str().find("[[cloth]]") != std::string::npos) files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+struct Method {
+  std::string name;
+  double dt;        ///< 0: the scene's own
+  double duration;  ///< s, at most the scene's
+};
+
+class ShippedClothScenes : public testing::TestWithParam<Method> {};
+
+TEST_P(ShippedClothScenes, NoSpringIsEverPastTheStretchLimit) {
+  const Method& method = GetParam();
+  const auto files = shippedClothScenes();
+  ASSERT_GE(files.size(), 4u);  // cloth-on-sphere, flag, flag-large, swinging-ball
+  for (const auto& file : files) {
+    SCOPED_TRACE(file.filename().string());
+    Scene scene = loadScene(file);
+    const std::size_t particles = scene.particles->particleCount();
+    // The 100 x 100 flag is an implicit method's scene (an explicit one needs 60 times the
+    // steps): there only baraff_witkin, its own method, for the first half second.
+    const bool large = particles > 2000;
+    if (large && method.name != scene.settings.integrator) continue;
+    SettingsOverrides overrides;
+    overrides.integrator = method.name;
+    if (method.dt > 0) overrides.dt = method.dt;
+    // The first second or so: the drop onto the ball, the ball's swing into the curtain, the
+    // flag's first gusts. The test runs under the sanitizers too, ~5 times slower.
+    overrides.duration = std::min(scene.settings.duration, large ? 0.5 : method.duration);
+    applyOverrides(scene.settings, overrides);
+    const double maxStretch = scene.particles->strainLimiter().links().front().maxLength /
+                                  scene.particles->strainLimiter().links().front().restLength -
+                              1;
+    double worst = -1;
+    std::uint64_t steps = 0;
+    const SceneRunResult r = runScene(
+        scene, [](double, std::span<const double>) {},
+        [&](double) {
+          ++steps;
+          worst = std::max(worst, worstExcess(*scene.particles, maxStretch));
+        });
+    ASSERT_TRUE(r.ok()) << r.message;
+    EXPECT_GT(steps, 0u);
+    EXPECT_GT(r.scene.strainCorrections, 0u);  // it had work to do
+    EXPECT_LE(worst, 0.005) << "a spring was " << 100 * worst << " % of rest past the limit";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Methods, ShippedClothScenes,
+                         testing::Values(Method{"rk4", 0}, Method{"dopri5", 0}, Method{"verlet", 0},
+                                         Method{"backward_euler", 1.0 / 60},
+                                         Method{"baraff_witkin", 1.0 / 60}),
+                         [](const testing::TestParamInfo<Method>& info) {
+                           return info.param.name;
+                         });
+
+}  // namespace
+}  // namespace phase

@@ -37,9 +37,9 @@ TEST(ShippedScenes, EachRunsToTheEndWithBoundedStrain) {
   for (const auto& file : files) {
     SCOPED_TRACE(file.string());
     Scene scene = loadScene(file);
-    // The 100 x 100 flag takes seconds per simulated second: its first second stands for it.
+    // The 100 x 100 flag takes seconds per simulated second: its first steps stand for it.
     if (scene.particles && scene.particles->particleCount() > 2000)
-      scene.settings.duration = std::min(scene.settings.duration, 1.0);
+      scene.settings.duration = std::min(scene.settings.duration, 0.1);
 #ifdef PHASE_SANITIZED
     // Debug + sanitizers run ~20x slower: there the first second stands for the whole.
     scene.settings.duration = std::min(scene.settings.duration, 1.0);

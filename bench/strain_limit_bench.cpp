@@ -141,8 +141,8 @@ int main(int argc, char** argv) {
   }
   for (const char* file : {"swinging-ball", "flag", "cloth-on-sphere"}) {
     const std::string text = withoutSimulation(scenes + "/" + file + ".toml");
-    cases.push_back({file, text, "rk4", 1e-3, 4.0});
-    cases.push_back({file, text, "baraff_witkin", 1.0 / 60, 4.0});
+    cases.push_back({file, text, "rk4", 1e-3, 2.0});
+    cases.push_back({file, text, "baraff_witkin", 1.0 / 60, 2.0});
   }
   fmt::print(
       "| scene | method, h | max stretch without limit | with max_stretch = 0.1 | "

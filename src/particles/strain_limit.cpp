@@ -113,7 +113,7 @@ StrainLimitStats StrainLimiter::apply(std::span<double> state, std::span<const d
         // -m_j dx_j = -s n, so the centre of mass stays; the angular momentum changes by
         // sum m dx × v = -s n × (v_i - v_j), which spinBack gives back.
         // Over-relaxed (never below the rest length): plain Gauss–Seidel needed 60 sweeps per
-        // step for the flag under baraff_witkin at 1/60 s, this some 10.
+        // step for the flag under baraff_witkin at 1/60 s, this some 14.
         const double shortening = std::min(overRelaxation_ * excess, length - link.restLength);
         const Vec3 step = (shortening / (w * length)) * d;  // s n
         xi -= wi * step;

@@ -130,3 +130,32 @@ TEST_P(NoAllocationPerAdaptiveMethod, AdaptiveIntegrateAfterTheFirstStep) {
 
 }  // namespace
 }  // namespace phase
+
+namespace phase {
+namespace {
+
+TEST(NoAllocation, ClothStrainLimit) {
+  // A free cloth stretched to 1.5 times its width: the limiter corrects positions and
+  // velocities and spins the angular momentum back, allocating nothing.
+  ParticleSystem system;
+  ClothOptions o;
+  o.columns = 10;
+  o.rows = 8;
+  addCloth(system, o);
+  const auto stretch = [&] {
+    for (std::size_t i = 0; i < system.particleCount(); ++i) {
+      const Vec3 x = system.particle(i).position;
+      system.setPosition(i, Vec3(1.5 * x.x(), x.y(), 0.1 * x.x() * x.y()));
+      system.setVelocity(i, Vec3(0.1, x.x(), -x.y()));
+    }
+  };
+  stretch();
+  system.limitStrain();
+  stretch();
+  StrainLimitStats stats;
+  EXPECT_EQ(allocationsDuring([&] { stats = system.limitStrain(); }), 0);
+  EXPECT_GT(stats.corrections, 0u);
+}
+
+}  // namespace
+}  // namespace phase

@@ -64,7 +64,7 @@ class StrainLimiter {
   /// Successive over-relaxation of the position sweeps: a link past its limit is shortened by
   /// this many times its excess, never below its rest length; in [1, 2), 1 being Provot's plain
   /// projection. 1.8 unless set: on the flag under baraff_witkin at h = 1/60 s plain sweeps
-  /// needed some 60 per step and often stopped at the sweep limit, 1.8 some 14.
+  /// needed some 60 per step and often stopped at the sweep limit, 1.8 some 10.
   void setOverRelaxation(double factor);
   /// Converged when no link is longer than its limit by more than this fraction of its rest
   /// length (> 0); 1e-3 unless set.

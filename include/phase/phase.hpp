@@ -41,6 +41,7 @@
 #include "phase/particles/particle_state.hpp"
 #include "phase/particles/particle_system.hpp"
 #include "phase/particles/physical_system.hpp"
+#include "phase/particles/strain_limit.hpp"
 #include "phase/particles/systems/circle.hpp"
 #include "phase/particles/systems/cloth.hpp"
 #include "phase/particles/systems/pendulum.hpp"

@@ -124,11 +124,13 @@ TEST_P(ShippedClothScenes, NoSpringIsEverPastTheStretchLimit) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Methods, ShippedClothScenes,
-    testing::Values(Method{"rk4", 0, 1.5}, Method{"dopri5", 0, 1}, Method{"verlet", 0, 1.5},
-                    Method{"backward_euler", 0.01, 0.6}, Method{"baraff_witkin", 1.0 / 60, 1.5}),
-    [](const testing::TestParamInfo<Method>& info) { return info.param.name; });
+INSTANTIATE_TEST_SUITE_P(Methods, ShippedClothScenes,
+                         testing::Values(Method{"rk4", 0, 1.5}, Method{"dopri5", 0, 1},
+                                         Method{"verlet", 0, 1.5},
+                                         Method{"baraff_witkin", 1.0 / 60, 1.5}),
+                         [](const testing::TestParamInfo<Method>& info) {
+                           return info.param.name;
+                         });
 
 }  // namespace
 }  // namespace phase

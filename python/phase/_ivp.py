@@ -17,11 +17,10 @@ _SCIPY_WANTED = {
     "RK23": ("bs3",),
     "RK45": ("dopri5",),
     "DOP853": ("dop853",),
-    # Stiff: SciPy's implicit methods map to phase's best stiff method that exists (radau5 and
-    # bdf when they land, else the L-stable Rosenbrock rodas4 ...).
-    "Radau": ("radau5", "rodas5", "rodas4", "ros3p"),
-    "BDF": ("bdf", "rodas5", "rodas4", "ros3p"),
-    "LSODA": ("auto", "rodas5", "rodas4", "ros3p"),
+    # Stiff: Radau IIA and BDF as SciPy's; LSODA's explicit/stiff switching is phase's auto.
+    "Radau": ("radau5",),
+    "BDF": ("bdf",),
+    "LSODA": ("auto",),
 }
 
 

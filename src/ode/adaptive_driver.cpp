@@ -240,7 +240,6 @@ IntegrateResult AdaptiveRun::run(double t0, double t1) {
                                 " values, the system's dimension is " + std::to_string(n_));
   }
   system_.getState(x_);
-  stepper_.setTolerances(o_.rtol, o_.atol, o_.atolPerComponent);
   stepper_.reset();
   stepper_.setTolerances(o_.rtol, o_.atol, o_.atolPerComponent);
   if (output_.active()) {

@@ -39,8 +39,8 @@ class ErrorControlledStepper : public Stepper {
   void setController(const ControllerSettings& settings) { controller_ = settings; }
 
   /// The run's tolerances, given once by integrate() before the first attempt (atol empty:
-  /// `atolScalar` for every component). For a method whose own iterations need them (radau5's
-  /// Newton tolerance and weights); the default ignores them.
+  /// `atolScalar` for every component). For a method whose own iterations need them (the
+  /// Newton tolerances and weights of radau5 and bdf); the default ignores them.
   virtual void setTolerances(double rtol, double atolScalar, std::span<const double> atol) {
     (void)rtol;
     (void)atolScalar;
@@ -92,14 +92,6 @@ class ErrorControlledStepper : public Stepper {
   /// apply to it (the registry then offers none). Default false.
   virtual bool choosesOwnSteps() const { return false; }
 
-  /// The run's tolerances, given by the driver before its first attempt (atolPerComponent
-  /// empty: atol for every component), for a method that needs them inside a step (Newton's
-  /// convergence test of bdf). Default: ignored.
-  virtual void setTolerances(double rtol, double atol, std::span<const double> atolPerComponent) {
-    (void)rtol;
-    (void)atol;
-    (void)atolPerComponent;
-  }
 
  private:
   std::optional<ControllerSettings> controller_;

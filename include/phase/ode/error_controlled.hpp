@@ -92,7 +92,6 @@ class ErrorControlledStepper : public Stepper {
   /// apply to it (the registry then offers none). Default false.
   virtual bool choosesOwnSteps() const { return false; }
 
-
  private:
   std::optional<ControllerSettings> controller_;
 };

@@ -26,10 +26,19 @@ double realStabilityBoundary(ErrorControlledStepper& method) {
     const double y0[] = {1.0};
     double y1 = 0, error = 0;
     method.reset();
+    method.setTolerances(1e-6, 1e-9, {});
     method.attempt(test, 0.0, y0, 1.0, {&y1, 1}, {&error, 1});
     return std::abs(y1);
   };
-  const auto stable = [&](double x) { return amplification(x) <= 1 + 1e-12; };
+  // A step that fails (a Newton method's convergence test at h = 1 and a large x) says
+  // nothing against stability: only explicit methods, which never fail, are measured here.
+  const auto stable = [&](double x) {
+    try {
+      return amplification(x) <= 1 + 1e-12;
+    } catch (const StepFailure&) {
+      return true;
+    }
+  };
   // Every explicit method's boundary is below 100 (it grows at most linearly with the number
   // of stages); a method stable at every one of these points is taken as stable throughout.
   double x = 0;

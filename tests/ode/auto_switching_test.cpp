@@ -101,6 +101,25 @@ TEST(AutoSwitching, RobertsonSwitchesToTheStiffMethodAndStaysThere) {
     EXPECT_NEAR(y[i], reference[i], 1e-4 * std::abs(reference[i])) << i;
 }
 
+TEST(AutoSwitching, EveryStiffMethodCanBeTheStiffOne) {
+  // Robertson to 1e11 without a Jacobian at rtol 1e-6: one switch, and the reference reached.
+  const std::vector<double> reference = test::referenceArray({"robertson", "y_end"});
+  for (const char* stiff : {"rosenbrock23", "rodas4", "rodas5p", "radau5", "bdf"}) {
+    auto system = test::robertsonWithoutJacobian();
+    IntegrateOptions options;
+    options.rtol = 1e-6;
+    options.atolPerComponent = {1e-12, 1e-18, 1e-6};
+    options.maxSteps = 50'000;
+    auto stepper = makeStepper("auto", MethodOptions{}.set("stiff", stiff));
+    const IntegrateResult r = integrate(system, *stepper, 0.0, 1e11, options);
+    ASSERT_TRUE(r.ok()) << stiff << ": " << r.message;
+    EXPECT_EQ(r.stats.switches, 1u) << stiff;
+    const auto y = system.state();
+    for (int i = 0; i < 3; ++i)
+      EXPECT_NEAR(y[i], reference[i], 1e-3 * std::abs(reference[i])) << stiff << " " << i;
+  }
+}
+
 TEST(AutoSwitching, VanDerPolSwitchesBackAndForthAcrossItsFastTransition) {
   // epsilon = 1e-6 on [0, 2]: stiff on the slow branches, not stiff (h tiny) in the jump near
   // t = 0.8, where the stiff method's steps are small enough for dopri5.
@@ -126,7 +145,8 @@ TEST(AutoSwitching, BadChoicesAreRefused) {
   EXPECT_THROW(makeStepper("auto", MethodOptions{}.set("explicit", "rk4")), std::invalid_argument);
   EXPECT_THROW(makeStepper("auto", MethodOptions{}.set("check_interval", "0")),
                std::invalid_argument);
-  EXPECT_NO_THROW(makeStepper("auto", MethodOptions{}.set("stiff", "rosenbrock23")));
+  for (const char* stiff : {"rosenbrock23", "rodas4", "rodas5p", "radau5", "bdf"})
+    EXPECT_NO_THROW(makeStepper("auto", MethodOptions{}.set("stiff", stiff))) << stiff;
 }
 
 }  // namespace

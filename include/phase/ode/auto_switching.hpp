@@ -53,7 +53,8 @@ std::unique_ptr<ErrorControlledStepper> makeAutoStepper(const AutoOptions& optio
                                                         const MethodOptions& stiffOptions = {});
 
 /// The largest z with |R(-x)| <= 1 on [0, z] for the method's stability function R, measured
-/// by stepping y' = -x y with h = 1 (infinity for a method stable on (0, 1] and at 10^2 ... 10^6).
+/// by stepping y' = -x y with h = 1 (infinity for a method stable on (0, 1] and at 10^2 ... 10^6;
+/// a step that throws StepFailure counts as stable).
 double realStabilityBoundary(ErrorControlledStepper& method);
 
 }  // namespace phase

@@ -150,17 +150,25 @@ class AutoSwitching final : public ErrorControlledStepper,
     stepped_->interpolate(tau, out);
   }
 
+  /// Fixed steps cannot shrink when the explicit method is unstable: the state is checked
+  /// before the first step as well, and a step beyond the explicit method's boundary
+  /// (h rho > beta) switches to the stiff method at once.
   void step(OdeSystem& system, double t, double h) override {
     requireStepSize(h);
     resize(system.dimension());
+    if (!checkedFixed_) {
+      checkedFixed_ = true;
+      checkState(system, t, h);
+    }
     current_->step(system, t, h);
     stepped_ = current_;
+    if (current_ == stiff_.get()) {
+      ++counts_.stiffSteps;
+      counts_.stiffTime += std::abs(h);
+    }
     if (++sinceCheck_ >= interval_) {
       sinceCheck_ = 0;
-      system.getState(x_);
-      for (std::size_t i = 0; i < x_.size(); ++i)
-        weights_[i] = IntegrateOptions{}.rtol * std::abs(x_[i]) + IntegrateOptions{}.atol;
-      check(system, t + h, x_, {}, weights_, h);
+      checkState(system, t + h, h);
     }
     syncEvaluations();
   }
@@ -180,14 +188,24 @@ class AutoSwitching final : public ErrorControlledStepper,
 
  private:
   /// Estimates rho at (x, t) and switches when the last few checks agree.
+  /// check() at the system's state, with the error weights of the default tolerances.
+  void checkState(const OdeSystem& system, double t, double h) {
+    system.getState(x_);
+    for (std::size_t i = 0; i < x_.size(); ++i)
+      weights_[i] = IntegrateOptions{}.rtol * std::abs(x_[i]) + IntegrateOptions{}.atol;
+    check(system, t, x_, {}, weights_, h, true);
+  }
+
   void check(const OdeSystem& system, double t, std::span<const double> x,
-             std::span<const double> start, std::span<const double> weights, double h) {
+             std::span<const double> start, std::span<const double> weights, double h,
+             bool fixedStep = false) {
     ++counts_.stiffnessChecks;
     const double hRho = std::abs(h) * spectralRadius(system, t, x, start, weights);
     const bool explicitNow = current_ == explicit_.get();
     const bool vote = explicitNow ? hRho > 0.9 * beta_ : hRho < 0.5 * beta_;
     votes_ = vote ? votes_ + 1 : 0;
-    if (votes_ < 3) return;
+    const bool unstable = fixedStep && explicitNow && hRho > beta_;
+    if (votes_ < 3 && !unstable) return;
     votes_ = 0;
     current_ = explicitNow ? stiff_.get() : explicit_.get();
     current_->reset();
@@ -251,6 +269,7 @@ class AutoSwitching final : public ErrorControlledStepper,
   int sinceCheck_ = 0;
   int votes_ = 0;
   bool switchedAtLastAccept_ = false;
+  bool checkedFixed_ = false;  // the state before the first fixed step was checked
   std::uint64_t own_ = 0;
   double lastT_ = 0, lastH_ = 0;
   std::span<const double> lastXNew_, lastError_;

@@ -346,7 +346,7 @@ std::optional<double> Bdf::proposeStep(double h, double err, bool accepted) {
       const double v = errorConstant(q) * r[i] / weights_[i];
       sum += v * v;
     }
-    return std::sqrt(sum / static_cast<double>(n));
+    return std::sqrt(sum / static_cast<double>(std::max<std::size_t>(n, 1)));
   };
   const double inf = std::numeric_limits<double>::infinity();
   const double lower = k > 1 ? estimate(k, k - 1) : inf;

@@ -361,7 +361,7 @@ class Radau5 final : public ErrorControlledStepper, public CountsSolverWork {
           sum += q * q;
         }
       }
-      const double dyno = std::sqrt(sum / static_cast<double>(3 * n));
+      const double dyno = std::sqrt(sum / static_cast<double>(std::max<std::size_t>(3 * n, 1)));
       if (!std::isfinite(dyno)) newtonFailed(t, h, "the correction is not finite");
       if (newt > 1) {
         const double thq = dyno / dynold;
@@ -401,7 +401,7 @@ class Radau5 final : public ErrorControlledStepper, public CountsSolverWork {
         const double s = tol.at(j) + tol.rtol * std::max(std::abs(x[j]), std::abs(xNew[j]));
         sum += (err_[j] / s) * (err_[j] / s);
       }
-      if (std::sqrt(sum / static_cast<double>(n)) >= 1) {
+      if (std::sqrt(sum / static_cast<double>(std::max<std::size_t>(n, 1))) >= 1) {
         for (std::size_t j = 0; j < n; ++j)
           y_[j] = x[j] + err_[j];
         evaluate(system, y_, t, rhs_);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "phase/ode/auto_switching.hpp"
@@ -136,6 +137,26 @@ TEST(AutoSwitching, VanDerPolSwitchesBackAndForthAcrossItsFastTransition) {
   const auto y = system.state();
   EXPECT_NEAR(y[0], test::kVanDerPolAt2[0], 1e-4);
   EXPECT_NEAR(y[1], test::kVanDerPolAt2[1], 1e-3);
+}
+
+TEST(AutoSwitching, AFixedStepBeyondTheExplicitBoundarySwitchesBeforeItDiverges) {
+  // y' = -1000 y at h = 0.01: h rho = 10 > 3.3, where dopri5's fixed steps grow by |R(-10)|.
+  const auto run = [](const char* method) {
+    auto system = makeOdeSystem(
+        [](std::span<const double> y, double, std::span<double> f) { f[0] = -1000 * y[0]; }, {1.0});
+    IntegrateOptions options;
+    options.method = method;
+    options.adaptive = false;
+    options.dt = 0.01;
+    const IntegrateResult r = integrate(system, 0.0, 1.0, options);
+    return std::pair{r, system.state()[0]};
+  };
+  EXPECT_FALSE(run("dopri5").first.ok());
+  const auto [r, y] = run("auto");
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(r.stats.switches, 1u);
+  EXPECT_EQ(r.stats.stiffSteps, r.stats.steps);
+  EXPECT_LT(std::abs(y), 1e-6);  // exp(-1000) ~ 0: the stiff method damps it
 }
 
 TEST(AutoSwitching, BadChoicesAreRefused) {

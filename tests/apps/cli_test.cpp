@@ -134,7 +134,8 @@ TEST_F(Cli, CompareListsEveryIntegrator) {
 }
 
 TEST_F(Cli, CompareShowsWhereExplicitMethodsDiverge) {
-  const Outcome o = run("compare string --dt 0.02 --duration 20");
+  // At this step eight fixed-step methods diverge between t = 1.8 and 6.9 s.
+  const Outcome o = run("compare string --dt 0.02 --duration 6");
   ASSERT_EQ(o.code, 0) << o.err;
   EXPECT_NE(o.out.find("diverged at t = "), std::string::npos) << o.out;
 }

@@ -182,15 +182,25 @@ class ProgressCli : public phase::testing::ScratchTest {
   }
 };
 
-// Two million rk4 steps of the String: a second or more, long enough for a few lines.
-const std::string kLongRun = "string --integrator rk4 --dt 5e-6 --duration 10 ";
+// Runs long enough for a few lines (a redraw every 0.1 s) and no longer: two million rk4 steps
+// of the String take a second or more in Release; under the sanitizers (about 20 times slower)
+// a tenth of that is as long. The same holds for `compare`, whose rosenbrock23 row is the
+// slowest (about a second for 10 s of the String in Release).
+#ifdef PHASE_SANITIZED
+const std::string kLongDuration = "0.5";
+const std::string kCompareDuration = "2";
+#else
+const std::string kLongDuration = "10";
+const std::string kCompareDuration = "10";
+#endif
+const std::string kLongRun = "string --integrator rk4 --dt 5e-6 --duration " + kLongDuration + " ";
 
 TEST_F(ProgressCli, RunShowsTheLineOnATerminalAndNothingOnAPipe) {
   const std::string shown = onTerminal("run " + kLongRun + "--out " + (dir_ / "a").string());
   const auto lines = drawnLines(shown);
   const auto progressLines = std::count_if(lines.begin(), lines.end(), [](const std::string& l) {
-    return l.find("s of 10 s") != std::string::npos && l.find("x real time") != std::string::npos &&
-           l.find(" left") != std::string::npos;
+    return l.find("s of " + kLongDuration + " s") != std::string::npos &&
+           l.find("x real time") != std::string::npos && l.find(" left") != std::string::npos;
   });
   EXPECT_GE(progressLines, 2) << shown;
   EXPECT_NE(shown.find("phase run: built-in string"), std::string::npos) << shown;
@@ -206,7 +216,7 @@ TEST_F(ProgressCli, QuietSilencesRunRenderAndCompare) {
        {"run " + kLongRun + "--quiet --out " + (dir_ / "a").string(),
         "render " + kLongRun + "--fps 5 --width 32 --height 32 -q --out " +
             (dir_ / "frames").string(),
-        std::string("compare string --duration 20 --quiet")}) {
+        "compare string --duration " + kCompareDuration + " --quiet"}) {
     const std::string shown = onTerminal(args);
     EXPECT_EQ(shown.find("x real time  about"), std::string::npos) << args << "\n" << shown;
     EXPECT_EQ(shown.find("% "), std::string::npos) << args << "\n" << shown;
@@ -217,8 +227,7 @@ TEST_F(ProgressCli, RenderAndCompareShowTheLineOnATerminal) {
   const std::string render = onTerminal(
       "render " + kLongRun + "--fps 5 --width 32 --height 32 --out " + (dir_ / "frames").string());
   EXPECT_NE(render.find("\rsimulating  t = "), std::string::npos) << render;
-  // Rosenbrock's methods take about a second each on 20 s of the String.
-  const std::string compare = onTerminal("compare string --duration 20");
+  const std::string compare = onTerminal("compare string --duration " + kCompareDuration);
   EXPECT_NE(compare.find("\rrosenbrock23 ("), std::string::npos) << compare;
   // The line is cleared (blanks, back to its start) before the method's row is printed.
   EXPECT_NE(compare.find(" \rrosenbrock23      "), std::string::npos) << compare;

@@ -165,21 +165,7 @@ TEST(Radau5, GustafssonControllerPredictsFromTheLastTwoSteps) {
 }
 
 TEST(Radau5, StiffReferenceProblemsWithAnalyticAndDifferenceJacobians) {
-  for (const auto& problem : test::stiffProblemNames()) {
-    for (double rtol : {1e-4, 1e-7}) {
-      const auto analytic = test::runStiffProblem(problem, "radau5", rtol, true);
-      const auto differences = test::runStiffProblem(problem, "radau5", rtol, false);
-      ASSERT_TRUE(analytic.result.ok()) << problem << ": " << analytic.result.message;
-      ASSERT_TRUE(differences.result.ok()) << problem << ": " << differences.result.message;
-      test::printStiffRun(problem, "radau5", rtol, analytic);
-      test::printStiffRun(problem, "radau5 (differences)", rtol, differences);
-      EXPECT_LT(analytic.error, 100 * rtol) << problem << " rtol " << rtol;
-      EXPECT_LT(differences.error, 100 * rtol) << problem << " rtol " << rtol;
-      EXPECT_LE(static_cast<double>(differences.result.stats.steps),
-                1.3 * static_cast<double>(analytic.result.stats.steps))
-          << problem << " rtol " << rtol;
-    }
-  }
+  test::expectReferenceProblemsWithBothJacobians("radau5");
 }
 
 TEST(Radau5, SparseLUGivesTheDenseRun) {

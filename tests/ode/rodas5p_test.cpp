@@ -190,21 +190,7 @@ TEST(Rodas5p, DenseOutputAndEventsFollowTheClosedForm) {
 }
 
 TEST(Rodas5p, StiffReferenceProblemsWithAnalyticAndDifferenceJacobians) {
-  for (const auto& problem : test::stiffProblemNames()) {
-    for (double rtol : {1e-4, 1e-7}) {
-      const auto analytic = test::runStiffProblem(problem, "rodas5p", rtol, true);
-      const auto differences = test::runStiffProblem(problem, "rodas5p", rtol, false);
-      ASSERT_TRUE(analytic.result.ok()) << problem << ": " << analytic.result.message;
-      ASSERT_TRUE(differences.result.ok()) << problem << ": " << differences.result.message;
-      test::printStiffRun(problem, "rodas5p", rtol, analytic);
-      // Global error over the whole run: 100 rtol (OREGO's oscillations amplify it most).
-      EXPECT_LT(analytic.error, 100 * rtol) << problem << " rtol " << rtol;
-      EXPECT_LT(differences.error, 100 * rtol) << problem << " rtol " << rtol;
-      EXPECT_LE(static_cast<double>(differences.result.stats.steps),
-                1.3 * static_cast<double>(analytic.result.stats.steps))
-          << problem << " rtol " << rtol;
-    }
-  }
+  test::expectReferenceProblemsWithBothJacobians("rodas5p");
 }
 
 }  // namespace

@@ -88,4 +88,28 @@ inline void printStiffRun(const std::string& problem, const std::string& method,
               static_cast<unsigned long long>(s.factorizations), r.error, 1e3 * r.seconds);
 }
 
+/// Issue 12's bar for finite differences, on every reference problem at rtol 1e-4 and 1e-7:
+/// with and without the analytic Jacobian the global error stays under 100 rtol (OREGO's
+/// oscillations amplify it most), and differences take at most 1.3 times the steps and reach an
+/// error within 3 times (or within 0.01 rtol).
+inline void expectReferenceProblemsWithBothJacobians(const std::string& method) {
+  for (const auto& problem : stiffProblemNames()) {
+    for (double rtol : {1e-4, 1e-7}) {
+      const auto analytic = runStiffProblem(problem, method, rtol, true);
+      const auto differences = runStiffProblem(problem, method, rtol, false);
+      ASSERT_TRUE(analytic.result.ok()) << problem << ": " << analytic.result.message;
+      ASSERT_TRUE(differences.result.ok()) << problem << ": " << differences.result.message;
+      printStiffRun(problem, method, rtol, analytic);
+      printStiffRun(problem, method + " (differences)", rtol, differences);
+      EXPECT_LT(analytic.error, 100 * rtol) << problem << " rtol " << rtol;
+      EXPECT_LT(differences.error, 100 * rtol) << problem << " rtol " << rtol;
+      EXPECT_LE(static_cast<double>(differences.result.stats.steps),
+                1.3 * static_cast<double>(analytic.result.stats.steps))
+          << problem << " rtol " << rtol;
+      EXPECT_LT(differences.error, 3 * std::max(analytic.error, 0.01 * rtol))
+          << problem << " rtol " << rtol;
+    }
+  }
+}
+
 }  // namespace phase::test

@@ -156,11 +156,12 @@ class AutoSwitching final : public ErrorControlledStepper,
   void step(OdeSystem& system, double t, double h) override {
     requireStepSize(h);
     resize(system.dimension());
-    if (!checkedFixed_) {
-      checkedFixed_ = true;
-      checkState(system, t, h);
-    }
+    // A run's first step: one that does not start where the last one ended, within half a
+    // step (drivers compute t as start + k h). A stepper reused for a second run is seen here;
+    // reset() cannot tell, since it also comes between the steps of one run.
+    if (!lastStepEnd_ || std::abs(t - *lastStepEnd_) > 0.5 * std::abs(h)) checkState(system, t, h);
     current_->step(system, t, h);
+    lastStepEnd_ = t + h;
     stepped_ = current_;
     if (current_ == stiff_.get()) {
       ++counts_.stiffSteps;
@@ -269,7 +270,7 @@ class AutoSwitching final : public ErrorControlledStepper,
   int sinceCheck_ = 0;
   int votes_ = 0;
   bool switchedAtLastAccept_ = false;
-  bool checkedFixed_ = false;  // the state before the first fixed step was checked
+  std::optional<double> lastStepEnd_;  // t + h of the last fixed step
   std::uint64_t own_ = 0;
   double lastT_ = 0, lastH_ = 0;
   std::span<const double> lastXNew_, lastError_;

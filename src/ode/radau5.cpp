@@ -311,7 +311,8 @@ class Radau5 final : public ErrorControlledStepper, public CountsSolverWork {
     ++matrix_.counters().convergenceFailures;
     throw NewtonFailure("radau5: Newton's method did not converge at t = " + formatNumber(t) +
                         " (step h = " + formatNumber(h) + "): " + why +
-                        "; the step is retried with a smaller h");
+                        (fixedStep_ ? "; a fixed step cannot shrink: try a smaller dt"
+                                    : "; the step is retried with a smaller h"));
   }
 
   /// Simplified Newton on the transformed stage system, RADAU5's convergence control

@@ -159,6 +159,26 @@ TEST(AutoSwitching, AFixedStepBeyondTheExplicitBoundarySwitchesBeforeItDiverges)
   EXPECT_LT(std::abs(y), 1e-6);  // exp(-1000) ~ 0: the stiff method damps it
 }
 
+TEST(AutoSwitching, AReusedStepperChecksBeforeTheFirstFixedStepOfEachRun) {
+  // The same stepper runs a non-stiff problem (it stays explicit), then y' = -1000 y at
+  // h = 0.01 from t = 0 again: that run's first step must already be stiff.
+  auto stepper = makeStepper("auto");
+  IntegrateOptions options;
+  options.adaptive = false;
+  options.dt = 0.01;
+  auto mild = makeOdeSystem(
+      [](std::span<const double> y, double, std::span<double> f) { f[0] = -y[0]; }, {1.0});
+  const IntegrateResult first = integrate(mild, *stepper, 0.0, 1.0, options);
+  ASSERT_TRUE(first.ok()) << first.message;
+  EXPECT_EQ(first.stats.stiffSteps, 0u);
+  auto stiff = makeOdeSystem(
+      [](std::span<const double> y, double, std::span<double> f) { f[0] = -1000 * y[0]; }, {1.0});
+  const IntegrateResult second = integrate(stiff, *stepper, 0.0, 1.0, options);
+  ASSERT_TRUE(second.ok()) << second.message;
+  EXPECT_EQ(second.stats.switches, 1u);
+  EXPECT_EQ(second.stats.stiffSteps, second.stats.steps);
+}
+
 TEST(AutoSwitching, BadChoicesAreRefused) {
   EXPECT_THROW(makeStepper("auto", MethodOptions{}.set("stiff", "dopri5")), std::invalid_argument);
   EXPECT_THROW(makeStepper("auto", MethodOptions{}.set("explicit", "rodas4")),

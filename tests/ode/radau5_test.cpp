@@ -129,6 +129,23 @@ TEST(Radau5, KeepsItsJacobianOverManySteps) {
   }
 }
 
+TEST(Radau5, AFixedStepWhoseNewtonFailsSaysToTakeASmallerDt) {
+  // y' = y^2 from 1 at a fixed step of 2: no collocation solution, and no retry either.
+  auto blowUp = makeOdeSystem(
+      [](std::span<const double> y, double, std::span<double> f) { f[0] = y[0] * y[0]; }, {1.0});
+  IntegrateOptions options;
+  options.method = "radau5";
+  options.adaptive = false;
+  options.dt = 2.0;
+  const auto r = integrate(blowUp, 0.0, 2.0, options);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.failure, IntegrateFailure::newtonFailed);
+  EXPECT_NE(r.message.find("at t = 0 (step h = 2)"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("a fixed step cannot shrink: try a smaller dt"), std::string::npos)
+      << r.message;
+  EXPECT_EQ(r.message.find("retried"), std::string::npos) << r.message;
+}
+
 TEST(Radau5, NewtonFailureFailsTheAttemptAndTheDriverRetries) {
   // y' = y^2, y(0) = 1 blows up at t = 1: a step of 2 has no collocation solution.
   auto blowUp = makeOdeSystem(

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <string>
 
+#include "cloth_on_sphere.hpp"
 #include "phase/ode/stepper.hpp"
 #include "phase/particles/forces/springs.hpp"
 #include "phase/scene/load_scene.hpp"
@@ -18,33 +19,6 @@
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-std::string benchCloth(int n) {
-  // The cloth bench's scene (bench/cloth_bench.cpp).
-  return fmt::format(R"(
-[[cloth]]
-columns = {0}
-rows = {0}
-width = 1.0
-height = 1.0
-mass = {1}
-origin = [-0.5, 1.0, -0.5]
-orientation = "horizontal"
-structural = {{ stiffness = 500, damping = 0.1 }}
-shear = {{ stiffness = 100, damping = 0.05 }}
-flex = {{ stiffness = 20, damping = 0.01 }}
-
-[drag]
-coefficient = 0.001
-
-[[collider]]
-type = "sphere"
-center = [0, 0.3, 0]
-radius = 0.3
-friction = 0.3
-)",
-                     n, 0.5 / (n * n));
-}
 
 /// Largest (length - rest) / rest over the structural and shear springs (those the limiter
 /// holds; the flex springs, two structural ones long, follow).
@@ -137,7 +111,7 @@ int main(int argc, char** argv) {
   std::vector<Case> cases;
   for (int n : {32, 64, 100}) {
     cases.push_back(
-        {fmt::format("bench {}x{}", n, n), benchCloth(n), "baraff_witkin", 1.0 / 60, 2.0});
+        {fmt::format("bench {}x{}", n, n), clothOnSphereToml(n), "baraff_witkin", 1.0 / 60, 2.0});
   }
   for (const char* file : {"swinging-ball", "flag", "cloth-on-sphere"}) {
     const std::string text = withoutSimulation(scenes + "/" + file + ".toml");

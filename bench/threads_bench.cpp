@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "cloth_on_sphere.hpp"
 #include "phase/ode/threads.hpp"
 #include "phase/scene/load_scene.hpp"
 #include "phase/scene/run_scene.hpp"
@@ -29,27 +30,9 @@ duration = 1
 fps = 30
 options = {{ preconditioner = "{}" }}
 
-[[cloth]]
-columns = 100
-rows = 100
-width = 1.0
-height = 1.0
-mass = 0.00005
-origin = [-0.5, 1.0, -0.5]
-orientation = "horizontal"
-structural = {{ stiffness = 500, damping = 0.1 }}
-shear = {{ stiffness = 100, damping = 0.05 }}
-flex = {{ stiffness = 20, damping = 0.01 }}
-
-[drag]
-coefficient = 0.001
-
-[[collider]]
-type = "sphere"
-center = [0, 0.3, 0]
-radius = 0.3
 )",
-                     1.0 / 60, preconditioner);
+                     1.0 / 60, preconditioner) +
+         clothOnSphereToml(100);
 }
 
 // The smoke scene (scenes/smoke.toml) with its emitter turned up: `rate` particles per second

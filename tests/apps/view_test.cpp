@@ -82,6 +82,28 @@ TEST_F(View, ClothSceneShowsTheMeshRightOfThePanel) {
   EXPECT_LT(cloth.meanX, 740);
 }
 
+// Issue 13: switching to baraff_witkin at a frame-sized step by script, on the two scenes whose
+// cursor spring and wind once made the viewer quit; it runs on and still draws a cloth.
+TEST_F(View, SwitchingToBaraffWitkinAtAFrameStepKeepsTheClothScenesRunning) {
+  for (const char* scene : {"cloth-on-sphere", "flag"}) {
+    SCOPED_TRACE(scene);
+    const fs::path shot = dir_ / (std::string(scene) + ".png");
+    const Outcome o =
+        shell("LIBGL_ALWAYS_SOFTWARE=1 xvfb-run -a -s '-screen 0 1024x768x24' " +
+              std::string(PHASE_CLI) + " view " + PHASE_SOURCE_DIR + "/scenes/" + scene +
+              ".toml --frames 40 --script integrator=baraff_witkin@10,dt=0.0166666666666667@10 " +
+              "--width 640 --height 400 --screenshot " + shot.string());
+    ASSERT_EQ(o.code, 0) << o.out << o.err;
+    EXPECT_NE(o.out.find("frame 10: integrator baraff_witkin"), std::string::npos) << o.out;
+    // 10 frames at the scene's dt = 1 ms (167 steps), then 30 frames of one step each.
+    EXPECT_NE(o.out.find("40 frames, t = 0.667 s, 197 steps, integrator baraff_witkin"),
+              std::string::npos)
+        << o.out;
+    const ClothPixels cloth = clothPixels(phase::render::readPng(shot));
+    EXPECT_GT(cloth.count, 640u * 400u / 50) << "no cloth mesh in the screenshot";
+  }
+}
+
 // An adaptive method on a scene where nothing acts between steps runs error-controlled at the
 // tolerances; on a scene with colliders it takes fixed steps of dt, as `phase run` does.
 TEST_F(View, AdaptiveMethodsAreErrorControlledUnlessSomethingActsBetweenSteps) {

@@ -33,15 +33,26 @@ TEST(ShippedScenes, EachRunsToTheEndWithBoundedStrain) {
   for (const auto& entry : std::filesystem::directory_iterator(PHASE_SCENES_DIR)) {
     if (entry.path().extension() == ".toml") files.push_back(entry.path());
   }
-  ASSERT_GE(files.size(), 7u);
+  ASSERT_GE(files.size(), 9u);
   for (const auto& file : files) {
     SCOPED_TRACE(file.string());
     Scene scene = loadScene(file);
-    // The 100 x 100 flag takes seconds per simulated second: its first steps stand for it.
-    if (scene.particles && scene.particles->particleCount() > 2000)
-      scene.settings.duration = std::min(scene.settings.duration, 0.1);
+    // The large scenes take seconds per simulated second (flag-large, 10^4 particles) or per
+    // step (cloth-large, 6.6 10^4; smoke-large, 2.5 10^5 born a second): their first steps
+    // stand for them.
+    const std::size_t particles = scene.particles ? scene.particles->particleCount() : 0;
+    double births = 0;
+    for (const Emitter& emitter : scene.emitters)
+      births += emitter.options().rate;
+    if (particles > 2000) scene.settings.duration = std::min(scene.settings.duration, 0.1);
+    if (particles > 20000)
+      scene.settings.duration = std::min(scene.settings.duration, 2 * scene.settings.dt);
+    if (births > 10000) scene.settings.duration = std::min(scene.settings.duration, 0.05);
 #ifdef PHASE_SANITIZED
-    // Debug + sanitizers run ~20x slower: there the first second stands for the whole.
+    // Debug + sanitizers run ~20x slower: there the first second stands for the whole, and
+    // the large cloths are left to Release (their code is flag's and cloth-on-sphere's; two
+    // steps of cloth-large alone took 30 s).
+    if (particles > 2000) continue;
     scene.settings.duration = std::min(scene.settings.duration, 1.0);
 #endif
     double strain = 0;

@@ -57,9 +57,9 @@ fuzz:
 	cmake --build --preset fuzz -j $(JOBS)
 	rm -rf build/fuzz/corpus && mkdir -p build/fuzz/corpus
 	cp scenes/*.toml tests/scene/errors/*.toml build/fuzz/corpus/
-	# flag-large (10 000 particles) is flag.toml at a size the parser does not care about; its
-	# mutants take ~2 s each to build and made the fuzzer run 60 times fewer inputs.
-	rm build/fuzz/corpus/flag-large.toml
+	# The large scenes are smaller ones at sizes the parser does not care about; flag-large's
+	# mutants took ~2 s each to build and made the fuzzer run 60 times fewer inputs.
+	rm build/fuzz/corpus/*-large.toml
 	build/fuzz/phase_scene_fuzzer -max_total_time=$(FUZZ_SECONDS) -max_len=4096 \
 	  -rss_limit_mb=4096 -timeout=20 -print_final_stats=1 build/fuzz/corpus
 

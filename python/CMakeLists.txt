@@ -35,7 +35,8 @@ endif()
 set_target_properties(phase_ode phase_particles phase_scene PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 pybind11_add_module(phase_python_core MODULE
-  src/module.cpp src/methods.cpp src/python_rhs.cpp src/solve_ivp.cpp src/ode_system.cpp src/scene.cpp)
+  src/module.cpp src/methods.cpp src/python_rhs.cpp src/solve_ivp.cpp src/ode_system.cpp src/scene.cpp
+  src/particles.cpp)
 set_target_properties(phase_python_core PROPERTIES OUTPUT_NAME _phase
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/phase)
 target_link_libraries(phase_python_core PRIVATE phase::phase phase_options Python3::NumPy)

@@ -8,7 +8,9 @@ from ._phase import OdeSystem, IntegrateResult, methods, method_info, default_me
 from ._phase import Scene, SceneError, load_scene, parse_scene, builtin_scene, builtin_systems
 from ._ivp import solve_ivp, OdeResult, OdeSolution, SCIPY_METHODS
 from ._system import integrate
+from ._particles import ParticleSystem
 
 __all__ = ["OdeSystem", "IntegrateResult", "methods", "method_info", "default_method",
            "solve_ivp", "OdeResult", "OdeSolution", "SCIPY_METHODS", "integrate", "Scene",
-           "SceneError", "load_scene", "parse_scene", "builtin_scene", "builtin_systems"]
+           "SceneError", "load_scene", "parse_scene", "builtin_scene", "builtin_systems",
+           "ParticleSystem"]

@@ -8,4 +8,5 @@ PYBIND11_MODULE(_phase, m) {
   phase::python::bindOdeSystem(m);
   phase::python::bindSolveIvp(m);
   phase::python::bindScene(m);
+  phase::python::bindParticles(m);
 }

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "bindings.hpp"
+#include "particles.hpp"
 #include "phase/ode/integrate.hpp"
 #include "python_rhs.hpp"
 
@@ -99,6 +100,18 @@ IntegrateReport integrateSystem(OdeSystem& system, double t0, double t1, const s
       report.times.push_back(t);
       report.n = X.size();
       report.states.insert(report.states.end(), X.begin(), X.end());
+    };
+  }
+  // A C++ system (a phase.ParticleSystem) runs with no Python in the loop: Ctrl-C is looked for
+  // after its steps (a Python subclass checks before each call of evaluate_derivatives), and its
+  // colliders act after each step as in a scene.
+  SignalPoll signals;
+  if (dynamic_cast<const PyOdeSystem*>(&system) == nullptr) {
+    auto* particles = dynamic_cast<PythonParticles*>(&system);
+    const bool colliders = particles != nullptr && !particles->colliders.empty();
+    o.betweenSteps = [&signals, particles, colliders](double, double tEnd) {
+      signals.poll();
+      return colliders && particles->colliders.resolve(*particles, tEnd) > 0;
     };
   }
   py::gil_scoped_release release;

@@ -58,6 +58,14 @@ void checkSignals() {
   if (PyErr_CheckSignals() != 0) throw py::error_already_set();
 }
 
+void SignalPoll::poll() {
+  const auto now = std::chrono::steady_clock::now();
+  if (now < next_) return;
+  next_ = now + std::chrono::milliseconds(20);
+  py::gil_scoped_acquire gil;
+  checkSignals();
+}
+
 PythonRhsSystem::PythonRhsSystem(py::object f, py::tuple args, std::vector<double> y0,
                                  double direction, py::object jac, py::object sparsity)
     : f_(std::move(f)),

@@ -5,6 +5,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <chrono>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -25,6 +26,17 @@ void readVector(const pybind11::handle& value, std::span<double> out, const char
 /// Raises KeyboardInterrupt (as a C++ exception that pybind11 turns back into it) when Ctrl-C
 /// was pressed since the last check. Needs the GIL.
 void checkSignals();
+
+/// Ctrl-C while C++ runs a C++ system (no Python in the loop, the GIL released): poll() is
+/// called after every step; at most every 20 ms of wall time it takes the GIL and checks for
+/// signals (raising KeyboardInterrupt as checkSignals does); otherwise it only reads the clock.
+class SignalPoll {
+ public:
+  void poll();
+
+ private:
+  std::chrono::steady_clock::time_point next_ = std::chrono::steady_clock::now();
+};
 
 class PythonRhsSystem final : public OdeSystem, public JacobianProvider {
  public:

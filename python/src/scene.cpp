@@ -14,6 +14,7 @@
 #include "phase/scene/builtin_scenes.hpp"
 #include "phase/scene/load_scene.hpp"
 #include "phase/scene/run_scene.hpp"
+#include "python_rhs.hpp"
 
 namespace py = pybind11;
 
@@ -39,8 +40,7 @@ py::object runOne(Scene& scene, std::optional<double> duration, std::optional<do
   applyOverrides(scene.settings, o);
   Frames f;
   const PhysicalSystem& system = *scene.system;
-  bool interrupted = false;
-  std::uint64_t steps = 0;
+  SignalPoll signals;
   SceneRunResult r;
   {
     py::gil_scoped_release release;
@@ -54,17 +54,10 @@ py::object runOne(Scene& scene, std::optional<double> duration, std::optional<do
           f.sizes.push_back(X.size());
           f.states.insert(f.states.end(), X.begin(), X.end());
         },
-        [&](double) {
-          // Ctrl-C: look every 64 steps (taking the GIL costs a little); stop at once.
-          if (++steps % 64 != 0) return;
-          py::gil_scoped_acquire gil;
-          if (PyErr_CheckSignals() != 0) {
-            interrupted = true;
-            throw py::error_already_set();
-          }
-        });
+        // Ctrl-C: looked for after the steps, at most every 20 ms (taking the GIL costs a
+        // little); KeyboardInterrupt stops the run at once.
+        [&](double) { signals.poll(); });
   }
-  (void)interrupted;
   py::dict out;
   const auto m = static_cast<py::ssize_t>(f.times.size());
   out["t"] = py::array_t<double>(m, f.times.data());

@@ -3,6 +3,7 @@
 #include <Python.h>
 
 #include <algorithm>
+#include <cstring>
 #include <string>
 
 namespace py = pybind11;
@@ -35,6 +36,53 @@ py::array_t<double> asDoubles(const py::handle& value, const char* what) {
                          std::string(py::str(a.dtype())));
   }
   return py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a);
+}
+
+/// A new 1-D float64 array holding x, made with NumPy's C API directly: pybind11's array_t
+/// constructor builds shape and stride vectors and looks the dtype up at each call, a large part
+/// of the cost of one call of f when f itself is cheap.
+py::object newVector(std::span<const double> x) {
+  const auto& api = py::detail::npy_api::get();
+  const Py_intptr_t n = static_cast<Py_intptr_t>(x.size());
+  PyObject* descr = api.PyArray_DescrFromType_(py::detail::npy_api::NPY_DOUBLE_);
+  if (descr == nullptr) throw py::error_already_set();
+  // NewFromDescr steals the reference to descr.
+  PyObject* a =
+      api.PyArray_NewFromDescr_(api.PyArray_Type_, descr, 1, &n, nullptr, nullptr, 0, nullptr);
+  if (a == nullptr) throw py::error_already_set();
+  std::copy(x.begin(), x.end(), reinterpret_cast<double*>(py::detail::array_proxy(a)->data));
+  return py::reinterpret_steal<py::object>(a);
+}
+
+/// The common cases of f's result, a native float64 ndarray of shape (n,) or a list of n
+/// floats: read in place.
+/// False for anything else (readVector then converts it, or raises).
+bool readFloat64Vector(PyObject* value, std::span<double> out) {
+  const auto& api = py::detail::npy_api::get();
+  if (PyList_CheckExact(value) || PyTuple_CheckExact(value)) {  // [float, ...]: SciPy allows it
+    PyObject** items = PySequence_Fast_ITEMS(value);
+    if (static_cast<std::size_t>(PySequence_Fast_GET_SIZE(value)) != out.size()) return false;
+    for (std::size_t k = 0; k < out.size(); ++k) {
+      if (!PyFloat_CheckExact(items[k])) return false;
+    }
+    for (std::size_t k = 0; k < out.size(); ++k)
+      out[k] = PyFloat_AS_DOUBLE(items[k]);
+    return true;
+  }
+  if (!api.PyArray_Check_(value)) return false;
+  const auto* a = py::detail::array_proxy(value);
+  const auto* d = py::detail::array_descriptor_proxy(a->descr);
+  if (d->type_num != py::detail::npy_api::NPY_DOUBLE_ || d->byteorder == '>' || a->nd != 1 ||
+      static_cast<std::size_t>(a->dimensions[0]) != out.size()) {
+    return false;
+  }
+  const char* p = a->data;
+  const auto stride = a->strides[0];
+  for (double& v : out) {
+    std::memcpy(&v, p, sizeof(double));
+    p += stride;
+  }
+  return true;
 }
 
 }  // namespace
@@ -116,8 +164,26 @@ void PythonRhsSystem::evaluateDerivatives(std::span<const double> X, double s,
   py::gil_scoped_acquire gil;
   checkSignals();
   ++nfev_;
-  py::object r = f_(direction_ * s, copyToArray(X), *args_);
-  readVector(r, dXdt, "the value returned by fun");
+  // f(t, y, *args) by vectorcall: no argument tuple, no pybind11 argument collector.
+  py::object t = py::reinterpret_steal<py::object>(PyFloat_FromDouble(direction_ * s));
+  if (!t) throw py::error_already_set();
+  py::object y = newVector(X);
+  const auto extra = static_cast<std::size_t>(PyTuple_GET_SIZE(args_.ptr()));
+  PyObject* small[8];
+  std::vector<PyObject*> large;
+  PyObject** argv = small;
+  if (extra + 2 > 8) {
+    large.resize(extra + 2);
+    argv = large.data();
+  }
+  argv[0] = t.ptr();
+  argv[1] = y.ptr();
+  for (std::size_t k = 0; k < extra; ++k)
+    argv[2 + k] = PyTuple_GET_ITEM(args_.ptr(), static_cast<Py_ssize_t>(k));
+  py::object r =
+      py::reinterpret_steal<py::object>(PyObject_Vectorcall(f_.ptr(), argv, extra + 2, nullptr));
+  if (!r) throw py::error_already_set();
+  if (!readFloat64Vector(r.ptr(), dXdt)) readVector(r, dXdt, "the value returned by fun");
   if (direction_ < 0) {
     for (double& v : dXdt)
       v = -v;

@@ -3,10 +3,11 @@ benchmark): Arenstorf and Pleiades (RK45, DOP853 against phase's dopri5, dop853)
 the Oregonator (Radau, BDF, LSODA against phase's radau5, bdf, auto), rtol 1e-4 ... 1e-10.
 
 For each run: wall time (best of a few repeats), f evaluations, the achieved error at the end
-against a tight reference, wall / (nfev x cost of one Python call of f) (the floor is 1), and for
-phase the ratio SciPy's best method's wall time / phase's at the same achieved error (SciPy's
-work-precision curves interpolated in log-log; '*' where phase's error lies outside SciPy's
-range and the end segment is extrapolated). No Jacobian is given: both sides difference f.
+against a tight reference, wall / (nfev x cost of one Python call of f) (the floor is 1), phase's time over
+the same number of calls of f alone, timed right after the run (under the same load), and
+each side's best method at equal achieved error (work-precision curves interpolated in
+log-log, at the decades both sides reach). Wall and CPU time: the machine may be shared, and
+CPU time is less disturbed by other processes. No Jacobian is given: both sides difference f.
 
     PYTHONPATH=build/release/python /usr/bin/python3 python/bench/vs_scipy.py [--quick]
 
@@ -102,16 +103,26 @@ def f_cost(f, y0):
 
 
 def timed(fn, budget):
-    """Best wall time of up to 3 runs, fewer when one run takes more than budget/3 seconds."""
-    best, out, spent = np.inf, None, 0.0
-    for _ in range(3):
-        start = time.perf_counter()
+    """Best wall and CPU time of 3 to 15 runs: more while they take less than `budget` seconds
+    in all (the machine is shared; the best run is the one least disturbed)."""
+    wall, cpu, out, spent, runs = np.inf, np.inf, None, 0.0, 0
+    while runs < 3 or (spent < budget and runs < 15):
+        start, start_cpu = time.perf_counter(), time.process_time()
         out = fn()
-        wall = time.perf_counter() - start
-        best, spent = min(best, wall), spent + wall
-        if spent > budget:
+        w, c = time.perf_counter() - start, time.process_time() - start_cpu
+        wall, cpu, spent, runs = min(wall, w), min(cpu, c), spent + w, runs + 1
+        if w > budget:
             break
-    return best, out
+    return wall, cpu, out
+
+
+def f_alone(f, y0, n, budget):
+    """n calls of f alone, timed as the runs are (right after one, under the same load)."""
+    def loop():
+        for _ in range(n):
+            f(0.0, y0)
+    wall, cpu, _ = timed(loop, budget)
+    return wall, cpu
 
 
 def reference(f, t_span, y0, kind):
@@ -128,25 +139,23 @@ def scipy_check(f, t_span, y0, kind):
     return r.y[:, -1]
 
 
-def at_equal_error(curve, e):
-    """Wall time on a (errors, walls) curve at error e, interpolated in log-log; and whether e
-    lies outside the curve (then the end segment is extrapolated)."""
+def interpolate(curve, e):
+    """Wall time at error e on one method's (errors, times) points, or None outside them."""
     errs, walls = (np.asarray(v, dtype=float) for v in curve)
+    if len(errs) < 2 or e < errs.min() or e > errs.max():
+        return None
     order = np.argsort(errs)
-    le, lw = np.log(errs[order]), np.log(walls[order])
-    x = np.log(e)
-    outside = x < le[0] or x > le[-1]
-    if len(le) == 1:
-        return float(walls[0]), True
-    if x <= le[0]:
-        k = 0
-    elif x >= le[-1]:
-        k = len(le) - 2
-    else:
-        k = int(np.searchsorted(le, x)) - 1
-    span = le[k + 1] - le[k]
-    slope = (lw[k + 1] - lw[k]) / span if span != 0 else 0.0
-    return float(np.exp(lw[k] + slope * (x - le[k]))), bool(outside)
+    return float(np.exp(np.interp(np.log(e), np.log(errs[order]), np.log(walls[order]))))
+
+
+def best_at(rows, who, methods, e, key):
+    best = None
+    for m in methods:
+        pts = [(r["err"], r[key]) for r in rows if r["who"] == who and r["method"] == m and r["ok"]]
+        w = interpolate(list(zip(*pts)), e) if pts else None
+        if w is not None and (best is None or w < best[0]):
+            best = (w, m)
+    return best
 
 
 def run_problem(name, rtols, budget):
@@ -156,60 +165,79 @@ def run_problem(name, rtols, budget):
     cost = f_cost(f, y0)
     rows = []
     for rtol in rtols:
+        cost = min(cost, f_cost(f, y0))  # the least disturbed measurement of the whole problem
         atol = rtol * atol_scale
         for scipy_name, phase_name in METHODS[kind]:
             # Interleaved: phase and SciPy measured side by side, so load changes hit both.
             for who, solve, method in (("phase", phase.solve_ivp, phase_name),
                                        ("scipy", scipy.integrate.solve_ivp, scipy_name)):
-                wall, r = timed(lambda: solve(f, t_span, y0, method=method, rtol=rtol, atol=atol),
-                                budget)
-                rows.append(dict(problem=name, who=who, method=method, rtol=rtol, wall=wall,
-                                 nfev=int(r.nfev), ok=bool(r.success),
-                                 err=error(r.y[:, -1], ref, measure)))
+                wall, cpu, r = timed(
+                    lambda: solve(f, t_span, y0, method=method, rtol=rtol, atol=atol), budget)
+                row = dict(problem=name, who=who, method=method, rtol=rtol, wall=wall, cpu=cpu,
+                           nfev=int(r.nfev), ok=bool(r.success),
+                           err=error(r.y[:, -1], ref, measure))
+                if who == "phase":
+                    row["f_wall"], row["f_cpu"] = f_alone(f, y0, row["nfev"], budget)
+                rows.append(row)
     for row in rows:
         row["floor"] = row["wall"] / (row["nfev"] * cost)
-    for row in rows:
-        if row["who"] != "phase":
-            continue
-        best, extrapolated = np.inf, False
-        for scipy_name, _ in METHODS[kind]:
-            pts = [(s["err"], s["wall"]) for s in rows
-                   if s["who"] == "scipy" and s["method"] == scipy_name and s["ok"]]
-            if not pts:
-                continue
-            w, out = at_equal_error(list(zip(*pts)), max(row["err"], 1e-300))
-            if w < best:
-                best, extrapolated = w, out
-        row["vs_scipy"] = best / row["wall"]
-        row["extrapolated"] = extrapolated
-    return dict(name=name, cost=cost, check=check, rows=rows, measure=measure)
+        if row["who"] == "phase":
+            row["floor_wall"] = row["wall"] / row["f_wall"]
+            row["floor_cpu"] = row["cpu"] / row["f_cpu"]
+    # Equal achieved error: each side's best method at each decade both sides reach.
+    phase_methods = [p for _, p in METHODS[kind]]
+    scipy_methods = [s for s, _ in METHODS[kind]]
+    equal = []
+    errs = [r["err"] for r in rows if r["ok"] and r["err"] > 0]
+    for k in range(int(np.floor(np.log10(min(errs)))), int(np.ceil(np.log10(max(errs)))) + 1):
+        e = 10.0 ** k
+        entry = dict(err=e)
+        for key in ("wall", "cpu"):
+            ph = best_at(rows, "phase", phase_methods, e, key)
+            sc = best_at(rows, "scipy", scipy_methods, e, key)
+            entry[key] = (ph, sc)
+        if entry["wall"][0] and entry["wall"][1] and entry["cpu"][0] and entry["cpu"][1]:
+            equal.append(entry)
+    return dict(name=name, cost=cost, check=check, rows=rows, measure=measure, equal=equal)
 
 
 def print_problem(p):
-    print(f"\n### {p['name']}: one Python call of f {p['cost'] * 1e6:.2f} us; reference error "
-          f"(against SciPy's own tight run) {p['check']:.1e}; error {p['measure']}\n")
-    print("| method | rtol | wall ms | nfev | us / f | wall / (nfev x f) | error | "
-          "SciPy's best / phase |")
-    print("|---|---|---|---|---|---|---|---|")
+    print(f"\n### {p['name']}: one Python call of f {p['cost'] * 1e6:.2f} us (best); reference "
+          f"against SciPy's own tight run: {p['check']:.1e}; error {p['measure']}\n")
+    print("| method | rtol | wall ms | CPU ms | nfev | wall / (nfev x f) | "
+          "wall / f alone | CPU / f alone | error |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for r in p["rows"]:
-        ratio = ""
-        if r["who"] == "phase":
-            ratio = f"{r['vs_scipy']:.2f}" + ("*" if r["extrapolated"] else "")
         flag = "" if r["ok"] else " (failed)"
+        alone = (f"{r['floor_wall']:.2f} | {r['floor_cpu']:.2f}" if r["who"] == "phase"
+                 else " | ")
         print(f"| {r['who']} {r['method']}{flag} | {r['rtol']:.0e} | {r['wall'] * 1e3:.1f} | "
-              f"{r['nfev']} | {r['wall'] / r['nfev'] * 1e6:.2f} | {r['floor']:.2f} | "
-              f"{r['err']:.1e} | {ratio} |")
+              f"{r['cpu'] * 1e3:.1f} | {r['nfev']} | {r['floor']:.2f} | {alone} | "
+              f"{r['err']:.1e} |")
+    print(f"\n{p['name']} at equal achieved error (each side's best method, interpolated "
+          "between its runs in log-log):\n")
+    print("| error | phase best (wall ms) | SciPy best (wall ms) | SciPy / phase, wall | "
+          "SciPy / phase, CPU |")
+    print("|---|---|---|---|---|")
+    for e in p["equal"]:
+        (pw, pm), (sw, sm) = e["wall"]
+        (pc, _), (sc, _) = e["cpu"]
+        print(f"| {e['err']:.0e} | {pm} {pw * 1e3:.1f} | {sm} {sw * 1e3:.1f} | {sw / pw:.2f} | "
+              f"{sc / pc:.2f} |")
 
 
 def summary(problems):
     print("\n### Goals\n")
-    print("| problem | phase wall / (nfev x f): worst | SciPy's best / phase: worst, best |")
+    print("| problem | phase's time / (its nfev x f alone): worst, wall and CPU | "
+          "SciPy's best / phase's best at equal error: worst, wall and CPU |")
     print("|---|---|---|")
     for p in problems:
         ph = [r for r in p["rows"] if r["who"] == "phase"]
-        floor = max(r["floor"] for r in ph)
-        ratios = [r["vs_scipy"] for r in ph]
-        print(f"| {p['name']} | {floor:.2f} (goal <= 1.5) | {min(ratios):.2f}, {max(ratios):.2f} "
+        fw = max(r["floor_wall"] for r in ph)
+        fc = max(r["floor_cpu"] for r in ph)
+        rw = min(e["wall"][1][0] / e["wall"][0][0] for e in p["equal"]) if p["equal"] else np.nan
+        rc = min(e["cpu"][1][0] / e["cpu"][0][0] for e in p["equal"]) if p["equal"] else np.nan
+        print(f"| {p['name']} | {fw:.2f}, {fc:.2f} (goal <= 1.5) | {rw:.2f}, {rc:.2f} "
               "(goal >= 2) |")
 
 
@@ -223,7 +251,7 @@ def main():
     start = time.perf_counter()
     problems = []
     for name in args.problems.split(","):
-        p = run_problem(name, rtols, budget=1.0)
+        p = run_problem(name, rtols, budget=0.4)
         print_problem(p)
         sys.stdout.flush()
         problems.append(p)

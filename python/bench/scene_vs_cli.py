@@ -55,7 +55,7 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--cli", default=os.path.join(ROOT, "build", "release", "apps", "phase",
                                                       "phase"))
-    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--repeats", type=int, default=5)
     args = parser.parse_args()
     if not os.access(args.cli, os.X_OK):
         sys.exit(f"no command line at {args.cli}: build the phase_cli target or give --cli")

@@ -4,7 +4,7 @@ the Oregonator (Radau, BDF, LSODA against phase's radau5, bdf, auto), rtol 1e-4 
 
 For each run: wall time (best of a few repeats), f evaluations, the achieved error at the end
 against a tight reference, wall / (nfev x cost of one Python call of f) (the floor is 1), phase's time over
-the same number of calls of f alone, timed right after the run (under the same load), and
+the same number of calls of f alone, timed alternately with the runs (the same load), and
 each side's best method at equal achieved error (work-precision curves interpolated in
 log-log, at the decades both sides reach). Wall and CPU time: the machine may be shared, and
 CPU time is less disturbed by other processes. No Jacobian is given: both sides difference f.
@@ -103,10 +103,10 @@ def f_cost(f, y0):
 
 
 def timed(fn, budget):
-    """Best wall and CPU time of 3 to 15 runs: more while they take less than `budget` seconds
+    """Best wall and CPU time of 3 to 25 runs: more while they take less than `budget` seconds
     in all (the machine is shared; the best run is the one least disturbed)."""
     wall, cpu, out, spent, runs = np.inf, np.inf, None, 0.0, 0
-    while runs < 3 or (spent < budget and runs < 15):
+    while runs < 3 or (spent < budget and runs < 25):
         start, start_cpu = time.perf_counter(), time.process_time()
         out = fn()
         w, c = time.perf_counter() - start, time.process_time() - start_cpu
@@ -116,13 +116,24 @@ def timed(fn, budget):
     return wall, cpu, out
 
 
-def f_alone(f, y0, n, budget):
-    """n calls of f alone, timed as the runs are (right after one, under the same load)."""
-    def loop():
-        for _ in range(n):
+def timed_with_f_alone(fn, f, y0, budget):
+    """As timed(fn), alternating each run with as many calls of f alone as the run made (the
+    floor), so that both see the same load; the best of each."""
+    wall, cpu, f_wall, f_cpu, out, spent, runs = np.inf, np.inf, np.inf, np.inf, None, 0.0, 0
+    while runs < 5 or (spent < budget and runs < 25):
+        start, start_cpu = time.perf_counter(), time.process_time()
+        out = fn()
+        w, c = time.perf_counter() - start, time.process_time() - start_cpu
+        wall, cpu = min(wall, w), min(cpu, c)
+        start, start_cpu = time.perf_counter(), time.process_time()
+        for _ in range(out.nfev):
             f(0.0, y0)
-    wall, cpu, _ = timed(loop, budget)
-    return wall, cpu
+        f_wall = min(f_wall, time.perf_counter() - start)
+        f_cpu = min(f_cpu, time.process_time() - start_cpu)
+        spent, runs = spent + 2 * w, runs + 1
+        if w > budget:
+            break
+    return wall, cpu, out, f_wall, f_cpu
 
 
 def reference(f, t_span, y0, kind):
@@ -171,13 +182,16 @@ def run_problem(name, rtols, budget):
             # Interleaved: phase and SciPy measured side by side, so load changes hit both.
             for who, solve, method in (("phase", phase.solve_ivp, phase_name),
                                        ("scipy", scipy.integrate.solve_ivp, scipy_name)):
-                wall, cpu, r = timed(
-                    lambda: solve(f, t_span, y0, method=method, rtol=rtol, atol=atol), budget)
+                run = lambda: solve(f, t_span, y0, method=method, rtol=rtol, atol=atol)
+                if who == "phase":
+                    wall, cpu, r, f_wall, f_cpu = timed_with_f_alone(run, f, y0, budget)
+                else:
+                    wall, cpu, r = timed(run, budget)
                 row = dict(problem=name, who=who, method=method, rtol=rtol, wall=wall, cpu=cpu,
                            nfev=int(r.nfev), ok=bool(r.success),
                            err=error(r.y[:, -1], ref, measure))
                 if who == "phase":
-                    row["f_wall"], row["f_cpu"] = f_alone(f, y0, row["nfev"], budget)
+                    row["f_wall"], row["f_cpu"] = f_wall, f_cpu
                 rows.append(row)
     for row in rows:
         row["floor"] = row["wall"] / (row["nfev"] * cost)
@@ -245,13 +259,15 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--quick", action="store_true", help="rtol 1e-4 and 1e-8 only")
     parser.add_argument("--problems", default=",".join(PROBLEMS))
+    parser.add_argument("--budget", type=float, default=0.8,
+                        help="seconds of repeats per measurement (the best run counts)")
     args = parser.parse_args()
     rtols = [1e-4, 1e-8] if args.quick else [1e-4, 1e-6, 1e-8, 1e-10]
     print(f"python {sys.version.split()[0]}, numpy {np.__version__}, scipy {scipy.__version__}")
     start = time.perf_counter()
     problems = []
     for name in args.problems.split(","):
-        p = run_problem(name, rtols, budget=0.4)
+        p = run_problem(name, rtols, budget=args.budget)
         print_problem(p)
         sys.stdout.flush()
         problems.append(p)

@@ -79,7 +79,8 @@ class ParticleSystem(_phase._ParticleSystem):
     (pairs, stiffness, damping, rest_length), anchor_spring (particle, anchor, stiffness,
     damping, rest_length); rest_length None means the current distance. Colliders (act after
     each step, as in a scene): add_collider("plane", point, normal, restitution, friction) or
-    add_collider("sphere", center, radius, restitution, friction).
+    add_collider("sphere", center, radius, restitution, friction); with colliders,
+    phase.integrate takes fixed steps of dt (required) with every method, as a scene does.
 
     Reading: state(), positions, velocities, masses, fixed, derivatives(x, t), fun(t, y) (SciPy's
     signature), energy(x) -> (kinetic, potential), energies(states). set_state(x) writes.

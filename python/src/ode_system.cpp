@@ -109,6 +109,16 @@ IntegrateReport integrateSystem(OdeSystem& system, double t0, double t1, const s
   if (dynamic_cast<const PyOdeSystem*>(&system) == nullptr) {
     auto* particles = dynamic_cast<PythonParticles*>(&system);
     const bool colliders = particles != nullptr && !particles->colliders.empty();
+    if (colliders) {
+      // As a scene with colliders: fixed steps (an adaptive step would cross a collider far and
+      // be projected back only at its end), every one followed by the colliders' response.
+      if (!(dt > 0)) {
+        throw py::value_error(
+            "this ParticleSystem has colliders, which act between steps: it runs at fixed steps "
+            "of dt (as a scene with colliders does), so give dt > 0");
+      }
+      o.adaptive = false;
+    }
     o.betweenSteps = [&signals, particles, colliders](double, double tEnd) {
       signals.poll();
       return colliders && particles->colliders.resolve(*particles, tEnd) > 0;

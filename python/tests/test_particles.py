@@ -183,6 +183,27 @@ def test_a_plane_collider_stops_a_falling_particle():
     # Without the plane it would be at 1 - 9.81 * 2 = -18.6.
 
 
+@pytest.mark.parametrize("method", ["dopri5", "radau5", "verlet"])
+def test_with_colliders_every_method_takes_fixed_steps(method):
+    # An adaptive step would jump far through the plane (gravity alone has no error to
+    # control); at fixed steps the ball bounces with restitution 0.5 and never gains energy.
+    ps = phase.ParticleSystem()
+    ps.add_particle(position=(0, 1, 0))
+    ps.add_force("gravity")
+    ps.add_collider("plane", restitution=0.5)
+    times = np.linspace(0, 3, 301)
+    r = phase.integrate(ps, 0, 3, method=method, dt=1e-3, output_times=times)
+    assert r.ok and r.steps == 3000
+    kinetic, potential = ps.energies(r.states)
+    total = kinetic + potential
+    # Energy only lost, at the bounces (resting on the plane it jitters by ~ m g^2 dt^2).
+    assert np.all(np.diff(total) <= 1e-5 * total[0])
+    assert np.all(r.states[:, 1] > -0.05)  # never far below the plane
+    assert total[-1] < 0.5 * total[0]  # the bounces took energy
+    with pytest.raises(ValueError, match="colliders.*give dt > 0"):
+        phase.integrate(ps, 0, 1, method=method)
+
+
 def test_errors_name_the_problem():
     ps = phase.ParticleSystem()
     ps.add_particle()

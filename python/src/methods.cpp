@@ -3,6 +3,7 @@
 
 #include "bindings.hpp"
 #include "phase/ode/stepper.hpp"
+#include "phase/ode/threads.hpp"
 
 namespace py = pybind11;
 
@@ -33,6 +34,13 @@ void bindMethods(py::module_& m) {
       "Order, description, adaptivity, requirements and options of one method (ValueError "
       "listing the valid names for an unknown one).");
   m.attr("default_method") = std::string(kDefaultIntegrator);
+  m.def(
+      "set_threads", [](int n) { setThreads(n); }, py::arg("n"),
+      "Threads of the library's loops from now on (n >= 1; the default is every core). Results "
+      "are bit-identical for every count. On a machine shared with other work, fewer threads (or "
+      "OMP_WAIT_POLICY=PASSIVE) avoid OpenMP's spinning.");
+  m.def("threads", &threads, "The number of threads the library's loops use.");
+  m.def("hardware_threads", &hardwareThreads, "The cores OpenMP sees: set_threads' default.");
 }
 
 }  // namespace phase::python

@@ -361,3 +361,32 @@ def test_ctrl_c_interrupts_a_long_scene_run_and_the_gil_is_released():
     during = [t for t in ticks if start < t < end]
     assert len(during) >= 0.2 * (end - start) / 0.002
     assert np.all(np.isfinite(scene.state()))
+
+
+def test_a_sphere_collider_holds_a_particle_on_its_surface():
+    ps = phase.ParticleSystem()
+    ps.add_particle(position=(0, 2, 0))
+    ps.add_force("gravity")
+    ps.add_collider("sphere", center=(0, 0, 0), radius=1.0)
+    phase.integrate(ps, 0, 2, method="rk4", dt=1e-3)
+    # Dropped on the top of the unit sphere, it rests there (falling alone: y = 2 - 19.6).
+    assert np.linalg.norm(ps.positions[0]) == pytest.approx(1.0, abs=1e-2)
+
+
+def test_thread_counts_give_bit_identical_runs():
+    before = phase.threads()
+    assert phase.hardware_threads() >= 1 and before >= 1
+    states = []
+    try:
+        for n in (1, 2):
+            phase.set_threads(n)
+            assert phase.threads() == n
+            ps, _, _ = big_cloud(10000)  # past the grain of a per-particle loop: chunked
+            ps.add_force("drag", coefficient=0.1)
+            phase.integrate(ps, 0.0, 0.02, method="rk4", dt=1e-3)
+            states.append(ps.state())
+        with pytest.raises(ValueError):
+            phase.set_threads(0)
+    finally:
+        phase.set_threads(before)
+    np.testing.assert_array_equal(states[0], states[1])

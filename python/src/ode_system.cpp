@@ -118,6 +118,9 @@ IntegrateReport integrateSystem(OdeSystem& system, double t0, double t1, const s
             "of dt (as a scene with colliders does), so give dt > 0");
       }
       o.adaptive = false;
+      // Output times are step ends (whole steps of at most dt fill each interval), never
+      // interpolated across a step the colliders changed afterwards.
+      o.stepsEndOnOutputTimes = true;
     }
     o.betweenSteps = [&signals, particles, colliders](double, double tEnd) {
       signals.poll();

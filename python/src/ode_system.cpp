@@ -2,9 +2,12 @@
 // set_state, evaluate_derivatives), and phase.integrate(system, t0, t1, ...), the C++ driver
 // with the same options as phase::IntegrateOptions. The buffers are handed to Python as NumPy
 // views of the C++ memory (no copies), valid only during the call.
+#include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include <initializer_list>
 #include <string>
+#include <typeinfo>
 
 #include "bindings.hpp"
 #include "particles.hpp"
@@ -16,13 +19,33 @@ namespace py = pybind11;
 namespace phase::python {
 namespace {
 
-/// A view of C++ memory as a 1-D NumPy array; read-only unless `writable`.
-py::array view(const double* data, std::size_t n, bool writable) {
-  // A base object makes NumPy borrow the memory instead of copying it.
-  py::array_t<double> a(static_cast<py::ssize_t>(n), data, py::none());
-  if (!writable)
-    py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
-  return a;
+/// A view of C++ memory as a 1-D NumPy array; read-only unless `writable`. Made with NumPy's C
+/// API directly (pybind11's array_t constructor costs several times more per call): the array
+/// does not own the memory, so NumPy neither copies nor frees it.
+py::object view(const double* data, std::size_t n, bool writable) {
+  const auto& api = py::detail::npy_api::get();
+  const Py_intptr_t size = static_cast<Py_intptr_t>(n);
+  PyObject* descr = api.PyArray_DescrFromType_(py::detail::npy_api::NPY_DOUBLE_);
+  if (descr == nullptr) throw py::error_already_set();
+  const int flags = py::detail::npy_api::NPY_ARRAY_C_CONTIGUOUS_ |
+                    py::detail::npy_api::NPY_ARRAY_ALIGNED_ |
+                    (writable ? py::detail::npy_api::NPY_ARRAY_WRITEABLE_ : 0);
+  // NewFromDescr steals the reference to descr.
+  PyObject* a = api.PyArray_NewFromDescr_(api.PyArray_Type_, descr, 1, &size, nullptr,
+                                          const_cast<double*>(data), flags, nullptr);
+  if (a == nullptr) throw py::error_already_set();
+  return py::reinterpret_steal<py::object>(a);
+}
+
+/// method(args...) by vectorcall (no argument tuple).
+void callMethod(const py::function& method, std::initializer_list<PyObject*> args) {
+  PyObject* argv[4];
+  std::size_t k = 0;
+  for (PyObject* a : args)
+    argv[k++] = a;
+  py::object r =
+      py::reinterpret_steal<py::object>(PyObject_Vectorcall(method.ptr(), argv, k, nullptr));
+  if (!r) throw py::error_already_set();
 }
 
 class PyOdeSystem : public OdeSystem {
@@ -38,21 +61,56 @@ class PyOdeSystem : public OdeSystem {
   }
   void getState(std::span<double> X) const override {
     py::gil_scoped_acquire gil;
-    method("get_state")(view(X.data(), X.size(), true));
+    static PyObject* const name = PyUnicode_InternFromString("get_state");
+    callOverride(name, {view(X.data(), X.size(), true).ptr()});
   }
   void setState(std::span<const double> X) override {
     py::gil_scoped_acquire gil;
-    method("set_state")(view(X.data(), X.size(), false));
+    static PyObject* const name = PyUnicode_InternFromString("set_state");
+    callOverride(name, {view(X.data(), X.size(), false).ptr()});
   }
   void evaluateDerivatives(std::span<const double> X, double t,
                            std::span<double> dXdt) const override {
     py::gil_scoped_acquire gil;
     checkSignals();
-    method("evaluate_derivatives")(view(X.data(), X.size(), false), t,
-                                   view(dXdt.data(), dXdt.size(), true));
+    const py::object x = view(X.data(), X.size(), false);
+    const py::object time = py::reinterpret_steal<py::object>(PyFloat_FromDouble(t));
+    if (!time) throw py::error_already_set();
+    const py::object dx = view(dXdt.data(), dXdt.size(), true);
+    static PyObject* const name = PyUnicode_InternFromString("evaluate_derivatives");
+    callOverride(name, {x.ptr(), time.ptr(), dx.ptr()});
   }
 
  private:
+  /// self.name(args...) by PyObject_VectorcallMethod: no bound method, no argument tuple and
+  /// none of get_override's checks (a frame inspection per call), which cost most of a call
+  /// when the method itself is cheap. The methods are pure virtual in C++, so there is no base
+  /// implementation that the override could recurse into.
+  void callOverride(PyObject* name, std::initializer_list<PyObject*> args) const {
+    if (name == nullptr) throw py::error_already_set();
+    const py::handle self = py::detail::get_object_handle(
+        static_cast<const OdeSystem*>(this), py::detail::get_type_info(typeid(OdeSystem)));
+    if (!self) {  // not a Python instance: the slow path names the problem
+      callMethod(method(PyUnicode_AsUTF8(name)), args);
+      return;
+    }
+    PyObject* argv[4];
+    argv[0] = self.ptr();
+    std::size_t k = 1;
+    for (PyObject* a : args)
+      argv[k++] = a;
+    py::object r =
+        py::reinterpret_steal<py::object>(PyObject_VectorcallMethod(name, argv, k, nullptr));
+    if (!r) {
+      py::error_already_set error;  // fetched: HasAttr must not run with an error set
+      if (error.matches(PyExc_AttributeError) && PyObject_HasAttr(self.ptr(), name) == 0) {
+        throw py::type_error(std::string("a phase.OdeSystem subclass must define ") +
+                             PyUnicode_AsUTF8(name) + "() (and call OdeSystem.__init__(self))");
+      }
+      throw error;  // raised inside the method: as it is
+    }
+  }
+
   py::function method(const char* name) const {
     py::function f = py::get_override(static_cast<const OdeSystem*>(this), name);
     if (!f) {

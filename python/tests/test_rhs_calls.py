@@ -50,3 +50,59 @@ def test_a_wrong_result_still_raises_with_the_shapes():
         phase.solve_ivp(lambda t, y: np.zeros(2, dtype=complex), (0, 1), [1.0, 0.0])
     with pytest.raises(ZeroDivisionError):
         phase.solve_ivp(lambda t, y: [1 / 0, 0.0], (0, 1), [1.0, 0.0])
+
+
+class Decay(phase.OdeSystem):
+    """x' = -x, the lecture's four functions."""
+
+    def __init__(self):
+        super().__init__()
+        self.x = np.array([1.0])
+
+    def dimension(self):
+        return 1
+
+    def get_state(self, x):
+        x[:] = self.x
+
+    def set_state(self, x):
+        self.x[:] = x
+
+    def evaluate_derivatives(self, x, t, dxdt):
+        dxdt[:] = -x
+
+
+def test_an_odesystem_subclass_is_called_through_its_methods():
+    s = Decay()
+    r = phase.integrate(s, 0, 1, method="dop853", rtol=1e-11, atol=1e-13)
+    assert r.ok
+    np.testing.assert_allclose(s.x, [np.exp(-1)], rtol=1e-9)
+
+
+def test_a_missing_method_and_an_attribute_error_inside_one_are_told_apart():
+    class NoDerivatives(Decay):
+        evaluate_derivatives = None  # shadows Decay's: not callable
+
+    class Missing(phase.OdeSystem):
+        def __init__(self):
+            super().__init__()
+
+        def dimension(self):
+            return 1
+
+        def get_state(self, x):
+            x[:] = 1.0
+
+        def set_state(self, x):
+            pass
+
+    class Broken(Decay):
+        def evaluate_derivatives(self, x, t, dxdt):
+            return self.no_such_attribute
+
+    with pytest.raises(TypeError, match="must define evaluate_derivatives"):
+        phase.integrate(Missing(), 0, 1, method="rk4", dt=0.1)
+    with pytest.raises(TypeError):
+        phase.integrate(NoDerivatives(), 0, 1, method="rk4", dt=0.1)
+    with pytest.raises(AttributeError, match="no_such_attribute"):
+        phase.integrate(Broken(), 0, 1, method="rk4", dt=0.1)

@@ -37,10 +37,9 @@ void bindMethods(py::module_& m) {
   m.def(
       "set_threads", [](int n) { setThreads(n); }, py::arg("n"),
       "Threads of the library's loops from now on (n >= 1; the default is every core). Results "
-      "are bit-identical for every count. On a machine shared with other work, fewer threads (or "
-      "OMP_WAIT_POLICY=PASSIVE) avoid OpenMP's spinning.");
+      "are bit-identical for every count.");
   m.def("threads", &threads, "The number of threads the library's loops use.");
-  m.def("hardware_threads", &hardwareThreads, "The cores OpenMP sees: set_threads' default.");
+  m.def("hardware_threads", &hardwareThreads, "The machine's hardware threads: set_threads' default.");
 }
 
 }  // namespace phase::python

@@ -62,8 +62,8 @@ TEST(NoAllocation, EveryStepperOnTheStringAfterTheFirstStep) {
 
 TEST(NoAllocation, SharedAmongThreadsAfterTheFirstStep) {
   // Long enough that forces, springs, vector operations and CG products run in chunks on
-  // several threads (threads.hpp): the chunking itself allocates nothing either. (OpenMP's
-  // own pool is made at the first parallel loop, in the step outside the count.)
+  // several threads (threads.hpp): the chunking itself allocates nothing either. (The pool's
+  // workers are made at the first shared loop, in the step outside the count.)
   const int saved = threads();
   setThreads(3);
   for (const char* name : {"rk4", "dopri5", "baraff_witkin"}) {

@@ -3,8 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/SparseCore>
+#include <atomic>
 #include <cmath>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 #include "phase/ode/algebra.hpp"
@@ -96,6 +98,55 @@ TEST(Threads, ASumIsTheChunkedSumForEveryThreadCount) {
     plain += x[i] * y[i];
   const ThreadCount two(2);
   EXPECT_EQ(dotProduct(std::span(x).first(1000), std::span(y).first(1000)), plain);
+}
+
+TEST(Threads, ManyLoopsInARowNestedAndFromTwoCallersGiveTheRightSums) {
+  // The pool hands out chunks by ticket, loop after loop: thousands of short loops (where a
+  // worker still busy with the last one could run a chunk of the next), loops inside a chunk,
+  // and two threads calling at once must each get every chunk exactly once.
+  const std::vector<double> values = awkwardValues(3000, 0.7);
+  double expected[3] = {};
+  for (std::size_t grain : {10, 100, 1000}) {
+    ThreadCount one(1);
+    expected[grain == 10    ? 0
+             : grain == 100 ? 1
+                            : 2] =
+        parallelSum(values.size(), grain, [&](std::size_t b, std::size_t e) {
+          double s = 0;
+          for (std::size_t i = b; i < e; ++i)
+            s += values[i];
+          return s;
+        });
+  }
+  const auto loops = [&](int rounds, std::atomic<int>& wrong) {
+    for (int round = 0; round < rounds; ++round) {
+      const std::size_t grains[3] = {10, 100, 1000};
+      const std::size_t k = static_cast<std::size_t>(round) % 3;
+      const double sum = parallelSum(values.size(), grains[k], [&](std::size_t b, std::size_t e) {
+        double s = 0;
+        for (std::size_t i = b; i < e; ++i)
+          s += values[i];
+        return s;
+      });
+      if (sum != expected[k]) ++wrong;
+      if (round % 50 == 0) {  // a loop whose chunks run loops of their own
+        std::atomic<std::size_t> visits{0};
+        parallelFor(64, 1, [&](std::size_t, std::size_t) {
+          parallelFor(100, 10, [&](std::size_t b, std::size_t e) { visits += e - b; });
+        });
+        if (visits != 6400) ++wrong;
+      }
+    }
+  };
+  for (int n : {2, 3, 4}) {
+    ThreadCount count(n);
+    std::atomic<int> wrong{0};
+    loops(3000, wrong);
+    std::thread other([&] { loops(1000, wrong); });
+    loops(1000, wrong);
+    other.join();
+    EXPECT_EQ(wrong.load(), 0) << n << " threads";
+  }
 }
 
 TEST(Threads, LinearCombinationIsTheSameOnEveryThreadCount) {

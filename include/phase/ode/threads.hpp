@@ -7,8 +7,9 @@
 /// Results are therefore bit-identical for every thread count. A loop too short to be worth
 /// sharing is one chunk and runs on the calling thread, as it always did.
 ///
-/// The pool is OpenMP's (GCC's libgomp, part of the compiler; see docs/architecture.md).
-/// Where the library was built without OpenMP, every loop runs on the calling thread.
+/// The pool is the library's own (src/ode/threads.cpp; docs/architecture.md says why not
+/// OpenMP): the calling thread and threads() - 1 workers claim the chunks one by one, so a
+/// worker that a busy machine has not scheduled yet never holds a loop up.
 
 #include <cstddef>
 #include <type_traits>
@@ -23,7 +24,8 @@ void setThreads(int n);
 /// The number of threads the library's loops use.
 int threads();
 
-/// The number of cores OpenMP sees (1 without OpenMP): the default of setThreads.
+/// The machine's hardware threads (std::thread::hardware_concurrency, at least 1): the default
+/// of setThreads.
 int hardwareThreads();
 
 /// At most this many chunks per loop, so that reductions keep their partials on the stack.

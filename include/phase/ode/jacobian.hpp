@@ -41,6 +41,25 @@ class JacobianProvider {
   virtual bool autonomous() const { return false; }
 };
 
+/// Optional refinement of an OdeSystem for matrix-free Newton–Krylov (linear_solver = gmres):
+/// a preconditioner P of the iteration matrix I - gamma J that the system can build cheaply (a
+/// block diagonal, the reaction part of a reaction–diffusion system, ...). GMRES then solves
+/// (I - gamma J) P^-1 y = b, x = P^-1 y (right preconditioning), so its residual is the true
+/// one whatever P is.
+class PreconditionerProvider {
+ public:
+  virtual ~PreconditionerProvider() = default;
+
+  /// Prepares P ~ I - gamma df/dX(X, t). Called once per iteration matrix (where a direct
+  /// solver would factorise), not per linear solve. The system keeps P in its own (mutable)
+  /// storage and should not allocate after the first call for a dimension. Returns false when
+  /// P is singular; the step then fails as with a singular iteration matrix.
+  virtual bool setupPreconditioner(std::span<const double> X, double t, double gamma) const = 0;
+
+  /// z = P^-1 r for the P of the last setupPreconditioner (r and z do not overlap).
+  virtual void applyPreconditioner(std::span<const double> r, std::span<double> z) const = 0;
+};
+
 /// Where a Jacobian comes from.
 enum class JacobianSource {
   automatic,  ///< analytic if offered, else coloured differences if a pattern is, else dense

@@ -248,10 +248,14 @@ void Bdf::attempt(const OdeSystem& system, double t, std::span<const double> x, 
 }
 
 void Bdf::newJacobian(const OdeSystem& system, double tNew, double h) {
-  const std::uint64_t before = matrix_.jacobianEvaluations();
   matrix_.setScale(weights_, h);
-  matrix_.evaluateJacobian(system, predicted_, tNew, fPredicted_);
-  evaluations_ += matrix_.jacobianEvaluations() - before;
+  if (matrix_.matrixFree()) {
+    matrix_.setPreconditionerPoint(system, predicted_, tNew);  // no J: its products are taken
+  } else {
+    const std::uint64_t before = matrix_.jacobianEvaluations();
+    matrix_.evaluateJacobian(system, predicted_, tNew, fPredicted_);
+    evaluations_ += matrix_.jacobianEvaluations() - before;
+  }
   haveJacobian_ = true;
   haveFactorization_ = false;
   stepsSinceJacobian_ = 0;
@@ -273,8 +277,11 @@ bool Bdf::newton(const OdeSystem& system, double tNew, double c) {
   const double tolerance = newtonTolerance();
   // With an older factorisation of I - c0 J, CVODE scales the correction by 2 / (1 + c / c0):
   // exact for the stiff components' c / c0 halfway to the others' 1.
-  const double ratio = c / factorizedC_;
+  // Matrix-free, the operator is I - c J at the current iterate (inexact Newton): no scaling.
+  const bool matrixFree = matrix_.matrixFree();
+  const double ratio = matrixFree ? 1.0 : c / factorizedC_;
   const double scale = ratio == 1 ? 1.0 : 2 / (1 + ratio);
+  if (matrixFree) matrix_.setScale(weights_, 0.0);  // the weights of this attempt
   std::copy(predicted_.begin(), predicted_.end(), y_.begin());
   std::fill(d_.begin(), d_.end(), 0.0);
   double previous = 0;
@@ -284,7 +291,11 @@ bool Bdf::newton(const OdeSystem& system, double tNew, double c) {
     if (!allFinite(f)) return false;
     for (std::size_t i = 0; i < n; ++i)
       residual_[i] = c * f[i] - psi_[i] - d_[i];
-    if (!matrix_.solve(residual_, delta_)) return false;
+    if (matrixFree) matrix_.setLinearization(system, y_, tNew, f, 1.0, c, tolerance);
+    const std::uint64_t before = matrix_.directionalEvaluations();
+    const bool solved = matrix_.solve(residual_, delta_);
+    evaluations_ += matrix_.directionalEvaluations() - before;
+    if (!solved) return false;
     ++matrix_.counters().newtonIterations;
     ++iterations_;
     if (scale != 1) {
@@ -376,7 +387,7 @@ namespace detail {
 void addBdfSteppers(std::vector<StepperEntry>& registry) {
   const BdfOptions defaults;
   const auto specs =
-      joined(linearAlgebraOptionSpecs(defaults.jacobian, defaults.linear),
+      joined(linearAlgebraOptionSpecs(defaults.jacobian, defaults.linear, true),
              {{"max_order", std::to_string(defaults.maxOrder), "the highest order used, 1 to 5"}});
   registry.push_back(
       {{"bdf", kMaxOrder,
@@ -386,7 +397,7 @@ void addBdfSteppers(std::vector<StepperEntry>& registry) {
        [](const MethodOptions& given) {
          const OptionReader r("bdf", given);
          BdfOptions o;
-         readLinearAlgebra(r, o.jacobian, o.linear);
+         readLinearAlgebra(r, o.jacobian, o.linear, true);
          o.maxOrder = r.whole("max_order", o.maxOrder, 1);
          if (o.maxOrder > kMaxOrder) {
            throw std::invalid_argument(

@@ -25,14 +25,19 @@ ControllerSettings readController(const OptionReader& r, ControllerSettings d) {
 }
 
 std::vector<MethodOptionSpec> linearAlgebraOptionSpecs(JacobianSource jacobian,
-                                                       const LinearSolverOptions& linear) {
-  return {
+                                                       const LinearSolverOptions& linear,
+                                                       bool krylov) {
+  std::vector<MethodOptionSpec> specs = {
       {"jacobian", choiceName(jacobian, kJacobianSources),
        "where df/dX comes from: " + choiceList(kJacobianSources) +
            " (automatic: analytic when the system offers it, else differences)"},
-      {"linear_solver", choiceName(linear.kind, kLinearSolvers),
-       "how the iteration matrix is solved: " + choiceList(kLinearSolvers) +
-           " (automatic: dense LU up to dense_limit unknowns, sparse LU above)"},
+      {"linear_solver",
+       krylov ? choiceName(linear.kind, kKrylovLinearSolvers)
+              : choiceName(linear.kind, kLinearSolvers),
+       "how the iteration matrix is solved: " +
+           (krylov ? choiceList(kKrylovLinearSolvers) : choiceList(kLinearSolvers)) +
+           " (automatic: dense LU up to dense_limit unknowns, sparse LU above" +
+           (krylov ? "; gmres: matrix-free Newton-Krylov, no Jacobian)" : ")")},
       {"dense_limit", std::to_string(linear.denseLimit),
        "automatic linear solver: the most unknowns solved densely, >= 0"},
       {"cg_tolerance", formatNumber(linear.cgTolerance),
@@ -40,12 +45,32 @@ std::vector<MethodOptionSpec> linearAlgebraOptionSpecs(JacobianSource jacobian,
       {"cg_iterations", std::to_string(linear.cgMaxIterations),
        "cg linear solvers: iteration cap (0: the dimension, at least 10)"},
   };
+  if (krylov) {
+    specs.push_back({"krylov_dimension", std::to_string(linear.krylovDimension),
+                     "gmres: Krylov dimension m of GMRES(m), >= 1"});
+    specs.push_back({"krylov_restarts", std::to_string(linear.krylovRestarts),
+                     "gmres: restarts before a linear solve is given up, >= 0"});
+    specs.push_back({"krylov_tolerance", formatNumber(linear.krylovTolerance),
+                     "gmres: residual bound as a fraction of Newton's tolerance, > 0"});
+    specs.push_back({"preconditioner", choiceName(linear.systemPreconditioner, kPreconditioners),
+                     "gmres: " + choiceList(kPreconditioners) +
+                         " (system: the system's PreconditionerProvider when it offers one)"});
+  }
+  return specs;
 }
 
-void readLinearAlgebra(const OptionReader& r, JacobianSource& jacobian,
-                       LinearSolverOptions& linear) {
+void readLinearAlgebra(const OptionReader& r, JacobianSource& jacobian, LinearSolverOptions& linear,
+                       bool krylov) {
   jacobian = r.choice("jacobian", jacobian, kJacobianSources);
-  linear.kind = r.choice("linear_solver", linear.kind, kLinearSolvers);
+  linear.kind = krylov ? r.choice("linear_solver", linear.kind, kKrylovLinearSolvers)
+                       : r.choice("linear_solver", linear.kind, kLinearSolvers);
+  if (krylov) {
+    linear.krylovDimension = r.whole("krylov_dimension", linear.krylovDimension, 1);
+    linear.krylovRestarts = r.whole("krylov_restarts", linear.krylovRestarts, 0);
+    linear.krylovTolerance = r.number("krylov_tolerance", linear.krylovTolerance, 0, false);
+    linear.systemPreconditioner =
+        r.choice("preconditioner", linear.systemPreconditioner, kPreconditioners);
+  }
   linear.denseLimit =
       static_cast<std::size_t>(r.whole("dense_limit", static_cast<int>(linear.denseLimit), 0));
   linear.cgTolerance = r.number("cg_tolerance", linear.cgTolerance, 0, false);

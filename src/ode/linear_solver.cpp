@@ -4,6 +4,7 @@
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseLU>
 #include <cmath>
+#include <stdexcept>
 #include <vector>
 
 #include "sparse_util.hpp"
@@ -214,6 +215,8 @@ std::string_view toString(LinearSolverKind kind) {
       return "conjugate gradient (diagonal)";
     case LinearSolverKind::conjugateGradientIncompleteCholesky:
       return "conjugate gradient (incomplete Cholesky)";
+    case LinearSolverKind::gmres:
+      return "gmres";
   }
   return "?";
 }
@@ -230,6 +233,9 @@ std::unique_ptr<LinearSolver> makeLinearSolver(const LinearSolverOptions& option
       return std::make_unique<SparseLU>();
     case LinearSolverKind::conjugateGradientDiagonal:
       return std::make_unique<DiagonalCG>(options);
+    case LinearSolverKind::gmres:
+      throw std::invalid_argument(
+          "linear solver gmres is matrix-free: only bdf's Newton iteration uses it");
     default:
       return std::make_unique<IncompleteCholeskyCG>(options);
   }

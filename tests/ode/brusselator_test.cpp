@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -56,6 +57,9 @@ BrusselatorRun run(const std::string& method, bool analytic, double rtol,
   const Reference& ref = reference32();
   test::Brusselator2D system(ref.N, analytic);
   options.set("jacobian", analytic ? "analytic" : "coloured_differences");
+  std::string label;
+  for (const auto& [name, value] : options.values)
+    label += (label.empty() ? "" : ",") + name + "=" + value;
   auto stepper = makeStepper(method, options);
   IntegrateOptions o;
   o.rtol = o.atol = rtol;
@@ -69,13 +73,13 @@ BrusselatorRun run(const std::string& method, bool analytic, double rtol,
   for (std::size_t i = 0; i < X.size(); ++i)
     r.error = std::max(r.error, std::abs(X[i] - ref.X[i]));
   std::printf(
-      "%-8s %-10s rtol %.0e: steps %llu, f %llu, J %llu, LU %llu, lin it %llu, error %.2e, "
-      "%.3f s\n",
-      method.c_str(), analytic ? "analytic" : "coloured", rtol,
-      static_cast<unsigned long long>(r.result.stats.steps),
+      "%-8s %s rtol %.0e: steps %llu, f %llu, J %llu, LU %llu, Newton %llu, lin it %llu, "
+      "error %.2e, %.3f s\n",
+      method.c_str(), label.c_str(), rtol, static_cast<unsigned long long>(r.result.stats.steps),
       static_cast<unsigned long long>(r.result.stats.evaluations),
       static_cast<unsigned long long>(r.result.stats.jacobians),
       static_cast<unsigned long long>(r.result.stats.factorizations),
+      static_cast<unsigned long long>(r.result.stats.newtonIterations),
       static_cast<unsigned long long>(r.result.stats.linearIterations), r.error, r.seconds);
   return r;
 }
@@ -135,6 +139,33 @@ INSTANTIATE_TEST_SUITE_P(Methods, BrusselatorMethods,
                          testing::Values(Case{"bdf", 1e-6, 300}, Case{"radau5", 1e-5, 100},
                                          Case{"rodas4", 1e-5, 100}, Case{"rodas5p", 1e-5, 100}),
                          [](const auto& info) { return std::string(info.param.method); });
+
+// Matrix-free Newton-Krylov: bdf with GMRES, with the Brusselator's block-diagonal
+// preconditioner and without one. No Jacobian is evaluated; GMRES's iterations are counted.
+TEST(Brusselator2D, BdfWithGmresReachesTheReference) {
+  const double rtol = 1e-6;
+  const BrusselatorRun direct = run("bdf", true, rtol);
+  for (const char* preconditioner : {"system", "none"}) {
+    const BrusselatorRun r =
+        run("bdf", false, rtol,
+            MethodOptions{}.set("linear_solver", "gmres").set("preconditioner", preconditioner));
+    ASSERT_TRUE(r.result.ok()) << preconditioner << ": " << r.result.message;
+    EXPECT_LT(r.error, 300 * rtol) << preconditioner;
+    EXPECT_EQ(r.result.stats.jacobians, 0u) << preconditioner;
+    EXPECT_GT(r.result.stats.linearIterations, r.result.stats.newtonIterations) << preconditioner;
+    EXPECT_LE(r.result.stats.steps, direct.result.stats.steps * 13 / 10 + 2) << preconditioner;
+    // One f per GMRES iteration (and per restart), beside Newton's own.
+    EXPECT_GE(r.result.stats.evaluations, r.result.stats.linearIterations) << preconditioner;
+  }
+}
+
+TEST(Brusselator2D, GmresIsRefusedByMethodsWithoutMatrixFreeNewton) {
+  for (const char* method : {"radau5", "rodas5p", "rodas4"}) {
+    EXPECT_THROW((void)makeStepper(method, MethodOptions{}.set("linear_solver", "gmres")),
+                 std::invalid_argument)
+        << method;
+  }
+}
 
 // The second method of the reference: phase's radau5 at 1e-12 agrees with SciPy's Radau (slow:
 // run with --gtest_also_run_disabled_tests).

@@ -2,7 +2,8 @@
 /// \file
 /// The linear systems A x = b of implicit methods, behind one small interface: dense LU for
 /// small systems, sparse LU for large ones, and preconditioned conjugate gradients for the
-/// symmetric positive definite systems of mechanical problems.
+/// symmetric positive definite systems of mechanical problems; bdf also offers matrix-free
+/// GMRES (LinearSolverKind::gmres).
 
 #include <Eigen/SparseCore>
 #include <cstddef>
@@ -18,6 +19,10 @@ enum class LinearSolverKind {
   sparseLU,   ///< Eigen::SparseLU (COLAMD); the structure is analysed once, then refactored
   conjugateGradientDiagonal,  ///< PCG, Jacobi preconditioner; A must be symmetric positive definite
   conjugateGradientIncompleteCholesky,  ///< PCG, Eigen::IncompleteCholesky preconditioner; A SPD
+  /// Matrix-free Newton–Krylov (bdf only): restarted GMRES on I - c J, with J v taken as the
+  /// directional difference (f(X + sigma v) - f(X)) / sigma, right preconditioned by the
+  /// system's PreconditionerProvider when it offers one. No Jacobian is evaluated or stored.
+  gmres,
 };
 
 std::string_view toString(LinearSolverKind kind);
@@ -31,6 +36,15 @@ struct LinearSolverOptions {
   /// CG gives up (solve() returns false) after this many iterations; 0: the dimension, but at
   /// least 10.
   int cgMaxIterations = 0;
+  /// gmres: the Krylov dimension m of GMRES(m) (iterations per cycle), >= 1.
+  int krylovDimension = 20;
+  /// gmres: restarts after the first cycle before the solve is given up (Newton then fails).
+  int krylovRestarts = 2;
+  /// gmres: GMRES stops when the weighted RMS norm of its residual is at most this fraction
+  /// of Newton's tolerance on the correction (CVODE's eplifac, 0.05).
+  double krylovTolerance = 0.05;
+  /// gmres: use the system's PreconditionerProvider when it offers one (false: none).
+  bool systemPreconditioner = true;
 };
 
 class LinearSolver {
@@ -52,7 +66,8 @@ class LinearSolver {
   virtual int iterations() const { return 1; }
 };
 
-/// A solver for n unknowns (`automatic` is resolved with n).
+/// A solver for n unknowns (`automatic` is resolved with n). std::invalid_argument for gmres,
+/// which is matrix-free and lives in bdf's iteration matrix.
 std::unique_ptr<LinearSolver> makeLinearSolver(const LinearSolverOptions& options, std::size_t n);
 
 }  // namespace phase

@@ -7,6 +7,7 @@
 #include <new>
 
 #include "phase/phase.hpp"
+#include "support/brusselator.hpp"
 #include "support/methods.hpp"
 
 namespace {
@@ -175,6 +176,27 @@ TEST(NoAllocation, ClothStrainLimit) {
   StrainLimitStats stats;
   EXPECT_EQ(allocationsDuring([&] { stats = system.limitStrain(); }), 0);
   EXPECT_GT(stats.corrections, 0u);
+}
+
+TEST(NoAllocation, BdfOnTheBrusselatorWithGmresAndWithSparseLU) {
+  // Matrix-free GMRES (with the system's preconditioner and without) keeps its Krylov basis and
+  // work vectors; sparse LU keeps its structure (Eigen's SparseLU numeric factorisation takes
+  // its memory from malloc, which this counter does not see).
+  const std::vector<MethodOptions> options = {
+      MethodOptions{}.set("linear_solver", "gmres"),
+      MethodOptions{}.set("linear_solver", "gmres").set("preconditioner", "none"),
+      MethodOptions{}.set("linear_solver", "sparse_lu")};
+  for (const auto& o : options) {
+    test::Brusselator2D system(16);
+    auto stepper = makeStepper("bdf", o);
+    stepper->step(system, 0.0, 1e-3);
+    EXPECT_EQ(allocationsDuring([&] {
+                for (int k = 1; k <= 30; ++k)
+                  stepper->step(system, k * 1e-3, 1e-3);
+              }),
+              0)
+        << o.values.at("linear_solver");
+  }
 }
 
 }  // namespace

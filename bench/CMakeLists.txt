@@ -36,3 +36,11 @@ target_compile_definitions(phase_bench_stiff PRIVATE
 # 1 against 2 threads on the cloth (baraff_witkin) and a large smoke plume (rk4).
 add_executable(phase_bench_threads threads_bench.cpp)
 target_link_libraries(phase_bench_threads PRIVATE phase::phase fmt::fmt phase_options)
+
+# The 2-D Brusselator at N = 32 and 128: bdf with sparse LU and with matrix-free GMRES, radau5,
+# rodas5p (docs/stiff.md, large sparse systems).
+add_executable(phase_bench_brusselator brusselator_bench.cpp)
+target_link_libraries(phase_bench_brusselator PRIVATE phase::phase phase_options)
+target_include_directories(phase_bench_brusselator PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_definitions(phase_bench_brusselator PRIVATE
+  PHASE_REFERENCE_DIR="${PROJECT_SOURCE_DIR}/tests/data")

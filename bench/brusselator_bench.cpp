@@ -1,0 +1,130 @@
+// The 2-D Brusselator (tests/support/brusselator.hpp) at N = 32 (2,048 equations) and N = 128
+// (32,768) to t = 1.5: bdf with sparse LU (analytic Jacobian and coloured differences), bdf with
+// matrix-free GMRES (with the system's block-diagonal preconditioner and without), radau5 and
+// rodas5p (sparse LU, analytic Jacobian). Prints a markdown table: wall time, steps, f
+// evaluations, Jacobians, factorisations (preconditioner set-ups for gmres), linear iterations
+// and the error: at N = 32 against tests/data/brusselator32.txt (SciPy's Radau at 1e-12), at
+// N = 128 against bdf + gmres at rtol 1e-10 (phase itself: a consistency check only).
+//
+// Usage: phase_bench_brusselator [rtol ...]   (default 1e-4 1e-6 1e-8); PHASE_BENCH_QUICK=1
+// leaves radau5 and rodas5p out at N = 128.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "phase/ode/integrate.hpp"
+#include "phase/ode/method_options.hpp"
+#include "support/brusselator.hpp"
+
+namespace {
+
+constexpr double kEnd = 1.5;
+
+std::vector<double> readReference32() {
+  std::ifstream in(std::string(PHASE_REFERENCE_DIR) + "/brusselator32.txt");
+  std::string line;
+  std::vector<double> numbers;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line[0] != '#') numbers.push_back(std::stod(line));
+  }
+  if (numbers.size() < 2) return {};
+  return {numbers.begin() + 2, numbers.end()};
+}
+
+struct Config {
+  const char* label;
+  const char* method;
+  bool analytic;
+  phase::MethodOptions options;
+};
+
+struct Result {
+  phase::IntegrateResult result;
+  std::vector<double> X;
+  double wall = 0;
+};
+
+Result run(int N, const Config& c, double rtol) {
+  phase::test::Brusselator2D system(N, c.analytic);
+  phase::MethodOptions options = c.options;
+  options.set("jacobian", c.analytic ? "analytic" : "coloured_differences");
+  auto stepper = phase::makeStepper(c.method, options);
+  phase::IntegrateOptions o;
+  o.rtol = o.atol = rtol;
+  o.maxSteps = 1'000'000;
+  Result r;
+  const auto start = std::chrono::steady_clock::now();
+  r.result = phase::integrate(system, *stepper, 0.0, kEnd, o);
+  r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.X.resize(system.dimension());
+  system.getState(r.X);
+  return r;
+}
+
+double maxDifference(const std::vector<double>& a, const std::vector<double>& b) {
+  if (a.size() != b.size()) return NAN;
+  double worst = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    worst = std::max(worst, std::abs(a[i] - b[i]));
+  return worst;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<double> rtols;
+  for (int i = 1; i < argc; ++i)
+    rtols.push_back(std::atof(argv[i]));
+  if (rtols.empty()) rtols = {1e-4, 1e-6, 1e-8};
+  const bool quick = std::getenv("PHASE_BENCH_QUICK") != nullptr;
+  const phase::MethodOptions sparse = phase::MethodOptions{}.set("linear_solver", "sparse_lu");
+  const std::vector<Config> configs = {
+      {"bdf, sparse LU, analytic J", "bdf", true, sparse},
+      {"bdf, sparse LU, coloured differences", "bdf", false, sparse},
+      {"bdf, gmres, block-diagonal preconditioner", "bdf", false,
+       phase::MethodOptions{}.set("linear_solver", "gmres")},
+      {"bdf, gmres, no preconditioner", "bdf", false,
+       phase::MethodOptions{}.set("linear_solver", "gmres").set("preconditioner", "none")},
+      {"radau5, sparse LU, analytic J", "radau5", true, sparse},
+      {"rodas5p, sparse LU, analytic J", "rodas5p", true, sparse},
+  };
+  for (const int N : {32, 128}) {
+    std::vector<double> reference;
+    const char* referenceName = "SciPy Radau 1e-12";
+    if (N == 32) {
+      reference = readReference32();
+    } else {
+      const Config gmres{"", "bdf", false, phase::MethodOptions{}.set("linear_solver", "gmres")};
+      reference = run(N, gmres, 1e-10).X;
+      referenceName = "phase bdf+gmres 1e-10";
+    }
+    std::printf("\n### N = %d (%d equations), t = %.1f, error: max |X - X_ref| against %s\n\n", N,
+                2 * N * N, kEnd, referenceName);
+    std::printf(
+        "| method | rtol = atol | wall [s] | steps | rejected | f evals | Jacobians | "
+        "factorisations | linear iterations | error |\n|---|---:|---:|---:|---:|---:|---:|---:|"
+        "---:|---:|\n");
+    for (const double rtol : rtols) {
+      for (const Config& c : configs) {
+        if (N == 128 && quick && std::string(c.method) != "bdf") continue;
+        const Result r = run(N, c, rtol);
+        const auto& s = r.result.stats;
+        std::printf("| %s | %.0e | %.3f | %llu | %llu | %llu | %llu | %llu | %llu | %.2e%s |\n",
+                    c.label, rtol, r.wall, static_cast<unsigned long long>(s.steps),
+                    static_cast<unsigned long long>(s.rejected),
+                    static_cast<unsigned long long>(s.evaluations),
+                    static_cast<unsigned long long>(s.jacobians),
+                    static_cast<unsigned long long>(s.factorizations),
+                    static_cast<unsigned long long>(s.linearIterations),
+                    maxDifference(r.X, reference), r.result.ok() ? "" : " (failed)");
+        std::fflush(stdout);
+      }
+    }
+  }
+  return 0;
+}

@@ -6,8 +6,9 @@
 // and the error: at N = 32 against tests/data/brusselator32.txt (SciPy's Radau at 1e-12), at
 // N = 128 against bdf + gmres at rtol 1e-10 (phase itself: a consistency check only).
 //
-// Usage: phase_bench_brusselator [rtol ...]   (default 1e-4 1e-6 1e-8); PHASE_BENCH_QUICK=1
-// leaves radau5 and rodas5p out at N = 128.
+// Usage: phase_bench_brusselator [rtol ...]   (default 1e-4 1e-6 1e-8). At N = 128 the direct
+// solvers run at the first rtol only (Eigen's SparseLU takes about 5 s per factorisation there);
+// PHASE_BENCH_QUICK=1 leaves radau5 and rodas5p out at N = 128.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -90,8 +91,8 @@ int main(int argc, char** argv) {
        phase::MethodOptions{}.set("linear_solver", "gmres")},
       {"bdf, gmres, no preconditioner", "bdf", false,
        phase::MethodOptions{}.set("linear_solver", "gmres").set("preconditioner", "none")},
-      {"radau5, sparse LU, analytic J", "radau5", true, sparse},
       {"rodas5p, sparse LU, analytic J", "rodas5p", true, sparse},
+      {"radau5, sparse LU, analytic J", "radau5", true, sparse},
   };
   for (const int N : {32, 128}) {
     std::vector<double> reference;
@@ -111,6 +112,8 @@ int main(int argc, char** argv) {
         "---:|---:|\n");
     for (const double rtol : rtols) {
       for (const Config& c : configs) {
+        const bool direct = c.options.values.at("linear_solver") != "gmres";
+        if (N == 128 && direct && rtol != rtols.front()) continue;
         if (N == 128 && quick && std::string(c.method) != "bdf") continue;
         const Result r = run(N, c, rtol);
         const auto& s = r.result.stats;

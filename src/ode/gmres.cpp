@@ -19,20 +19,20 @@ void Gmres::resize(std::size_t n, int m) {
   w_.assign(n, 0.0);
   z_.assign(n, 0.0);
   r_.assign(n, 0.0);
+  inverseSquaredWeights_.assign(n, 1.0);
 }
 
 double Gmres::dot(std::span<const double> a, std::span<const double> b) const {
   double s = 0;
-  for (std::size_t i = 0; i < n_; ++i) {
-    const double iw = 1 / weights_[i];
-    s += a[i] * b[i] * iw * iw;
-  }
+  for (std::size_t i = 0; i < n_; ++i)
+    s += a[i] * b[i] * inverseSquaredWeights_[i];
   return n_ == 0 ? 0.0 : s / static_cast<double>(n_);
 }
 
 bool Gmres::solve(Operator& A, std::span<const double> weights, std::span<const double> b,
                   std::span<double> x, double tolerance, int restarts) {
-  weights_ = weights;
+  for (std::size_t i = 0; i < n_; ++i)
+    inverseSquaredWeights_[i] = 1 / (weights[i] * weights[i]);
   iterations_ = 0;
   std::fill(x.begin(), x.end(), 0.0);
   std::copy(b.begin(), b.end(), r_.begin());

@@ -43,8 +43,8 @@ class Gmres {
 
   std::size_t n_ = 0;
   int m_ = 0;
-  std::span<const double> weights_;
-  std::vector<double> V_;  // m + 1 basis vectors, one after the other
+  std::vector<double> inverseSquaredWeights_;  // 1 / w_i^2 of the current solve
+  std::vector<double> V_;                      // m + 1 basis vectors, one after the other
   std::vector<double> H_;  // (m + 1) x m Hessenberg matrix, column j at H_[j (m + 1)]
   std::vector<double> cs_, sn_, g_, y_;
   std::vector<double> w_, z_, r_;  // work vectors

@@ -6,6 +6,7 @@
 // and the error: at N = 32 against tests/data/brusselator32.txt (SciPy's Radau at 1e-12), at
 // N = 128 against bdf + gmres at rtol 1e-10 (phase itself: a consistency check only).
 //
+// Runs on one thread (phase::setThreads(1)).
 // Usage: phase_bench_brusselator [rtol ...]   (default 1e-4 1e-6 1e-8). At N = 128 the direct
 // solvers run at the first rtol only (Eigen's SparseLU takes about 5 s per factorisation there);
 // PHASE_BENCH_QUICK=1 leaves radau5 and rodas5p out at N = 128.
@@ -20,6 +21,7 @@
 
 #include "phase/ode/integrate.hpp"
 #include "phase/ode/method_options.hpp"
+#include "phase/ode/threads.hpp"
 #include "support/brusselator.hpp"
 
 namespace {
@@ -83,6 +85,9 @@ int main(int argc, char** argv) {
     rtols.push_back(std::atof(argv[i]));
   if (rtols.empty()) rtols = {1e-4, 1e-6, 1e-8};
   const bool quick = std::getenv("PHASE_BENCH_QUICK") != nullptr;
+  // One thread: on a shared machine OpenMP's barriers in phase's vector loops (allFinite, ...)
+  // spun for 89 % of the time of bdf + gmres at N = 128 (perf) and made the timings meaningless.
+  phase::setThreads(1);
   const phase::MethodOptions sparse = phase::MethodOptions{}.set("linear_solver", "sparse_lu");
   const std::vector<Config> configs = {
       {"bdf, sparse LU, analytic J", "bdf", true, sparse},
@@ -110,22 +115,26 @@ int main(int argc, char** argv) {
         "| method | rtol = atol | wall [s] | steps | rejected | f evals | Jacobians | "
         "factorisations | linear iterations | error |\n|---|---:|---:|---:|---:|---:|---:|---:|"
         "---:|---:|\n");
-    for (const double rtol : rtols) {
-      for (const Config& c : configs) {
-        const bool direct = c.options.values.at("linear_solver") != "gmres";
-        if (N == 128 && direct && rtol != rtols.front()) continue;
-        if (N == 128 && quick && std::string(c.method) != "bdf") continue;
-        const Result r = run(N, c, rtol);
-        const auto& s = r.result.stats;
-        std::printf("| %s | %.0e | %.3f | %llu | %llu | %llu | %llu | %llu | %llu | %.2e%s |\n",
-                    c.label, rtol, r.wall, static_cast<unsigned long long>(s.steps),
-                    static_cast<unsigned long long>(s.rejected),
-                    static_cast<unsigned long long>(s.evaluations),
-                    static_cast<unsigned long long>(s.jacobians),
-                    static_cast<unsigned long long>(s.factorizations),
-                    static_cast<unsigned long long>(s.linearIterations),
-                    maxDifference(r.X, reference), r.result.ok() ? "" : " (failed)");
-        std::fflush(stdout);
+    // At N = 128, gmres at every rtol first, then the (slow) direct solvers.
+    for (int pass = 0; pass < 2; ++pass) {
+      for (const double rtol : rtols) {
+        for (const Config& c : configs) {
+          const bool direct = c.options.values.at("linear_solver") != "gmres";
+          if (N == 32 && pass == 1) continue;
+          if (N == 128 && (direct != (pass == 1) || (direct && rtol != rtols.front()))) continue;
+          if (N == 128 && quick && std::string(c.method) != "bdf") continue;
+          const Result r = run(N, c, rtol);
+          const auto& s = r.result.stats;
+          std::printf("| %s | %.0e | %.3f | %llu | %llu | %llu | %llu | %llu | %llu | %.2e%s |\n",
+                      c.label, rtol, r.wall, static_cast<unsigned long long>(s.steps),
+                      static_cast<unsigned long long>(s.rejected),
+                      static_cast<unsigned long long>(s.evaluations),
+                      static_cast<unsigned long long>(s.jacobians),
+                      static_cast<unsigned long long>(s.factorizations),
+                      static_cast<unsigned long long>(s.linearIterations),
+                      maxDifference(r.X, reference), r.result.ok() ? "" : " (failed)");
+          std::fflush(stdout);
+        }
       }
     }
   }

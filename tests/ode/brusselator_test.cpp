@@ -159,6 +159,39 @@ TEST(Brusselator2D, BdfWithGmresReachesTheReference) {
   }
 }
 
+// The block-diagonal preconditioner barely changes GMRES on this problem (the reaction is not
+// stiff: its blocks are nearly a multiple of I); a symmetric block Gauss-Seidel sweep, which also
+// takes in the diffusion between cells, cuts the iterations. With HNW II's alpha = 0.1 (stiffer
+// diffusion; no stored reference: the two runs are compared with each other).
+TEST(Brusselator2D, GaussSeidelPreconditionerCutsGmresIterations) {
+  const double rtol = 1e-6;
+  std::uint64_t iterations[2] = {0, 0};
+  std::vector<double> X[2];
+  int k = 0;
+  for (const auto kind : {test::BrusselatorPreconditioner::blockDiagonal,
+                          test::BrusselatorPreconditioner::symmetricGaussSeidel}) {
+    test::Brusselator2D system(32, false, 0.1, kind);
+    auto stepper = makeStepper("bdf", MethodOptions{}.set("linear_solver", "gmres"));
+    IntegrateOptions o;
+    o.rtol = o.atol = rtol;
+    const auto result = integrate(system, *stepper, 0.0, 1.5, o);
+    ASSERT_TRUE(result.ok()) << result.message;
+    X[k].resize(system.dimension());
+    system.getState(X[k]);
+    iterations[k] = result.stats.linearIterations;
+    std::printf("alpha 0.1, preconditioner %d: steps %llu, Newton %llu, GMRES iterations %llu\n", k,
+                static_cast<unsigned long long>(result.stats.steps),
+                static_cast<unsigned long long>(result.stats.newtonIterations),
+                static_cast<unsigned long long>(result.stats.linearIterations));
+    ++k;
+  }
+  double difference = 0;
+  for (std::size_t i = 0; i < X[0].size(); ++i)
+    difference = std::max(difference, std::abs(X[0][i] - X[1][i]));
+  EXPECT_LT(difference, 300 * rtol);
+  EXPECT_LT(iterations[1], iterations[0] * 8 / 10);
+}
+
 TEST(Brusselator2D, GmresIsRefusedByMethodsWithoutMatrixFreeNewton) {
   for (const char* method : {"radau5", "rodas5p", "rodas4"}) {
     EXPECT_THROW((void)makeStepper(method, MethodOptions{}.set("linear_solver", "gmres")),

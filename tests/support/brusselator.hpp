@@ -9,9 +9,11 @@
 // periodic grid it jumps where y and x wrap). State layout interleaved per cell:
 // X[2k] = u, X[2k + 1] = v with k = j N + i. 2 N^2 equations, 12 N^2 non-zeros in J.
 // A JacobianProvider (pattern and analytic J) and a PreconditionerProvider (block diagonal:
-// each cell's own 2 x 2 block of I - gamma J, i.e. the reaction and the diffusion's diagonal).
+// each cell's own 2 x 2 block of I - gamma J, i.e. the reaction and the diffusion's diagonal;
+// or a symmetric block Gauss–Seidel sweep, see BrusselatorPreconditioner).
 // Header-only, for tests and benches. `withJacobian = false` offers the pattern only.
 #include <Eigen/SparseCore>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -23,17 +25,25 @@
 
 namespace phase::test {
 
+/// What Brusselator2D's PreconditionerProvider applies: the inverse of each cell's 2 x 2 block
+/// of I - gamma J, or one symmetric block Gauss–Seidel sweep (forward, then backward, from 0)
+/// over the whole of I - gamma J, which also approximates the diffusion between cells.
+enum class BrusselatorPreconditioner { blockDiagonal, symmetricGaussSeidel };
+
 class Brusselator2D final : public OdeSystem,
                             public JacobianProvider,
                             public PreconditionerProvider {
  public:
   static constexpr double kA = 1.0, kB = 3.4;
 
-  explicit Brusselator2D(int N, bool withJacobian = true, double alpha = 0.002)
+  explicit Brusselator2D(
+      int N, bool withJacobian = true, double alpha = 0.002,
+      BrusselatorPreconditioner preconditioner = BrusselatorPreconditioner::blockDiagonal)
       : N_(N),
         withJacobian_(withJacobian),
         alpha_(alpha),
         D_(alpha * N * N),
+        preconditioner_(preconditioner),
         X_(2 * static_cast<std::size_t>(N) * static_cast<std::size_t>(N)),
         blocks_(2 * X_.size()) {
     for (int j = 0; j < N; ++j) {
@@ -113,6 +123,7 @@ class Brusselator2D final : public OdeSystem,
 
   /// Each cell's 2 x 2 block of I - gamma J, inverted in place.
   bool setupPreconditioner(std::span<const double> X, double, double gamma) const override {
+    gamma_ = gamma;
     const std::size_t cells = X.size() / 2;
     for (std::size_t k = 0; k < cells; ++k) {
       const double a = 1 - gamma * (reaction(X, k, 0, 0) - 4 * D_);
@@ -130,16 +141,38 @@ class Brusselator2D final : public OdeSystem,
     return true;
   }
   void applyPreconditioner(std::span<const double> r, std::span<double> z) const override {
-    const std::size_t cells = r.size() / 2;
-    for (std::size_t k = 0; k < cells; ++k) {
-      const double* block = &blocks_[4 * k];
-      const double r0 = r[2 * k], r1 = r[2 * k + 1];
-      z[2 * k] = block[0] * r0 + block[1] * r1;
-      z[2 * k + 1] = block[2] * r0 + block[3] * r1;
+    if (preconditioner_ == BrusselatorPreconditioner::blockDiagonal) {
+      const std::size_t cells = r.size() / 2;
+      for (std::size_t k = 0; k < cells; ++k)
+        solveBlock(k, r[2 * k], r[2 * k + 1], z);
+      return;
     }
+    // z_k = B_k^-1 (r_k + gamma D sum_neighbours z_m): forward over the cells, then backward.
+    std::fill(z.begin(), z.end(), 0.0);
+    const double c = gamma_ * D_;
+    const auto sweep = [&](int i, int j) {
+      const std::size_t k = cell(i, j);
+      double su = 0, sv = 0;
+      for (const std::size_t m : neighbours(i, j)) {
+        su += z[2 * m];
+        sv += z[2 * m + 1];
+      }
+      solveBlock(k, r[2 * k] + c * su, r[2 * k + 1] + c * sv, z);
+    };
+    for (int j = 0; j < N_; ++j)
+      for (int i = 0; i < N_; ++i)
+        sweep(i, j);
+    for (int j = N_ - 1; j >= 0; --j)
+      for (int i = N_ - 1; i >= 0; --i)
+        sweep(i, j);
   }
 
  private:
+  void solveBlock(std::size_t k, double r0, double r1, std::span<double> z) const {
+    const double* block = &blocks_[4 * k];
+    z[2 * k] = block[0] * r0 + block[1] * r1;
+    z[2 * k + 1] = block[2] * r0 + block[3] * r1;
+  }
   std::size_t cell(int i, int j) const {
     return static_cast<std::size_t>(j) * static_cast<std::size_t>(N_) + static_cast<std::size_t>(i);
   }
@@ -167,8 +200,10 @@ class Brusselator2D final : public OdeSystem,
   int N_;
   bool withJacobian_;
   double alpha_, D_;
+  BrusselatorPreconditioner preconditioner_;
   std::vector<double> X_;
   mutable std::vector<double> blocks_;  // the preconditioner's inverted 2 x 2 blocks
+  mutable double gamma_ = 0;            // of the last setupPreconditioner
 };
 
 }  // namespace phase::test

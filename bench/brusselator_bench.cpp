@@ -7,6 +7,8 @@
 // N = 128 against bdf + gmres at rtol 1e-10 (phase itself: a consistency check only).
 //
 // Runs on one thread (phase::setThreads(1)).
+// PHASE_BENCH_KRYLOV_ONLY=1: the gmres rows only; PHASE_BENCH_ALPHA=0.1: another diffusion
+// coefficient (gmres rows only, against bdf + gmres at 1e-10).
 // Usage: phase_bench_brusselator [rtol ...]   (default 1e-4 1e-6 1e-8). At N = 128 the direct
 // solvers run at the first rtol only (Eigen's SparseLU takes about 5 s per factorisation there);
 // PHASE_BENCH_QUICK=1 leaves radau5 and rodas5p out at N = 128.
@@ -44,7 +46,11 @@ struct Config {
   const char* method;
   bool analytic;
   phase::MethodOptions options;
+  phase::test::BrusselatorPreconditioner preconditioner =
+      phase::test::BrusselatorPreconditioner::blockDiagonal;
 };
+
+double gAlpha = 0.002;
 
 struct Result {
   phase::IntegrateResult result;
@@ -53,7 +59,7 @@ struct Result {
 };
 
 Result run(int N, const Config& c, double rtol) {
-  phase::test::Brusselator2D system(N, c.analytic);
+  phase::test::Brusselator2D system(N, c.analytic, gAlpha, c.preconditioner);
   phase::MethodOptions options = c.options;
   options.set("jacobian", c.analytic ? "analytic" : "coloured_differences");
   auto stepper = phase::makeStepper(c.method, options);
@@ -85,6 +91,8 @@ int main(int argc, char** argv) {
     rtols.push_back(std::atof(argv[i]));
   if (rtols.empty()) rtols = {1e-4, 1e-6, 1e-8};
   const bool quick = std::getenv("PHASE_BENCH_QUICK") != nullptr;
+  const bool krylovOnly = std::getenv("PHASE_BENCH_KRYLOV_ONLY") != nullptr;
+  if (const char* alpha = std::getenv("PHASE_BENCH_ALPHA")) gAlpha = std::atof(alpha);
   // One thread: on a shared machine OpenMP's barriers in phase's vector loops (allFinite, ...)
   // spun for 89 % of the time of bdf + gmres at N = 128 (perf) and made the timings meaningless.
   phase::setThreads(1);
@@ -96,21 +104,26 @@ int main(int argc, char** argv) {
        phase::MethodOptions{}.set("linear_solver", "gmres")},
       {"bdf, gmres, no preconditioner", "bdf", false,
        phase::MethodOptions{}.set("linear_solver", "gmres").set("preconditioner", "none")},
+      {"bdf, gmres, symmetric block Gauss-Seidel preconditioner", "bdf", false,
+       phase::MethodOptions{}.set("linear_solver", "gmres"),
+       phase::test::BrusselatorPreconditioner::symmetricGaussSeidel},
       {"rodas5p, sparse LU, analytic J", "rodas5p", true, sparse},
       {"radau5, sparse LU, analytic J", "radau5", true, sparse},
   };
   for (const int N : {32, 128}) {
     std::vector<double> reference;
     const char* referenceName = "SciPy Radau 1e-12";
-    if (N == 32) {
+    if (N == 32 && gAlpha == 0.002) {
       reference = readReference32();
     } else {
-      const Config gmres{"", "bdf", false, phase::MethodOptions{}.set("linear_solver", "gmres")};
+      const Config gmres{"", "bdf", false, phase::MethodOptions{}.set("linear_solver", "gmres"),
+                         phase::test::BrusselatorPreconditioner::symmetricGaussSeidel};
       reference = run(N, gmres, 1e-10).X;
-      referenceName = "phase bdf+gmres 1e-10";
+      referenceName = "phase bdf+gmres (Gauss-Seidel) 1e-10";
     }
-    std::printf("\n### N = %d (%d equations), t = %.1f, error: max |X - X_ref| against %s\n\n", N,
-                2 * N * N, kEnd, referenceName);
+    std::printf(
+        "\n### N = %d (%d equations), alpha = %g, t = %.1f, error: max |X - X_ref| against %s\n\n",
+        N, 2 * N * N, gAlpha, kEnd, referenceName);
     std::printf(
         "| method | rtol = atol | wall [s] | steps | rejected | f evals | Jacobians | "
         "factorisations | linear iterations | error |\n|---|---:|---:|---:|---:|---:|---:|---:|"
@@ -121,6 +134,7 @@ int main(int argc, char** argv) {
         for (const Config& c : configs) {
           const bool direct = c.options.values.at("linear_solver") != "gmres";
           if (N == 32 && pass == 1) continue;
+          if ((krylovOnly || gAlpha != 0.002) && direct) continue;
           if (N == 128 && (direct != (pass == 1) || (direct && rtol != rtols.front()))) continue;
           if (N == 128 && quick && std::string(c.method) != "bdf") continue;
           const Result r = run(N, c, rtol);

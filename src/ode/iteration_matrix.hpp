@@ -32,7 +32,9 @@ class IterationMatrix {
   /// JacobianEvaluator::setScale); used by the next evaluateJacobian().
   void setScale(std::span<const double> weights, double h) {
     jacobian_.setScale(weights, h);
-    weights_.assign(weights.begin(), weights.end());  // allocates only when n changes
+    // Matrix-free: GMRES's inner product and the difference increments (allocates only when
+    // n changes). Not copied otherwise (rosenbrock's first setScale comes after its first step).
+    if (matrixFree_) weights_.assign(weights.begin(), weights.end());
   }
   void clearScale() { jacobian_.clearScale(); }
 

@@ -7,7 +7,6 @@
 #include <new>
 
 #include "phase/phase.hpp"
-#include "support/brusselator.hpp"
 #include "support/methods.hpp"
 
 namespace {
@@ -177,6 +176,15 @@ TEST(NoAllocation, ClothStrainLimit) {
   EXPECT_EQ(allocationsDuring([&] { stats = system.limitStrain(); }), 0);
   EXPECT_GT(stats.corrections, 0u);
 }
+
+}  // namespace
+}  // namespace phase
+
+// Appended: the Brusselator of tests/support (large sparse systems, issue 12).
+#include "support/brusselator.hpp"
+
+namespace phase {
+namespace {
 
 TEST(NoAllocation, BdfOnTheBrusselatorWithGmresAndWithSparseLU) {
   // Matrix-free GMRES (with the system's preconditioner and without) keeps its Krylov basis and

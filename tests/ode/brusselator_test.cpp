@@ -119,6 +119,13 @@ class BrusselatorMethods : public testing::TestWithParam<Case> {};
 
 TEST_P(BrusselatorMethods, ReachesTheReferenceWithAnalyticJacobianAndDifferences) {
   const Case c = GetParam();
+#ifdef PHASE_SANITIZED
+  // Under the sanitizers (about ten times slower) bdf and rodas5p keep the Brusselator's sparse
+  // path covered; radau5's 60 real and complex sparse LUs and rodas4 are left to Release.
+  if (std::string(c.method) == "radau5" || std::string(c.method) == "rodas4") {
+    GTEST_SKIP() << "slow under the sanitizers";
+  }
+#endif
   const BrusselatorRun exact = run(c.method, true, c.rtol);
   const BrusselatorRun differenced = run(c.method, false, c.rtol);
   ASSERT_TRUE(exact.result.ok()) << exact.result.message;

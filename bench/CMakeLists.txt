@@ -40,7 +40,9 @@ target_link_libraries(phase_bench_threads PRIVATE phase::phase fmt::fmt phase_op
 # The 2-D Brusselator at N = 32 and 128: bdf with sparse LU and with matrix-free GMRES, radau5,
 # rodas5p (docs/stiff.md, large sparse systems).
 add_executable(phase_bench_brusselator brusselator_bench.cpp)
-target_link_libraries(phase_bench_brusselator PRIVATE phase::phase phase_options)
+target_link_libraries(phase_bench_brusselator PRIVATE phase::phase phase_options
+                      SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
+                      SUNDIALS::sunlinsolspgmr_shared)
 target_include_directories(phase_bench_brusselator PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(phase_bench_brusselator PRIVATE
   PHASE_REFERENCE_DIR="${PROJECT_SOURCE_DIR}/tests/data")

@@ -9,9 +9,15 @@
 // Runs on one thread (phase::setThreads(1)).
 // PHASE_BENCH_KRYLOV_ONLY=1: the gmres rows only; PHASE_BENCH_ALPHA=0.1: another diffusion
 // coefficient (gmres rows only, against bdf + gmres at 1e-10).
+// SUNDIALS CVODE (BDF + SPGMR, matrix-free, with and without the same preconditioners; linked
+// here only) beside them; its "factorisations" column is its preconditioner set-ups.
 // Usage: phase_bench_brusselator [rtol ...]   (default 1e-4 1e-6 1e-8). At N = 128 the direct
 // solvers run at the first rtol only (Eigen's SparseLU takes about 5 s per factorisation there);
 // PHASE_BENCH_QUICK=1 leaves radau5 and rodas5p out at N = 128.
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sunlinsol/sunlinsol_spgmr.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -19,6 +25,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "phase/ode/integrate.hpp"
@@ -75,6 +82,77 @@ Result run(int N, const Config& c, double rtol) {
   return r;
 }
 
+// SUNDIALS CVODE (BDF) with its SPGMR, matrix-free (its own difference quotients J v), without
+// a preconditioner or with the Brusselator's (left: CVODE's SPGMR supports it either side).
+int cvodeRhs(sunrealtype t, N_Vector y, N_Vector ydot, void* data) {
+  const auto& system = *static_cast<const phase::test::Brusselator2D*>(data);
+  const auto n = static_cast<std::size_t>(N_VGetLength(y));
+  system.evaluateDerivatives({N_VGetArrayPointer(y), n}, t, {N_VGetArrayPointer(ydot), n});
+  return 0;
+}
+int cvodePrecSetup(sunrealtype t, N_Vector y, N_Vector, sunbooleantype, sunbooleantype* jcur,
+                   sunrealtype gamma, void* data) {
+  const auto& system = *static_cast<const phase::test::Brusselator2D*>(data);
+  const auto n = static_cast<std::size_t>(N_VGetLength(y));
+  *jcur = SUNTRUE;
+  return system.setupPreconditioner({N_VGetArrayPointer(y), n}, t, gamma) ? 0 : 1;
+}
+int cvodePrecSolve(sunrealtype, N_Vector, N_Vector, N_Vector r, N_Vector z, sunrealtype,
+                   sunrealtype, int, void* data) {
+  const auto& system = *static_cast<const phase::test::Brusselator2D*>(data);
+  const auto n = static_cast<std::size_t>(N_VGetLength(r));
+  system.applyPreconditioner({N_VGetArrayPointer(r), n}, {N_VGetArrayPointer(z), n});
+  return 0;
+}
+
+struct CvodeRow {
+  long steps = 0, rejected = 0, f = 0, setups = 0, iterations = 0;
+  double wall = 0;
+  std::vector<double> X;
+  bool ok = true;
+};
+
+CvodeRow runCvode(int N, double rtol, bool preconditioned,
+                  phase::test::BrusselatorPreconditioner kind) {
+  phase::test::Brusselator2D system(N, false, gAlpha, kind);
+  const auto n = static_cast<sunindextype>(system.dimension());
+  SUNContext ctx;
+  SUNContext_Create(nullptr, &ctx);
+  N_Vector y = N_VNew_Serial(n, ctx);
+  system.getState({N_VGetArrayPointer(y), static_cast<std::size_t>(n)});
+  CvodeRow row;
+  const auto start = std::chrono::steady_clock::now();
+  void* mem = CVodeCreate(CV_BDF, ctx);
+  CVodeInit(mem, cvodeRhs, 0.0, y);
+  CVodeSetUserData(mem, &system);
+  CVodeSStolerances(mem, rtol, rtol);
+  SUNLinearSolver solver =
+      SUNLinSol_SPGMR(y, preconditioned ? SUN_PREC_LEFT : SUN_PREC_NONE, 20, ctx);
+  CVodeSetLinearSolver(mem, solver, nullptr);
+  if (preconditioned) CVodeSetPreconditioner(mem, cvodePrecSetup, cvodePrecSolve);
+  CVodeSetMaxNumSteps(mem, 1'000'000);
+  sunrealtype t = 0;
+  row.ok = CVode(mem, kEnd, y, &t, CV_NORMAL) >= 0;
+  row.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  long f = 0, fJ = 0, setups = 0, fails = 0, iterations = 0;
+  CVodeGetNumSteps(mem, &row.steps);
+  CVodeGetNumRhsEvals(mem, &f);
+  CVodeGetNumLinRhsEvals(mem, &fJ);
+  CVodeGetNumPrecEvals(mem, &setups);
+  CVodeGetNumErrTestFails(mem, &fails);
+  CVodeGetNumLinIters(mem, &iterations);
+  row.f = f + fJ;
+  row.setups = setups;
+  row.rejected = fails;
+  row.iterations = iterations;
+  row.X.assign(N_VGetArrayPointer(y), N_VGetArrayPointer(y) + n);
+  CVodeFree(&mem);
+  SUNLinSolFree(solver);
+  N_VDestroy(y);
+  SUNContext_Free(&ctx);
+  return row;
+}
+
 double maxDifference(const std::vector<double>& a, const std::vector<double>& b) {
   if (a.size() != b.size()) return NAN;
   double worst = 0;
@@ -128,6 +206,22 @@ int main(int argc, char** argv) {
         "| method | rtol = atol | wall [s] | steps | rejected | f evals | Jacobians | "
         "factorisations | linear iterations | error |\n|---|---:|---:|---:|---:|---:|---:|---:|"
         "---:|---:|\n");
+    for (const double rtol : rtols) {
+      const std::pair<const char*, int> cvodeConfigs[] = {
+          {"CVODE BDF, SPGMR, no preconditioner", 0},
+          {"CVODE BDF, SPGMR, block-diagonal preconditioner", 1},
+          {"CVODE BDF, SPGMR, symmetric block Gauss-Seidel preconditioner", 2}};
+      for (const auto& [label, which] : cvodeConfigs) {
+        const CvodeRow r =
+            runCvode(N, rtol, which > 0,
+                     which == 2 ? phase::test::BrusselatorPreconditioner::symmetricGaussSeidel
+                                : phase::test::BrusselatorPreconditioner::blockDiagonal);
+        std::printf("| %s | %.0e | %.3f | %ld | %ld | %ld | 0 | %ld | %ld | %.2e%s |\n", label,
+                    rtol, r.wall, r.steps, r.rejected, r.f, r.setups, r.iterations,
+                    maxDifference(r.X, reference), r.ok ? "" : " (failed)");
+        std::fflush(stdout);
+      }
+    }
     // At N = 128, gmres at every rtol first, then the (slow) direct solvers.
     for (int pass = 0; pass < 2; ++pass) {
       for (const double rtol : rtols) {

@@ -179,3 +179,33 @@ TEST(NoAllocation, ClothStrainLimit) {
 
 }  // namespace
 }  // namespace phase
+
+// Appended: the Brusselator of tests/support (large sparse systems, issue 12).
+#include "support/brusselator.hpp"
+
+namespace phase {
+namespace {
+
+TEST(NoAllocation, BdfOnTheBrusselatorWithGmresAndWithSparseLU) {
+  // Matrix-free GMRES (with the system's preconditioner and without) keeps its Krylov basis and
+  // work vectors; sparse LU keeps its structure (Eigen's SparseLU numeric factorisation takes
+  // its memory from malloc, which this counter does not see).
+  const std::vector<MethodOptions> options = {
+      MethodOptions{}.set("linear_solver", "gmres"),
+      MethodOptions{}.set("linear_solver", "gmres").set("preconditioner", "none"),
+      MethodOptions{}.set("linear_solver", "sparse_lu")};
+  for (const auto& o : options) {
+    test::Brusselator2D system(16);
+    auto stepper = makeStepper("bdf", o);
+    stepper->step(system, 0.0, 1e-3);
+    EXPECT_EQ(allocationsDuring([&] {
+                for (int k = 1; k <= 30; ++k)
+                  stepper->step(system, k * 1e-3, 1e-3);
+              }),
+              0)
+        << o.values.at("linear_solver");
+  }
+}
+
+}  // namespace
+}  // namespace phase

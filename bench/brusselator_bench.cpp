@@ -1,0 +1,250 @@
+// The 2-D Brusselator (tests/support/brusselator.hpp) at N = 32 (2,048 equations) and N = 128
+// (32,768) to t = 1.5: bdf with sparse LU (analytic Jacobian and coloured differences), bdf with
+// matrix-free GMRES (with the system's block-diagonal preconditioner and without), radau5 and
+// rodas5p (sparse LU, analytic Jacobian). Prints a markdown table: wall time, steps, f
+// evaluations, Jacobians, factorisations (preconditioner set-ups for gmres), linear iterations
+// and the error: at N = 32 against tests/data/brusselator32.txt (SciPy's Radau at 1e-12), at
+// N = 128 against bdf + gmres at rtol 1e-10 (phase itself: a consistency check only).
+//
+// Runs on one thread (phase::setThreads(1)).
+// PHASE_BENCH_KRYLOV_ONLY=1: the gmres rows only; PHASE_BENCH_ALPHA=0.1: another diffusion
+// coefficient (gmres rows only, against bdf + gmres at 1e-10).
+// SUNDIALS CVODE (BDF + SPGMR, matrix-free, with and without the same preconditioners; linked
+// here only) beside them; its "factorisations" column is its preconditioner set-ups.
+// Usage: phase_bench_brusselator [rtol ...]   (default 1e-4 1e-6 1e-8). At N = 128 the direct
+// solvers run at the first rtol only (Eigen's SparseLU takes about 5 s per factorisation there);
+// PHASE_BENCH_QUICK=1 leaves radau5 and rodas5p out at N = 128.
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sunlinsol/sunlinsol_spgmr.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "phase/ode/integrate.hpp"
+#include "phase/ode/method_options.hpp"
+#include "phase/ode/threads.hpp"
+#include "support/brusselator.hpp"
+
+namespace {
+
+constexpr double kEnd = 1.5;
+
+std::vector<double> readReference32() {
+  std::ifstream in(std::string(PHASE_REFERENCE_DIR) + "/brusselator32.txt");
+  std::string line;
+  std::vector<double> numbers;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line[0] != '#') numbers.push_back(std::stod(line));
+  }
+  if (numbers.size() < 2) return {};
+  return {numbers.begin() + 2, numbers.end()};
+}
+
+struct Config {
+  const char* label;
+  const char* method;
+  bool analytic;
+  phase::MethodOptions options;
+  phase::test::BrusselatorPreconditioner preconditioner =
+      phase::test::BrusselatorPreconditioner::blockDiagonal;
+};
+
+double gAlpha = 0.002;
+
+struct Result {
+  phase::IntegrateResult result;
+  std::vector<double> X;
+  double wall = 0;
+};
+
+Result run(int N, const Config& c, double rtol) {
+  phase::test::Brusselator2D system(N, c.analytic, gAlpha, c.preconditioner);
+  phase::MethodOptions options = c.options;
+  options.set("jacobian", c.analytic ? "analytic" : "coloured_differences");
+  auto stepper = phase::makeStepper(c.method, options);
+  phase::IntegrateOptions o;
+  o.rtol = o.atol = rtol;
+  o.maxSteps = 1'000'000;
+  Result r;
+  const auto start = std::chrono::steady_clock::now();
+  r.result = phase::integrate(system, *stepper, 0.0, kEnd, o);
+  r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.X.resize(system.dimension());
+  system.getState(r.X);
+  return r;
+}
+
+// SUNDIALS CVODE (BDF) with its SPGMR, matrix-free (its own difference quotients J v), without
+// a preconditioner or with the Brusselator's (left: CVODE's SPGMR supports it either side).
+int cvodeRhs(sunrealtype t, N_Vector y, N_Vector ydot, void* data) {
+  const auto& system = *static_cast<const phase::test::Brusselator2D*>(data);
+  const auto n = static_cast<std::size_t>(N_VGetLength(y));
+  system.evaluateDerivatives({N_VGetArrayPointer(y), n}, t, {N_VGetArrayPointer(ydot), n});
+  return 0;
+}
+int cvodePrecSetup(sunrealtype t, N_Vector y, N_Vector, sunbooleantype, sunbooleantype* jcur,
+                   sunrealtype gamma, void* data) {
+  const auto& system = *static_cast<const phase::test::Brusselator2D*>(data);
+  const auto n = static_cast<std::size_t>(N_VGetLength(y));
+  *jcur = SUNTRUE;
+  return system.setupPreconditioner({N_VGetArrayPointer(y), n}, t, gamma) ? 0 : 1;
+}
+int cvodePrecSolve(sunrealtype, N_Vector, N_Vector, N_Vector r, N_Vector z, sunrealtype,
+                   sunrealtype, int, void* data) {
+  const auto& system = *static_cast<const phase::test::Brusselator2D*>(data);
+  const auto n = static_cast<std::size_t>(N_VGetLength(r));
+  system.applyPreconditioner({N_VGetArrayPointer(r), n}, {N_VGetArrayPointer(z), n});
+  return 0;
+}
+
+struct CvodeRow {
+  long steps = 0, rejected = 0, f = 0, setups = 0, iterations = 0;
+  double wall = 0;
+  std::vector<double> X;
+  bool ok = true;
+};
+
+CvodeRow runCvode(int N, double rtol, bool preconditioned,
+                  phase::test::BrusselatorPreconditioner kind) {
+  phase::test::Brusselator2D system(N, false, gAlpha, kind);
+  const auto n = static_cast<sunindextype>(system.dimension());
+  SUNContext ctx;
+  SUNContext_Create(nullptr, &ctx);
+  N_Vector y = N_VNew_Serial(n, ctx);
+  system.getState({N_VGetArrayPointer(y), static_cast<std::size_t>(n)});
+  CvodeRow row;
+  const auto start = std::chrono::steady_clock::now();
+  void* mem = CVodeCreate(CV_BDF, ctx);
+  CVodeInit(mem, cvodeRhs, 0.0, y);
+  CVodeSetUserData(mem, &system);
+  CVodeSStolerances(mem, rtol, rtol);
+  SUNLinearSolver solver =
+      SUNLinSol_SPGMR(y, preconditioned ? SUN_PREC_LEFT : SUN_PREC_NONE, 20, ctx);
+  CVodeSetLinearSolver(mem, solver, nullptr);
+  if (preconditioned) CVodeSetPreconditioner(mem, cvodePrecSetup, cvodePrecSolve);
+  CVodeSetMaxNumSteps(mem, 1'000'000);
+  sunrealtype t = 0;
+  row.ok = CVode(mem, kEnd, y, &t, CV_NORMAL) >= 0;
+  row.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  long f = 0, fJ = 0, setups = 0, fails = 0, iterations = 0;
+  CVodeGetNumSteps(mem, &row.steps);
+  CVodeGetNumRhsEvals(mem, &f);
+  CVodeGetNumLinRhsEvals(mem, &fJ);
+  CVodeGetNumPrecEvals(mem, &setups);
+  CVodeGetNumErrTestFails(mem, &fails);
+  CVodeGetNumLinIters(mem, &iterations);
+  row.f = f + fJ;
+  row.setups = setups;
+  row.rejected = fails;
+  row.iterations = iterations;
+  row.X.assign(N_VGetArrayPointer(y), N_VGetArrayPointer(y) + n);
+  CVodeFree(&mem);
+  SUNLinSolFree(solver);
+  N_VDestroy(y);
+  SUNContext_Free(&ctx);
+  return row;
+}
+
+double maxDifference(const std::vector<double>& a, const std::vector<double>& b) {
+  if (a.size() != b.size()) return NAN;
+  double worst = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    worst = std::max(worst, std::abs(a[i] - b[i]));
+  return worst;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<double> rtols;
+  for (int i = 1; i < argc; ++i)
+    rtols.push_back(std::atof(argv[i]));
+  if (rtols.empty()) rtols = {1e-4, 1e-6, 1e-8};
+  const bool quick = std::getenv("PHASE_BENCH_QUICK") != nullptr;
+  const bool krylovOnly = std::getenv("PHASE_BENCH_KRYLOV_ONLY") != nullptr;
+  if (const char* alpha = std::getenv("PHASE_BENCH_ALPHA")) gAlpha = std::atof(alpha);
+  // One thread: on a shared machine OpenMP's barriers in phase's vector loops (allFinite, ...)
+  // spun for 89 % of the time of bdf + gmres at N = 128 (perf) and made the timings meaningless.
+  phase::setThreads(1);
+  const phase::MethodOptions sparse = phase::MethodOptions{}.set("linear_solver", "sparse_lu");
+  const std::vector<Config> configs = {
+      {"bdf, sparse LU, analytic J", "bdf", true, sparse},
+      {"bdf, sparse LU, coloured differences", "bdf", false, sparse},
+      {"bdf, gmres, block-diagonal preconditioner", "bdf", false,
+       phase::MethodOptions{}.set("linear_solver", "gmres")},
+      {"bdf, gmres, no preconditioner", "bdf", false,
+       phase::MethodOptions{}.set("linear_solver", "gmres").set("preconditioner", "none")},
+      {"bdf, gmres, symmetric block Gauss-Seidel preconditioner", "bdf", false,
+       phase::MethodOptions{}.set("linear_solver", "gmres"),
+       phase::test::BrusselatorPreconditioner::symmetricGaussSeidel},
+      {"rodas5p, sparse LU, analytic J", "rodas5p", true, sparse},
+      {"radau5, sparse LU, analytic J", "radau5", true, sparse},
+  };
+  for (const int N : {32, 128}) {
+    std::vector<double> reference;
+    const char* referenceName = "SciPy Radau 1e-12";
+    if (N == 32 && gAlpha == 0.002) {
+      reference = readReference32();
+    } else {
+      const Config gmres{"", "bdf", false, phase::MethodOptions{}.set("linear_solver", "gmres"),
+                         phase::test::BrusselatorPreconditioner::symmetricGaussSeidel};
+      reference = run(N, gmres, 1e-10).X;
+      referenceName = "phase bdf+gmres (Gauss-Seidel) 1e-10";
+    }
+    std::printf(
+        "\n### N = %d (%d equations), alpha = %g, t = %.1f, error: max |X - X_ref| against %s\n\n",
+        N, 2 * N * N, gAlpha, kEnd, referenceName);
+    std::printf(
+        "| method | rtol = atol | wall [s] | steps | rejected | f evals | Jacobians | "
+        "factorisations | linear iterations | error |\n|---|---:|---:|---:|---:|---:|---:|---:|"
+        "---:|---:|\n");
+    for (const double rtol : rtols) {
+      const std::pair<const char*, int> cvodeConfigs[] = {
+          {"CVODE BDF, SPGMR, no preconditioner", 0},
+          {"CVODE BDF, SPGMR, block-diagonal preconditioner", 1},
+          {"CVODE BDF, SPGMR, symmetric block Gauss-Seidel preconditioner", 2}};
+      for (const auto& [label, which] : cvodeConfigs) {
+        const CvodeRow r =
+            runCvode(N, rtol, which > 0,
+                     which == 2 ? phase::test::BrusselatorPreconditioner::symmetricGaussSeidel
+                                : phase::test::BrusselatorPreconditioner::blockDiagonal);
+        std::printf("| %s | %.0e | %.3f | %ld | %ld | %ld | 0 | %ld | %ld | %.2e%s |\n", label,
+                    rtol, r.wall, r.steps, r.rejected, r.f, r.setups, r.iterations,
+                    maxDifference(r.X, reference), r.ok ? "" : " (failed)");
+        std::fflush(stdout);
+      }
+    }
+    // At N = 128, gmres at every rtol first, then the (slow) direct solvers.
+    for (int pass = 0; pass < 2; ++pass) {
+      for (const double rtol : rtols) {
+        for (const Config& c : configs) {
+          const bool direct = c.options.values.at("linear_solver") != "gmres";
+          if (N == 32 && pass == 1) continue;
+          if ((krylovOnly || gAlpha != 0.002) && direct) continue;
+          if (N == 128 && (direct != (pass == 1) || (direct && rtol != rtols.front()))) continue;
+          if (N == 128 && quick && std::string(c.method) != "bdf") continue;
+          const Result r = run(N, c, rtol);
+          const auto& s = r.result.stats;
+          std::printf("| %s | %.0e | %.3f | %llu | %llu | %llu | %llu | %llu | %llu | %.2e%s |\n",
+                      c.label, rtol, r.wall, static_cast<unsigned long long>(s.steps),
+                      static_cast<unsigned long long>(s.rejected),
+                      static_cast<unsigned long long>(s.evaluations),
+                      static_cast<unsigned long long>(s.jacobians),
+                      static_cast<unsigned long long>(s.factorizations),
+                      static_cast<unsigned long long>(s.linearIterations),
+                      maxDifference(r.X, reference), r.result.ok() ? "" : " (failed)");
+          std::fflush(stdout);
+        }
+      }
+    }
+  }
+  return 0;
+}

@@ -248,7 +248,7 @@ void Bdf::attempt(const OdeSystem& system, double t, std::span<const double> x, 
 }
 
 void Bdf::newJacobian(const OdeSystem& system, double tNew, double h) {
-  matrix_.setScale(weights_, h);
+  matrix_.setScale(weights_, h, rtol_);
   if (matrix_.matrixFree()) {
     matrix_.setPreconditionerPoint(system, predicted_, tNew);  // no J: its products are taken
   } else {
@@ -281,7 +281,7 @@ bool Bdf::newton(const OdeSystem& system, double tNew, double c) {
   const bool matrixFree = matrix_.matrixFree();
   const double ratio = matrixFree ? 1.0 : c / factorizedC_;
   const double scale = ratio == 1 ? 1.0 : 2 / (1 + ratio);
-  if (matrixFree) matrix_.setScale(weights_, 0.0);  // the weights of this attempt
+  if (matrixFree) matrix_.setScale(weights_, 0.0, rtol_);  // the weights of this attempt
   std::copy(predicted_.begin(), predicted_.end(), y_.begin());
   std::fill(d_.begin(), d_.end(), 0.0);
   double previous = 0;

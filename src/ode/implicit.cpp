@@ -111,7 +111,7 @@ class ImplicitStepper final : public Stepper, public CountsSolverWork {
     // error weights of IntegrateOptions' default tolerances at the step's start.
     for (std::size_t i = 0; i < n; ++i)
       weights_[i] = kDefaultRtol * std::abs(x0_[i]) + kDefaultAtol;
-    matrix_.setScale(weights_, h);
+    matrix_.setScale(weights_, h, kDefaultRtol);
     matrix_.evaluateJacobian(system, x0_, t, f0_);
     if (!matrix_.factorize(1.0, gamma * h)) {
       throw StepFailure(failureMessage(info_.name, t, h, 0, NAN, options_.newtonTolerance,

@@ -30,8 +30,8 @@ class IterationMatrix {
 
   /// The error weights and step that scale finite-difference increments (see
   /// JacobianEvaluator::setScale); used by the next evaluateJacobian().
-  void setScale(std::span<const double> weights, double h) {
-    jacobian_.setScale(weights, h);
+  void setScale(std::span<const double> weights, double h, double rtol = 0) {
+    jacobian_.setScale(weights, h, rtol);
     // Matrix-free: GMRES's inner product and the difference increments (allocates only when
     // n changes). Not copied otherwise (rosenbrock's first setScale comes after its first step).
     if (matrixFree_) weights_.assign(weights.begin(), weights.end());

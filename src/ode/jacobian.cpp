@@ -53,6 +53,7 @@ struct JacobianEvaluator::Impl {
   std::vector<double> xp, fp, delta;
   std::vector<double> weights;  // setScale's; empty: unscaled increments
   double h = 0;
+  double rtol = 0;  // setScale's; 0: no typical-size floor
 
   void setUp(const OdeSystem& sys);
   void setUpMechanical();
@@ -244,8 +245,12 @@ double JacobianEvaluator::Impl::increment(double x, double w, double minInc, boo
   // CVODE's sigma_j = max(sqrt(u) |x_j|, minInc w_j): relative to x_j when it is well above
   // its weight, else a fraction of the weight, the size of what the error control resolves.
   double sigma = std::max(std::sqrt(kRoundoff) * std::abs(x), minInc * w);
-  // A huge minInc (a step far beyond what f0 allows) must not push x_j out of its range.
-  sigma = std::min(sigma, 0.01 * std::max(std::abs(x), w));
+  // The typical-size floor (see setScale): w / rtol = |x| + atol / rtol.
+  if (rtol > 0) sigma = std::max(sigma, std::sqrt(kRoundoff) * w / rtol);
+  // A huge minInc (a step far beyond what f0 allows) must not push x_j out of its range: at
+  // most 1 % of x_j's size (its typical size when rtol is known).
+  const double size = rtol > 0 ? std::max(w / rtol, w) : std::max(std::abs(x), w);
+  sigma = std::min(sigma, 0.01 * size);
   if (!(sigma > 0) || !std::isfinite(sigma)) sigma = unscaledIncrement(x);  // w_j = 0, NaN
   return sigma;
 }
@@ -335,13 +340,15 @@ const Eigen::SparseMatrix<double>& JacobianEvaluator::evaluate(const OdeSystem& 
   return m.J;
 }
 
-void JacobianEvaluator::setScale(std::span<const double> weights, double h) {
+void JacobianEvaluator::setScale(std::span<const double> weights, double h, double rtol) {
   impl_->weights.assign(weights.begin(), weights.end());
   impl_->h = h;
+  impl_->rtol = rtol > 0 && std::isfinite(rtol) ? rtol : 0.0;
 }
 void JacobianEvaluator::clearScale() {
   impl_->weights.clear();
   impl_->h = 0;
+  impl_->rtol = 0;
 }
 
 JacobianSource JacobianEvaluator::source() const {

@@ -258,7 +258,7 @@ class Radau5 final : public ErrorControlledStepper, public CountsSolverWork {
     // After a rejection or a failure RADAU5 re-evaluates J unless it is already this point's.
     if (!haveJacobian_ || (!atJacobianPoint && (refreshJacobian_ || retry))) {
       const std::uint64_t before = matrix_.jacobianEvaluations();
-      matrix_.setScale(scale_, h);
+      matrix_.setScale(scale_, h, tolerances_->rtol);
       matrix_.evaluateJacobian(system, x, t, f0_);
       evaluations_ += matrix_.jacobianEvaluations() - before;
       std::copy(x.begin(), x.end(), jacobianX_.begin());

@@ -40,6 +40,7 @@ class RosenbrockBase : public ErrorControlledStepper, public CountsSolverWork {
     if (weights_.size() != n) weights_.resize(n);
     for (std::size_t i = 0; i < n; ++i)
       weights_[i] = kDefaultRtol * std::abs(state_[i]) + kDefaultAtol;
+    weightsRtol_ = kDefaultRtol;
     haveWeights_ = true;
     attempt(system, t, state_, h, next_, error_);
     accept(system);
@@ -52,6 +53,9 @@ class RosenbrockBase : public ErrorControlledStepper, public CountsSolverWork {
     haveWeights_ = false;
   }
   const SolverCounters& solverCounters() const override { return matrix_.counters(); }
+
+  /// The driver's rtol: that of the weights errorNorm() keeps (JacobianEvaluator::setScale).
+  void setTolerances(double rtol, double, std::span<const double>) override { weightsRtol_ = rtol; }
 
   /// The default norm. The driver hands its error weights atol_i + rtol max(|x_i|, |xNew_i|)
   /// to every attempt's norm: they are kept as the scale of the next finite-difference
@@ -97,7 +101,7 @@ class RosenbrockBase : public ErrorControlledStepper, public CountsSolverWork {
     if (!(haveJacobian_ && jacobianWeighted_ == weighted && t == jacobianT_ &&
           std::equal(x.begin(), x.end(), jacobianX_.begin()))) {
       if (weighted) {
-        matrix_.setScale(weights_, h);
+        matrix_.setScale(weights_, h, weightsRtol_);
       } else {
         matrix_.clearScale();  // the first step of a run: Hairer's unweighted increments
       }
@@ -153,6 +157,7 @@ class RosenbrockBase : public ErrorControlledStepper, public CountsSolverWork {
   // The driver's error weights from the last errorNorm() (see there).
   mutable std::vector<double> weights_;
   mutable bool haveWeights_ = false;
+  double weightsRtol_ = kDefaultRtol;         // the rtol of weights_
   std::vector<double> state_, next_, error_;  // step()'s own buffers
 };
 

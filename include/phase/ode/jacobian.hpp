@@ -95,7 +95,13 @@ class JacobianEvaluator {
   /// is kept below max(|X_j|, w_j) / 100 when the weighted choice would exceed it, and replaced
   /// by the unweighted one when it is not a positive finite number. The weights are copied
   /// (allocates only when their number changes); they stay until replaced.
-  void setScale(std::span<const double> weights, double h);
+  ///
+  /// With the relative tolerance the weights were made with (rtol > 0), no increment is below
+  /// sqrt(u) w_j / rtol = sqrt(u) (|X_j| + atol_j / rtol): a component near zero is perturbed
+  /// by sqrt(u) times the size at which the tolerances start to count it (Dennis & Schnabel's
+  /// "typical size"), not by m w_j, which on a stiff cloth at rtol 1e-6 was 10^-14 and made
+  /// rounding errors of 10^4 in entries of 10^6 (rodas4 then missed its error by 10 times).
+  void setScale(std::span<const double> weights, double h, double rtol = 0);
   void clearScale();
 
   /// The source used by the last evaluate().

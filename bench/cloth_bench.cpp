@@ -2,12 +2,19 @@
 // evaluation of f per particle, and the wall time per simulated second of rk4 at its largest
 // stable step and of baraff_witkin (when built in) at h = 1/60 s, with the largest spring
 // stretch each reached. A plain program: it prints a Markdown table.
+//
+// `phase_bench_cloth contacts [n ...]` prints instead, for baraff_witkin at h = 1/60 s over 2 s
+// stepped by hand (stepScene, as runScene steps it), the contact figures of docs/cloth.md: the
+// between-step projections (the fail-safe, SceneRunStats::contacts), CG iterations per step and
+// the largest stretch after any step, over the whole run and over its second second (the cloth
+// lying on the ball). It uses only what main has too, so that it measures main the same way.
 #include <fmt/format.h>
 
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
 
+#include "phase/ode/baraff_witkin.hpp"
 #include "phase/ode/stepper.hpp"
 #include "phase/particles/forces/springs.hpp"
 #include "phase/scene/load_scene.hpp"
@@ -17,7 +24,8 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-phase::Scene clothScene(int n, const std::string& integrator, double dt, double duration) {
+phase::Scene clothScene(int n, const std::string& integrator, double dt, double duration,
+                        bool strainLimit = true) {
   // 1 m square of 0.5 kg in all, 1 m above a ball of radius 0.3 m on the ground.
   const std::string text = fmt::format(R"(
 [simulation]
@@ -33,7 +41,7 @@ width = 1.0
 height = 1.0
 mass = {}
 origin = [-0.5, 1.0, -0.5]
-orientation = "horizontal"
+orientation = "horizontal"{}
 structural = {{ stiffness = 500, damping = 0.1 }}
 shear = {{ stiffness = 100, damping = 0.05 }}
 flex = {{ stiffness = 20, damping = 0.01 }}
@@ -47,7 +55,8 @@ center = [0, 0.3, 0]
 radius = 0.3
 friction = 0.3
 )",
-                                       integrator, dt, duration, n, n, 0.5 / (n * n));
+                                       integrator, dt, duration, n, n, 0.5 / (n * n),
+                                       strainLimit ? "" : "\nmax_stretch = 1e9");
   return phase::parseScene(text, fmt::format("cloth {}x{}", n, n));
 }
 
@@ -132,10 +141,69 @@ bool hasMethod(const std::string& name) {
   }
 }
 
+struct ContactRun {
+  double wallPerSecond = 0;
+  double stretch = 0, stretchLate = 0;                 // whole run, second second
+  double iterations = 0, iterationsLate = 0;           // CG per step
+  std::uint64_t projections = 0, projectionsLate = 0;  // fail-safe particle projections
+};
+
+ContactRun contactRun(phase::Scene scene, double duration) {
+  const double h = 1.0 / 60;
+  auto stepper = phase::makeStepper("baraff_witkin");
+  const auto* bw = dynamic_cast<const phase::BaraffWitkin*>(stepper.get());
+  ContactRun run;
+  const int steps = static_cast<int>(std::lround(duration / h));
+  const int late = steps / 2;
+  std::uint64_t iterations = 0, iterationsLate = 0;
+  const auto start = Clock::now();
+  for (int k = 0; k < steps; ++k) {
+    const phase::SceneStep step = phase::stepScene(scene, *stepper, k * h, (k + 1) * h);
+    if (!step.finite) throw std::runtime_error("diverged");
+    const double stretch = maxStretch(*scene.particles, scene.particles->state());
+    run.stretch = std::max(run.stretch, stretch);
+    run.projections += step.scene.contacts;
+    iterations += static_cast<std::uint64_t>(bw->lastIterations());
+    if (k >= late) {
+      run.stretchLate = std::max(run.stretchLate, stretch);
+      run.projectionsLate += step.scene.contacts;
+      iterationsLate += static_cast<std::uint64_t>(bw->lastIterations());
+    }
+  }
+  run.wallPerSecond = std::chrono::duration<double>(Clock::now() - start).count() / duration;
+  run.iterations = static_cast<double>(iterations) / steps;
+  run.iterationsLate = static_cast<double>(iterationsLate) / (steps - late);
+  return run;
+}
+
+int contactTable(const std::vector<int>& sizes) {
+  fmt::print(
+      "| case | wall s / sim s | CG it / step | late CG it / step | max stretch | late max "
+      "stretch | fail-safe projections | late fail-safe |\n");
+  fmt::print("|---|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (int n : sizes) {
+    for (bool limit : {false, true}) {
+      const ContactRun r = contactRun(clothScene(n, "baraff_witkin", 1.0 / 60, 2.0, limit), 2.0);
+      fmt::print("| bench {}x{}{} | {:.3g} | {:.1f} | {:.1f} | {:.1f} % | {:.1f} % | {} | {} |\n",
+                 n, n, limit ? "" : ", no strain limit", r.wallPerSecond, r.iterations,
+                 r.iterationsLate, 100 * r.stretch, 100 * r.stretchLate, r.projections,
+                 r.projectionsLate);
+      std::fflush(stdout);
+    }
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::vector<int> sizes{32, 64, 128};
+  if (argc > 1 && std::string(argv[1]) == "contacts") {
+    std::vector<int> n;
+    for (int k = 2; k < argc; ++k)
+      n.push_back(std::atoi(argv[k]));
+    return contactTable(n.empty() ? std::vector<int>{32, 64, 100} : n);
+  }
   if (argc > 1) sizes = {std::atoi(argv[1])};
   fmt::print(
       "| n x n | ns / particle / f | rk4 largest stable h (s) | rk4 wall s per sim s | "

@@ -28,6 +28,12 @@ struct BaraffWitkin::Matrices {
   Eigen::SparseMatrix<double> compressedDFdq, compressedDFdv;
   bool writesBlocks = false;
   detail::BlockJacobi preconditioner;
+  // The step's constraint filter S (whole DOFs and the system's block constraints), and what
+  // the block constraints add: the velocity change z, the position change y and a force.
+  detail::BlockFilter filter;
+  std::vector<double> velocityChange, positionChange, force;
+  std::vector<double> fullRhs, reaction, trial;  // b before A z; A dv - b; a trial end state
+  bool constrained = false;                      // this step has block constraints
 };
 
 BaraffWitkin::BaraffWitkin(const BaraffWitkinOptions& options)
@@ -75,6 +81,10 @@ void BaraffWitkin::setUp(const MechanicalSystem& system, std::size_t n) {
   f_.resize(n);
   for (auto* v : {&mass_, &filter_, &v_, &force_, &b_, &dv_, &kv_, &r_, &c_, &q_, &s_, &y_, &t_})
     v->assign(dofs, 0.0);
+  m.filter.resize(dofs / w, w);
+  for (auto* v : {&m.velocityChange, &m.positionChange, &m.force, &m.fullRhs, &m.reaction})
+    v->assign(system.hasBlockConstraints() ? dofs : 0, 0.0);
+  m.trial.assign(system.hasBlockConstraints() ? n : 0, 0.0);
   lastStep_ = 0;  // no warm start from another system's dv
 }
 
@@ -100,6 +110,8 @@ void BaraffWitkin::step(OdeSystem& system, double t, double h) {
   mechanical->massDiagonal(mass_);
   mechanical->constraintFilter(filter_);
   Matrices& m = *matrices_;
+  m.filter.fromDofFilter(filter_);
+  m.constrained = mechanical->hasBlockConstraints();
   if (m.writesBlocks) {
     mechanical->forceJacobianBlocks(X_, t, m.dFdq, m.dFdv, ForceJacobianMode::definite);
   } else {
@@ -113,26 +125,99 @@ void BaraffWitkin::step(OdeSystem& system, double t, double h) {
     v_[d] = X_[q(d) + w];
     force_[d] = mass_[d] * f_[q(d) + w];  // F = M a
   }
-  assemble(h);
-  ++counters_.factorizations;
+  if (m.constrained) {
+    if (m.velocityChange.size() != dofs) {  // the system began to offer them after setUp
+      for (auto* v : {&m.velocityChange, &m.positionChange, &m.force, &m.fullRhs, &m.reaction})
+        v->assign(dofs, 0.0);
+      m.trial.assign(n, 0.0);
+    }
+    for (auto* v : {&m.velocityChange, &m.positionChange, &m.force})
+      std::fill(v->begin(), v->end(), 0.0);
+  }
 
   // The initial guess: the last step's dv scaled to this step (dv is about h times an
   // acceleration), or zero.
   const double scale = options_.warmStart && lastStep_ > 0 ? h / lastStep_ : 0.0;
   for (std::size_t d = 0; d < dofs; ++d)
-    dv_[d] = scale == 0.0 ? 0.0 : scale * filter_[d] * dv_[d];
-  const bool sweeps = options_.preconditioner == BaraffWitkinPreconditioner::symmetricGaussSeidel &&
-                      m.preconditioner.allDefinite();
-  lastIterations_ = sweeps ? solveEisenstat() : solve();
+    dv_[d] = scale == 0.0 ? 0.0 : scale * dv_[d];
+  lastIterations_ = 0;
+  lastConstraintPasses_ = 0;
+  std::size_t held = 0;
+  // With block constraints, a pass solves with the constraints so far; the system then sees
+  // the state the step would end in (trial) and may add constraints (a particle the step
+  // would take into a collider), and the step is solved again, at most kMaxPasses times.
+  constexpr int kMaxPasses = 3;
+  for (;;) {
+    ++lastConstraintPasses_;
+    if (m.constrained) {
+      const std::span<const double> trial =
+          lastConstraintPasses_ == 1 ? std::span<const double>() : std::span<const double>(m.trial);
+      mechanical->blockConstraints(
+          X_, f_, t, h, {m.filter.values(), m.velocityChange, m.positionChange, m.force, trial});
+      for (std::size_t d = 0; d < dofs; ++d) {  // a fixed DOF stays fixed, whatever was written
+        if (filter_[d] != 0.0) continue;
+        m.velocityChange[d] = m.positionChange[d] = m.force[d] = 0;
+        const auto S = m.filter.values();
+        for (std::size_t c = 0; c < w; ++c)
+          S[(d / w) * w * w + (d % w) * w + c] = S[(d / w) * w * w + c * w + d % w] = 0;
+      }
+      m.filter.classify();
+      std::size_t now = 0;
+      for (std::size_t b = 0; b < dofs / w; ++b) {
+        if (m.filter.kind(b) == detail::BlockFilter::identity) continue;
+        bool free = false;  // held by a block constraint, not only fixed
+        for (std::size_t c = 0; c < w; ++c)
+          free = free || filter_[b * w + c] != 0.0;
+        now += free ? 1 : 0;
+      }
+      if (lastConstraintPasses_ > 1 && now == held) {  // nothing new: the last pass stands
+        --lastConstraintPasses_;
+        break;
+      }
+      held = now;
+    }
+    assemble(h);
+    ++counters_.factorizations;
+    m.filter.apply(dv_, dv_);
+    const bool sweeps =
+        options_.preconditioner == BaraffWitkinPreconditioner::symmetricGaussSeidel &&
+        m.preconditioner.allDefinite();
+    const int iterations = sweeps ? solveEisenstat() : solve();
+    lastIterations_ += iterations;
+    ++counters_.linearSolves;
+    counters_.linearIterations += static_cast<std::uint64_t>(iterations);
+    if (!m.constrained) break;
+    // dv = S y + z: the filter once more, so that the constrained directions get exactly z
+    // (the iterates leave them only by rounding).
+    m.filter.apply(dv_, dv_);
+    for (std::size_t d = 0; d < dofs; ++d)
+      dv_[d] += m.velocityChange[d];
+    if (lastConstraintPasses_ == kMaxPasses) break;
+    std::copy(X_.begin(), X_.end(), m.trial.begin());
+    for (std::size_t d = 0; d < dofs; ++d) {
+      if (filter_[d] == 0.0) continue;
+      const double v1 = v_[d] + dv_[d];
+      m.trial[q(d) + w] = v1;
+      m.trial[q(d)] += h * v1 + m.positionChange[d];
+    }
+  }
   lastStep_ = h;
-  ++counters_.linearSolves;
-  counters_.linearIterations += static_cast<std::uint64_t>(lastIterations_);
-
+  lastConstrainedBlocks_ = held;
+  if (m.constrained) {
+    // The constraints' impulse, A dv - b with A and b unfiltered and b before the prescribed
+    // change: M dv - h dF/dv dv - h^2 dF/dq dv - b.
+    m.dFdv.multiply(dv_, kv_);
+    m.dFdq.multiply(dv_, t_);
+    for (std::size_t d = 0; d < dofs; ++d)
+      m.reaction[d] = mass_[d] * dv_[d] - h * kv_[d] - h * h * t_[d] - m.fullRhs[d];
+    if (auto* reacting = dynamic_cast<MechanicalSystem*>(&system))
+      reacting->constraintImpulses(X_, m.reaction);
+  }
   for (std::size_t d = 0; d < dofs; ++d) {
     if (filter_[d] == 0.0) continue;  // a fixed DOF keeps its position and velocity exactly
     const double v1 = v_[d] + dv_[d];
     X_[q(d) + w] = v1;
-    X_[q(d)] += h * v1;
+    X_[q(d)] += h * v1 + (m.constrained ? m.positionChange[d] : 0.0);
   }
   system.setState(X_);
 }
@@ -152,30 +237,91 @@ void BaraffWitkin::assemble(double h) {
   const std::size_t w = m.A.blockWidth(), dofs = mass_.size();
   for (std::size_t d = 0; d < dofs; ++d)
     m.A.block(m.A.diagonalBlock(d / w))[(d % w) * (w + 1)] += mass_[d];
-  if (std::find(filter_.begin(), filter_.end(), 0.0) != filter_.end()) filterMatrix();
-  m.preconditioner.factor(m.A, filter_,
-                          options_.preconditioner == BaraffWitkinPreconditioner::diagonal);
   m.dFdq.multiply(v_, kv_);
   for (std::size_t d = 0; d < dofs; ++d)
     b_[d] = h * (force_[d] + h * kv_[d]);
+  if (m.constrained) {
+    for (std::size_t d = 0; d < dofs; ++d)
+      b_[d] += h * m.force[d];
+    // With dv = z + S y and q1 = q0 + h v1 + y_pos (section 6): the forces see the position
+    // change, b += h dF/dq y_pos, and the unknown is the rest of dv, b -= A z (A unfiltered).
+    const auto nonZero = [](const std::vector<double>& v) {
+      return std::any_of(v.begin(), v.end(), [](double x) { return x != 0.0; });
+    };
+    if (nonZero(m.positionChange)) {
+      m.dFdq.multiply(m.positionChange, kv_);
+      for (std::size_t d = 0; d < dofs; ++d)
+        b_[d] += h * kv_[d];
+    }
+    std::copy(b_.begin(), b_.end(), m.fullRhs.begin());
+    if (nonZero(m.velocityChange)) {
+      m.A.multiply(m.velocityChange, kv_);
+      for (std::size_t d = 0; d < dofs; ++d)
+        b_[d] -= kv_[d];
+    }
+  }
+  if (!m.filter.allIdentity()) filterMatrix();
+  m.preconditioner.factor(m.A, m.filter,
+                          options_.preconditioner == BaraffWitkinPreconditioner::diagonal);
 }
 
 void BaraffWitkin::filterMatrix() {
-  // A becomes S A S + (I - S): a fixed DOF's row and column are those of the identity, so it
-  // decouples from the free ones, and with a filtered right-hand side it stays at dv = 0.
-  // The filtered PCG multiplies by S anyway; the sweeps of the Gauss–Seidel preconditioner
-  // need the filtered matrix itself.
+  // A becomes S A S + (I - S): the constrained directions of a block (a fixed DOF, the normal
+  // of a contact) get the identity and decouple from the free ones, and with a filtered
+  // right-hand side they stay at dv = 0 (z is added after the solve). The filtered PCG
+  // multiplies by S anyway; the sweeps of the Gauss–Seidel preconditioner need the filtered
+  // matrix itself. S_b A_bj S_j keeps an upper matrix symmetric (each S_b is).
   BlockSparseMatrix& A = matrices_->A;
+  const detail::BlockFilter& S = matrices_->filter;
   const std::size_t w = A.blockWidth();
+  constexpr std::size_t kMax = 16;
   const auto columns = A.blockColumns();
   for (std::size_t b = 0; b < A.blockRows(); ++b) {
     for (std::size_t k = A.rowBegin(b); k < A.rowEnd(b); ++k) {
-      double* block = A.block(k);
       const std::size_t j = columns[k];
-      for (std::size_t r = 0; r < w; ++r) {
-        for (std::size_t c = 0; c < w; ++c) {
-          const double sr = filter_[b * w + r], sc = filter_[j * w + c];
-          block[r * w + c] = j == b && r == c && sr == 0.0 ? 1.0 : sr * sc * block[r * w + c];
+      const auto kb = S.kind(b), kj = S.kind(j);
+      if (kb == detail::BlockFilter::identity && kj == detail::BlockFilter::identity) continue;
+      double* block = A.block(k);
+      if (kb == detail::BlockFilter::zero || kj == detail::BlockFilter::zero) {
+        std::fill(block, block + w * w, 0.0);
+      } else {
+        double T[kMax * kMax];
+        if (kj == detail::BlockFilter::general) {  // T = B S_j
+          const double* Sj = S.block(j);
+          for (std::size_t r = 0; r < w; ++r) {
+            for (std::size_t c = 0; c < w; ++c) {
+              double sum = 0;
+              for (std::size_t l = 0; l < w; ++l)
+                sum += block[r * w + l] * Sj[l * w + c];
+              T[r * w + c] = sum;
+            }
+          }
+        } else {
+          std::copy(block, block + w * w, T);
+        }
+        if (kb == detail::BlockFilter::general) {  // B = S_b T
+          const double* Sb = S.block(b);
+          for (std::size_t r = 0; r < w; ++r) {
+            for (std::size_t c = 0; c < w; ++c) {
+              double sum = 0;
+              for (std::size_t l = 0; l < w; ++l)
+                sum += Sb[r * w + l] * T[l * w + c];
+              block[r * w + c] = sum;
+            }
+          }
+        } else {
+          std::copy(T, T + w * w, block);
+        }
+      }
+      if (j == b) {  // + (I - S_b), and exactly symmetric
+        const double* Sb = S.block(b);
+        for (std::size_t r = 0; r < w; ++r) {
+          for (std::size_t c = 0; c < w; ++c)
+            block[r * w + c] += (r == c ? 1.0 : 0.0) - Sb[r * w + c];
+        }
+        for (std::size_t r = 0; r < w; ++r) {
+          for (std::size_t c = 0; c < r; ++c)
+            block[r * w + c] = block[c * w + r] = 0.5 * (block[r * w + c] + block[c * w + r]);
         }
       }
     }
@@ -244,9 +390,8 @@ int BaraffWitkin::solve() {
   // zero on fixed DOFs without the filter products of the paper's loop.
   const std::size_t dofs = b_.size();
   const Matrices& m = *matrices_;
-  for (std::size_t d = 0; d < dofs; ++d)
-    s_[d] = filter_[d] * b_[d];
-  const double delta0 = m.preconditioner.apply(filter_, s_, c_);  // (S b)^T P^-1 (S b)
+  m.filter.apply(b_, s_);
+  const double delta0 = m.preconditioner.apply(m.filter, s_, c_);  // (S b)^T P^-1 (S b)
   m.A.multiply(dv_, q_);
   for (std::size_t d = 0; d < dofs; ++d)
     r_[d] = s_[d] - q_[d];
@@ -255,7 +400,7 @@ int BaraffWitkin::solve() {
     return dot(c, q);
   };
   const auto precondition = [&](const std::vector<double>& r, std::vector<double>& z) {
-    return m.preconditioner.apply(filter_, r, z);
+    return m.preconditioner.apply(m.filter, r, z);
   };
   const double stop = options_.cgTolerance * options_.cgTolerance * delta0;
   return conjugateGradients(product, precondition, dv_, r_, c_, q_, s_, stop, maxIterations(),
@@ -273,15 +418,15 @@ int BaraffWitkin::solveEisenstat() {
   const BlockSparseMatrix& A = matrices_->A;
   const detail::BlockJacobi& D = matrices_->preconditioner;
   // b~ (in kv_) and its size in the D norm.
-  for (std::size_t d = 0; d < dofs; ++d)
-    kv_[d] = filter_[d] * b_[d];
+  matrices_->filter.apply(b_, kv_);
   detail::solveLower(A, D, kv_, kv_);
   const double delta0 = detail::multiplyDiagonal(A, kv_, s_);
   // The start: y = T_U dv0, r~ = T_L^-1 (S b - A dv0).
   detail::multiplyUpperTriangle(A, dv_, y_);
   A.multiply(dv_, q_);
+  matrices_->filter.apply(b_, r_);
   for (std::size_t d = 0; d < dofs; ++d)
-    r_[d] = filter_[d] * b_[d] - q_[d];
+    r_[d] -= q_[d];
   detail::solveLower(A, D, r_, r_);
   const auto product = [&](const std::vector<double>& c, std::vector<double>& q) {
     detail::solveUpper(A, D, c, t_, q);  // t = T_U^-1 c, q = c - D t

@@ -1,5 +1,6 @@
 #include "block_jacobi.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace phase::detail {
@@ -26,26 +27,127 @@ bool invertDefinite3(const double* m, double* inverse) {
 
 }  // namespace
 
-void BlockJacobi::factor(const BlockSparseMatrix& A, std::span<const double> filter,
-                         bool diagonalOnly) {
+void BlockFilter::resize(std::size_t blocks, std::size_t w) {
+  w_ = w;
+  S_.resize(blocks * w * w);
+  kind_.resize(blocks);
+}
+
+void BlockFilter::fromDofFilter(std::span<const double> s) {
+  const std::size_t w = w_;
+  std::fill(S_.begin(), S_.end(), 0.0);
+  nonIdentity_ = 0;
+  for (std::size_t b = 0; b < kind_.size(); ++b) {
+    bool allOne = true, allZero = true;
+    for (std::size_t i = 0; i < w; ++i) {
+      const double v = s[b * w + i];
+      S_[b * w * w + i * (w + 1)] = v;
+      allOne = allOne && v == 1.0;
+      allZero = allZero && v == 0.0;
+    }
+    kind_[b] = allOne ? identity : allZero ? zero : general;
+    if (!allOne) ++nonIdentity_;
+  }
+}
+
+void BlockFilter::classify() {
+  const std::size_t w = w_;
+  nonIdentity_ = 0;
+  for (std::size_t b = 0; b < kind_.size(); ++b) {
+    const double* S = S_.data() + b * w * w;
+    bool isIdentity = true, isZero = true;
+    for (std::size_t i = 0; i < w; ++i) {
+      for (std::size_t j = 0; j < w; ++j) {
+        const double v = S[i * w + j];
+        isIdentity = isIdentity && v == (i == j ? 1.0 : 0.0);
+        isZero = isZero && v == 0.0;
+      }
+    }
+    kind_[b] = isIdentity ? identity : isZero ? zero : general;
+    if (!isIdentity) ++nonIdentity_;
+  }
+}
+
+void BlockFilter::apply(std::span<const double> x, std::span<double> y) const {
+  const std::size_t w = w_;
+  constexpr std::size_t kMax = 16;
+  for (std::size_t b = 0; b < kind_.size(); ++b) {
+    const std::size_t o = b * w;
+    switch (kind_[b]) {
+      case identity:
+        if (y.data() != x.data()) {
+          for (std::size_t i = 0; i < w; ++i)
+            y[o + i] = x[o + i];
+        }
+        break;
+      case zero:
+        for (std::size_t i = 0; i < w; ++i)
+          y[o + i] = 0;
+        break;
+      default: {
+        double t[kMax];
+        const double* S = S_.data() + b * w * w;
+        for (std::size_t i = 0; i < w; ++i) {
+          double sum = 0;
+          for (std::size_t j = 0; j < w; ++j)
+            sum += S[i * w + j] * x[o + j];
+          t[i] = sum;
+        }
+        for (std::size_t i = 0; i < w; ++i)
+          y[o + i] = t[i];
+      }
+    }
+  }
+}
+
+void BlockJacobi::factor(const BlockSparseMatrix& A, const BlockFilter& filter, bool diagonalOnly) {
   const std::size_t w = A.blockWidth(), blocks = A.blockRows();
   w_ = w;
   inverse_.resize(blocks * w * w);
-  scratch_.resize(w * w);
+  scratch_.resize(2 * w * w);
   allDefinite_ = !diagonalOnly;
   for (std::size_t b = 0; b < blocks; ++b) {
     const double* block = A.block(A.diagonalBlock(b));
-    const double* s = filter.data() + b * w;
-    if (w == 3 && !diagonalOnly && s[0] * s[1] * s[2] == 1.0 &&
+    const BlockFilter::Kind kind = filter.kind(b);
+    if (w == 3 && !diagonalOnly && kind == BlockFilter::identity &&
         invertDefinite3(block, inverse_.data() + b * 9)) {
       continue;  // the common case, in closed form
     }
     double* L = scratch_.data();
-    // The filtered block: fixed DOFs get an identity row and column.
-    for (std::size_t i = 0; i < w; ++i) {
-      for (std::size_t j = 0; j < w; ++j)
-        L[i * w + j] = s[i] * s[j] * block[i * w + j] + (i == j && s[i] == 0.0 ? 1.0 : 0.0);
+    double* T = scratch_.data() + w * w;
+    // The filtered block S D S + (I - S): the identity on the constrained directions.
+    if (kind == BlockFilter::identity) {
+      std::copy(block, block + w * w, L);
+    } else if (kind == BlockFilter::zero) {
+      for (std::size_t i = 0; i < w; ++i) {
+        for (std::size_t j = 0; j < w; ++j)
+          L[i * w + j] = i == j ? 1.0 : 0.0;
+      }
+    } else {
+      const double* S = filter.block(b);
+      for (std::size_t i = 0; i < w; ++i) {  // T = D S
+        for (std::size_t j = 0; j < w; ++j) {
+          double sum = 0;
+          for (std::size_t k = 0; k < w; ++k)
+            sum += block[i * w + k] * S[k * w + j];
+          T[i * w + j] = sum;
+        }
+      }
+      for (std::size_t i = 0; i < w; ++i) {  // L = S T + I - S
+        for (std::size_t j = 0; j < w; ++j) {
+          double sum = 0;
+          for (std::size_t k = 0; k < w; ++k)
+            sum += S[i * w + k] * T[k * w + j];
+          L[i * w + j] = sum + (i == j ? 1.0 : 0.0) - S[i * w + j];
+        }
+      }
+      for (std::size_t i = 0; i < w; ++i) {  // exactly symmetric
+        for (std::size_t j = 0; j < i; ++j)
+          L[j * w + i] = L[i * w + j] = 0.5 * (L[i * w + j] + L[j * w + i]);
+      }
+      if (w == 3 && !diagonalOnly && invertDefinite3(L, inverse_.data() + b * 9)) continue;
     }
+    std::copy(L, L + w * w, T);  // T keeps the filtered block for the fallback
     // Cholesky in place, lower triangle: L L^T = block.
     bool definite = !diagonalOnly;
     for (std::size_t j = 0; j < w && definite; ++j) {
@@ -69,8 +171,8 @@ void BlockJacobi::factor(const BlockSparseMatrix& A, std::span<const double> fil
       allDefinite_ = false;
       for (std::size_t i = 0; i < w; ++i) {
         for (std::size_t j = 0; j < w; ++j) {
-          const double a = std::abs(block[i * w + i]);
-          inverse[i * w + j] = i != j ? 0.0 : (s[i] == 0.0 || a == 0.0 ? 1.0 : 1.0 / a);
+          const double a = std::abs(T[i * w + i]);
+          inverse[i * w + j] = i != j ? 0.0 : (a == 0.0 ? 1.0 : 1.0 / a);
         }
       }
       continue;
@@ -93,19 +195,50 @@ void BlockJacobi::factor(const BlockSparseMatrix& A, std::span<const double> fil
   }
 }
 
-double BlockJacobi::apply(std::span<const double> filter, std::span<const double> r,
+double BlockJacobi::apply(const BlockFilter& filter, std::span<const double> r,
                           std::span<double> z) const {
   const std::size_t w = w_;
+  constexpr std::size_t kMax = 16;
   double dot = 0;
   for (std::size_t b = 0; b * w < r.size(); ++b) {
     const double* inverse = inverse_.data() + b * w * w;
-    for (std::size_t i = 0; i < w; ++i) {
-      const std::size_t d = b * w + i;
+    const std::size_t o = b * w;
+    const BlockFilter::Kind kind = filter.kind(b);
+    if (kind == BlockFilter::zero) {
+      for (std::size_t i = 0; i < w; ++i)
+        z[o + i] = 0;
+      continue;
+    }
+    if (kind == BlockFilter::identity) {
+      for (std::size_t i = 0; i < w; ++i) {
+        double s = 0;
+        for (std::size_t j = 0; j < w; ++j)
+          s += inverse[i * w + j] * r[o + j];
+        z[o + i] = s;
+        dot += r[o + i] * s;
+      }
+      continue;
+    }
+    const double* S = filter.block(b);
+    double t[kMax], u[kMax];
+    for (std::size_t i = 0; i < w; ++i) {  // t = S r
       double s = 0;
       for (std::size_t j = 0; j < w; ++j)
-        s += inverse[i * w + j] * filter[b * w + j] * r[b * w + j];
-      z[d] = filter[d] * s;
-      dot += r[d] * z[d];
+        s += S[i * w + j] * r[o + j];
+      t[i] = s;
+    }
+    for (std::size_t i = 0; i < w; ++i) {  // u = D^-1 t
+      double s = 0;
+      for (std::size_t j = 0; j < w; ++j)
+        s += inverse[i * w + j] * t[j];
+      u[i] = s;
+    }
+    for (std::size_t i = 0; i < w; ++i) {  // z = S u
+      double s = 0;
+      for (std::size_t j = 0; j < w; ++j)
+        s += S[i * w + j] * u[j];
+      z[o + i] = s;
+      dot += r[o + i] * s;
     }
   }
   return dot;

@@ -11,4 +11,11 @@ void MechanicalSystem::forceJacobianBlocks(std::span<const double>, double, Bloc
       "(hasForceJacobianBlocks() is false)");
 }
 
+void MechanicalSystem::blockConstraints(std::span<const double>, std::span<const double>, double,
+                                        double, const BlockConstraints&) const {
+  throw std::logic_error(
+      "MechanicalSystem::blockConstraints called on a system that does not offer it "
+      "(hasBlockConstraints() is false)");
+}
+
 }  // namespace phase

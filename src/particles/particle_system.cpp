@@ -8,6 +8,7 @@
 #include "phase/ode/algebra.hpp"
 #include "phase/ode/number_format.hpp"
 #include "phase/ode/threads.hpp"
+#include "phase/particles/collider.hpp"
 
 namespace phase {
 
@@ -343,6 +344,132 @@ void ParticleSystem::addForceJacobians(std::span<const double> X, double t,
   const ParticleState state(X, mass_);
   for (const auto& force : forces_) {
     if (force->hasJacobian()) force->addJacobian(state, t, jacobian);  // else explicit: zero
+  }
+}
+
+bool ParticleSystem::hasBlockConstraints() const {
+  return contactColliders_ != nullptr && !contactColliders_->empty();
+}
+
+void ParticleSystem::blockConstraints(std::span<const double> X, std::span<const double> dXdt,
+                                      double t, double h, const BlockConstraints& out) const {
+  requireSize(X.size(), state_.size(), "ParticleSystem::blockConstraints (X)");
+  requireSize(dXdt.size(), state_.size(), "ParticleSystem::blockConstraints (dXdt)");
+  if (contactColliders_ == nullptr) return;
+  const std::size_t n = particleCount();
+  const bool trialPass = !out.trial.empty();
+  if (contactHeld_.size() != n) {  // particles added or removed: start afresh
+    contactHeld_.assign(n, 0);
+    contactHeldLast_.assign(n, 0);
+    contactImpulse_.assign(n, 0.0);
+    contactNormal_.assign(n, Vec3::Zero());
+  }
+  if (!trialPass) std::fill(contactHeld_.begin(), contactHeld_.end(), 0);
+  const auto& colliders = contactColliders_->all();
+  std::uint64_t held = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (pinned_[i] || (trialPass && contactHeld_[i])) continue;
+    const Eigen::Map<const Vec3> x(X.data() + kParticleStride * i);
+    const Eigen::Map<const Vec3> v(X.data() + kParticleStride * i + 3);
+    const Eigen::Map<const Vec3> a(dXdt.data() + kParticleStride * i + 3);
+    // A contact that pulled the particle in over the last step is released (section 5.3)
+    // unless the particle is inside or would reach the surface by its velocity alone.
+    const bool released = contactHeldLast_[i] && contactImpulse_[i] < 0;
+    // The collider the particle is held against: of those it touches, the one it approaches
+    // fastest.
+    const Collider* contact = nullptr;
+    double closest = 0, depth = 0;
+    Vec3 normal = Vec3::Zero(), colliderVelocity = Vec3::Zero();
+    for (const auto& collider : colliders) {
+      Vec3 nc;
+      const double d = collider->distance(x, t, nc);
+      const Vec3 vc = collider->velocity(x - d * nc, t + h);
+      const double reach = d + h * (v - vc).dot(nc);
+      bool touches = false;
+      if (trialPass) {  // the trial end state is inside
+        Vec3 unused;
+        const Eigen::Map<const Vec3> x1(out.trial.data() + kParticleStride * i);
+        touches = collider->distance(x1, t + h, unused) < 0;
+      } else {
+        touches = d < 0 || reach <= 0 || (d <= kContactDistance && !released);
+      }
+      if (!touches) continue;
+      if (contact == nullptr || reach < closest) {
+        contact = collider.get();
+        closest = reach;
+        depth = d;
+        normal = nc;
+        colliderVelocity = vc;
+      }
+    }
+    if (contact == nullptr) continue;
+    ++held;
+    contactHeld_[i] = 1;
+    contactNormal_[i] = normal;
+    const Vec3& nn = normal;
+    const double target = -std::max(depth, 0.0) / h;  // relative normal velocity at t + h
+    // The relative velocity at t + h without the contact: the trial's, else by the explicit
+    // forces alone.
+    const Vec3 predicted =
+        (trialPass ? Vec3(Eigen::Map<const Vec3>(out.trial.data() + kParticleStride * i + 3))
+                   : Vec3(v + h * a)) -
+        colliderVelocity;
+    // The normal velocity change the contact supplies: the last step's impulse where it held
+    // the particle and pushed, else the prediction's.
+    const double normalChange = contactHeldLast_[i] && contactImpulse_[i] > 0
+                                    ? contactImpulse_[i] * inverseMass_[i]
+                                    : std::max(target - predicted.dot(nn), 0.0);
+    const Vec3 tangential = predicted - predicted.dot(nn) * nn;
+    const double mu = contact->material().friction;
+    double* S = out.filter.data() + 9 * i;
+    double* z = out.velocityChange.data() + 3 * i;
+    double* y = out.positionChange.data() + 3 * i;
+    double* force = out.force.data() + 3 * i;
+    const Vec3 correction = -std::min(depth, 0.0) * nn;
+    for (int r = 0; r < 3; ++r)
+      y[r] = correction[r];
+    if (mu > 0 && tangential.norm() <= mu * normalChange) {
+      // Static friction: the whole velocity is prescribed (the collider's, plus the normal
+      // target), S = 0.
+      const Vec3 change = colliderVelocity + target * nn - v;
+      for (int r = 0; r < 3; ++r) {
+        z[r] = change[r];
+        force[r] = 0;
+        for (int c = 0; c < 3; ++c)
+          S[3 * r + c] = 0;
+      }
+      continue;
+    }
+    const Vec3 change = ((colliderVelocity - v).dot(nn) + target) * nn;
+    for (int r = 0; r < 3; ++r) {
+      z[r] = change[r];
+      for (int c = 0; c < 3; ++c)
+        S[3 * r + c] = (r == c ? 1.0 : 0.0) - nn[r] * nn[c];
+    }
+    // Sliding friction against the current tangential relative velocity (the prediction's
+    // direction from rest).
+    const Vec3 sliding = (v - colliderVelocity) - (v - colliderVelocity).dot(nn) * nn;
+    const Vec3 direction = sliding.norm() > 0 ? sliding : tangential;
+    const double speed = direction.norm();
+    const Vec3 friction = mu > 0 && speed > 0
+                              ? Vec3((-mu * mass_[i] * normalChange / h / speed) * direction)
+                              : Vec3(Vec3::Zero());
+    for (int r = 0; r < 3; ++r)
+      force[r] = friction[r];
+  }
+  contactStats_.solveContacts += held;
+}
+
+void ParticleSystem::constraintImpulses(std::span<const double> X,
+                                        std::span<const double> impulse) {
+  requireSize(X.size(), state_.size(), "ParticleSystem::constraintImpulses (X)");
+  requireSize(impulse.size(), 3 * particleCount(), "ParticleSystem::constraintImpulses");
+  if (contactHeld_.size() != particleCount()) return;
+  for (std::size_t i = 0; i < particleCount(); ++i) {
+    contactHeldLast_[i] = contactHeld_[i];
+    contactImpulse_[i] = contactHeld_[i]
+                             ? Eigen::Map<const Vec3>(impulse.data() + 3 * i).dot(contactNormal_[i])
+                             : 0.0;
   }
 }
 

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -124,6 +125,37 @@ class LinearChain final : public OdeSystem, public MechanicalSystem {
 
   mutable int blockCalls = 0;
 
+  /// A block constraint on one body (blockConstraints): its velocity along the unit `normal`
+  /// changes by exactly `normalChange` over the step, its position moves by `shift` along it
+  /// besides h v1, and `extraForce` (w values) acts on it over the step.
+  struct Constraint {
+    std::size_t body = 1;
+    Eigen::VectorXd normal, extraForce;
+    double normalChange = 0, shift = 0;
+  };
+  std::optional<Constraint> constraint;
+  mutable int constraintCalls = 0;
+  bool hasBlockConstraints() const override { return constraint.has_value(); }
+  void blockConstraints(std::span<const double>, std::span<const double>, double, double,
+                        const BlockConstraints& out) const override {
+    ++constraintCalls;
+    const Constraint& c = *constraint;
+    const auto W = static_cast<Eigen::Index>(w_);
+    const Eigen::MatrixXd S = filterBlock();
+    for (Eigen::Index r = 0; r < W; ++r) {
+      const std::size_t d = c.body * w_ + static_cast<std::size_t>(r);
+      for (Eigen::Index k = 0; k < W; ++k)
+        out.filter[c.body * w_ * w_ + static_cast<std::size_t>(r * W + k)] = S(r, k);
+      out.velocityChange[d] = c.normalChange * c.normal[r];
+      out.positionChange[d] = c.shift * c.normal[r];
+      out.force[d] = c.extraForce[r];
+    }
+  }
+  Eigen::MatrixXd filterBlock() const {
+    const auto W = static_cast<Eigen::Index>(w_);
+    return Eigen::MatrixXd::Identity(W, W) - constraint->normal * constraint->normal.transpose();
+  }
+
  private:
   // Link b–(b+1) adds -K to the diagonal blocks of both and +K to the two between them.
   Eigen::MatrixXd assemble(const Eigen::MatrixXd& link) const {
@@ -164,11 +196,34 @@ std::vector<double> backwardEuler(const LinearChain& chain, double h) {
     A(d, d) = 1;
     b[d] = 0;
   }
-  const Eigen::VectorXd dv = A.ldlt().solve(b);
+  Eigen::VectorXd dv;
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(dofs));
+  if (!chain.constraint) {
+    dv = A.ldlt().solve(b);
+  } else {
+    // Baraff & Witkin section 5 with section 6's position alteration, densely: dv = z + S u
+    // with S (A (z + S u) - b) = 0, b = h (F0 + f_extra + h K v0 + K y); S the identity but on
+    // the constrained body (whose rows of A and b are the fixed body's, which S zeroes too).
+    const auto& c = *chain.constraint;
+    const auto W = static_cast<Eigen::Index>(w);
+    const auto o = static_cast<Eigen::Index>(c.body * w);
+    Eigen::MatrixXd S = Eigen::MatrixXd::Identity(A.rows(), A.cols());
+    S.topLeftCorner(W, W).setZero();
+    S.block(o, o, W, W) = chain.filterBlock();
+    Eigen::VectorXd z = Eigen::VectorXd::Zero(A.rows());
+    z.segment(o, W) = c.normalChange * c.normal;
+    y.segment(o, W) = c.shift * c.normal;
+    b.segment(o, W) += h * c.extraForce;
+    b += h * K * y;
+    b.head(W).setZero();
+    const Eigen::MatrixXd I = Eigen::MatrixXd::Identity(A.rows(), A.cols());
+    const Eigen::MatrixXd filtered = S * A * S + (I - S);
+    dv = z + S * filtered.ldlt().solve(S * (b - A * z));
+  }
   for (std::size_t d = w; d < dofs; ++d) {
     const double v1 = v0[static_cast<Eigen::Index>(d)] + dv[static_cast<Eigen::Index>(d)];
     X[chain.slot(d) + w] = v1;
-    X[chain.slot(d)] += h * v1;
+    X[chain.slot(d)] += h * v1 + y[static_cast<Eigen::Index>(d)];
   }
   return X;
 }
@@ -201,6 +256,55 @@ TEST(BaraffWitkin, IsBackwardEulerOnALinearChain) {
         EXPECT_EQ(chain.blockCalls > 0, offersBlocks);
         EXPECT_EQ(stepper.cgLimitHits(), 0u);
       }
+    }
+  }
+}
+
+TEST(BaraffWitkin, BlockConstraintsAreSolvedInTheFilteredPCG) {
+  // A block constraint (a contact: filter I - n n^T, velocity change z along n, position
+  // alteration y, an extra force) on body 3 of the chain: the step matches the dense solve of
+  // the same constrained system, for every width and preconditioner, and the constrained
+  // direction gets exactly its prescribed velocity change.
+  const double h = 1.0 / 60;
+  for (const std::size_t w : {2u, 3u, 4u}) {
+    for (const auto preconditioner :
+         {BaraffWitkinPreconditioner::diagonal, BaraffWitkinPreconditioner::blockDiagonal,
+          BaraffWitkinPreconditioner::symmetricGaussSeidel}) {
+      LinearChain chain(12, w, true);
+      LinearChain::Constraint c;
+      c.body = 3;
+      const auto W = static_cast<Eigen::Index>(w);
+      c.normal = Eigen::VectorXd::LinSpaced(W, 1.0, 2.0).normalized();
+      c.extraForce = Eigen::VectorXd::Constant(W, 0.2);
+      c.normalChange = -0.04;
+      c.shift = 1e-3;
+      chain.constraint = c;
+      BaraffWitkin stepper({.cgTolerance = 1e-13, .preconditioner = preconditioner});
+      for (int k = 0; k < 4; ++k) {
+        const std::vector<double> expected = backwardEuler(chain, h);
+        std::vector<double> X0(chain.dimension()), X(chain.dimension());
+        chain.getState(X0);
+        stepper.step(chain, k * h, h);
+        chain.getState(X);
+        double error = 0, scale = 0;
+        for (std::size_t i = 0; i < X.size(); ++i) {
+          error = std::max(error, std::abs(X[i] - expected[i]));
+          scale = std::max(scale, std::abs(expected[i]));
+        }
+        EXPECT_LT(error, 1e-10 * scale)
+            << "w " << w << " preconditioner " << static_cast<int>(preconditioner) << " step " << k;
+        double normalChange = 0;
+        for (std::size_t r = 0; r < w; ++r) {
+          const std::size_t slot = chain.slot(c.body * w + r) + w;
+          normalChange += c.normal[static_cast<Eigen::Index>(r)] * (X[slot] - X0[slot]);
+        }
+        EXPECT_NEAR(normalChange, c.normalChange, 1e-15);
+        for (std::size_t i = 0; i < 2 * w; ++i)
+          EXPECT_EQ(X[i], 0.0);  // the fixed body stays exactly put
+      }
+      EXPECT_EQ(chain.constraintCalls, 4);
+      EXPECT_EQ(stepper.lastConstrainedBlocks(), 1u);
+      EXPECT_EQ(stepper.cgLimitHits(), 0u);
     }
   }
 }

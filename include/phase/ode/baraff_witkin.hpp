@@ -5,14 +5,21 @@
 ///   (M - h dF/dv - h^2 dF/dq) dv = h (F0 + h dF/dq v0),   v1 = v0 + dv,   q1 = q0 + h v1,
 /// solved by their modified preconditioned conjugate gradient (section 5.3), which keeps fixed
 /// degrees of freedom exactly fixed by filtering the iterates instead of giving them huge
-/// masses. The force Jacobians are taken in ForceJacobianMode::definite, so the matrix is
-/// symmetric positive definite. Order 1; stable at frame-sized steps for stiff springs.
-/// Forces the system leaves out of its definite Jacobians (a ParticleSystem's forces without
-/// Force::hasJacobian, the aerodynamic lift, the turbulence) are treated explicitly: in F0,
-/// evaluated at the start of the step, and not in the matrix. The step stays first order, but
-/// such a force is integrated as by forward Euler, so a stiff one limits the stable step.
-/// The matrix is kept in a block layout built once per system (one w x w block per coupled
-/// pair of blocks), its values rewritten in place each step; nothing allocates after setup.
+/// masses. A system with block constraints (MechanicalSystem::blockConstraints: contacts)
+/// gets them in the same solve, as in section 5: per block a 3 x 3 filter S_b (I - n n^T on a
+/// surface), a prescribed velocity change z (the initial dv; the PCG only chooses S y), and
+/// section 6's position alteration y (q1 = q0 + h v1 + y, seen by the forces through
+/// h dF/dq y). When the system adds constraints for the state the step would end in (a
+/// particle that it would take into a collider), the step is solved again, up to three passes;
+/// after the step the system gets the constraints' impulses (constraintImpulses), from which
+/// it releases contacts that pull (section 5.3). The force Jacobians are taken in
+/// ForceJacobianMode::definite, so the matrix is symmetric positive definite. Order 1; stable at
+/// frame-sized steps for stiff springs. Forces the system leaves out of its definite Jacobians (a
+/// ParticleSystem's forces without Force::hasJacobian, the aerodynamic lift, the turbulence) are
+/// treated explicitly: in F0, evaluated at the start of the step, and not in the matrix. The step
+/// stays first order, but such a force is integrated as by forward Euler, so a stiff one limits the
+/// stable step. The matrix is kept in a block layout built once per system (one w x w block per
+/// coupled pair of blocks), its values rewritten in place each step; nothing allocates after setup.
 
 #include <cstdint>
 #include <memory>
@@ -66,6 +73,13 @@ class BaraffWitkin final : public Stepper, public CountsSolverWork {
   /// Steps whose CG stopped at cgMaxIterations (or met a direction of non-positive curvature)
   /// before reaching cgTolerance.
   std::uint64_t cgLimitHits() const { return limitHits_; }
+  /// Blocks the last step held by a block constraint of the system (MechanicalSystem::
+  /// blockConstraints: a general filter block, a contact) besides the fixed ones.
+  std::size_t lastConstrainedBlocks() const { return lastConstrainedBlocks_; }
+  /// Solves the last step took: 1, or with block constraints up to 3 (a pass after which the
+  /// system added constraints for the state the step would end in is solved again);
+  /// lastIterations() sums the passes.
+  int lastConstraintPasses() const { return lastConstraintPasses_; }
 
  private:
   void setUp(const class MechanicalSystem& system, std::size_t n);
@@ -86,6 +100,8 @@ class BaraffWitkin final : public Stepper, public CountsSolverWork {
   SolverCounters counters_;
   int lastIterations_ = 0;
   std::uint64_t limitHits_ = 0;
+  std::size_t lastConstrainedBlocks_ = 0;
+  int lastConstraintPasses_ = 0;
 };
 
 }  // namespace phase

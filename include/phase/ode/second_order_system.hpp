@@ -69,6 +69,51 @@ class MechanicalSystem : public SecondOrderSystem {
   /// hasForceJacobianBlocks(); the default throws std::logic_error.
   virtual void forceJacobianBlocks(std::span<const double> X, double t, BlockSparseMatrix& dFdq,
                                    BlockSparseMatrix& dFdv, ForceJacobianMode mode) const;
+
+  /// True when the system constrains some blocks for a step beyond constraintFilter() (contacts:
+  /// Baraff & Witkin 1998, section 5); methods that honour them (the Baraff–Witkin step) then
+  /// call blockConstraints() once per step. Default false.
+  virtual bool hasBlockConstraints() const { return false; }
+
+  /// Where blockConstraints() writes, all of it over the DOFs (B blocks of width w).
+  struct BlockConstraints {
+    /// S_b, one symmetric w x w filter per block (row-major, w^2 B values): the velocity
+    /// changes the step may choose for block b are S_b y; I - S_b spans the constrained
+    /// directions. S_b is I for a free block, I - n n^T for a particle held on a surface with
+    /// normal n, 0 for one fully held. Arrives holding diag(constraintFilter()) per block.
+    std::span<double> filter;
+    /// z, the prescribed velocity change per DOF, in the constrained directions only
+    /// ((I - S_b) z_b = z_b). Arrives zero.
+    std::span<double> velocityChange;
+    /// y, a change of position per DOF made by the step besides h v1 (section 6's position
+    /// alteration: q1 = q0 + h v1 + y, and the forces see it through h dF/dq y). Arrives zero.
+    std::span<double> positionChange;
+    /// An extra force per DOF (N) taken explicitly over the step (friction). Arrives zero.
+    std::span<double> force;
+    /// Empty on the first call of a step. A later call of the same step (the method solved
+    /// it once with what the last call wrote) gets here the state the step would end in, and
+    /// the four spans above hold what the last call wrote: the system may add constraints
+    /// for what that state shows (a particle the step would take into a solid), and must not
+    /// drop any; the method solves again when the number of constrained blocks grew.
+    std::span<const double> trial;
+  };
+
+  /// Fills `out` for a step of size h from state X at time t, whose unconstrained derivatives
+  /// f(X, t) are dXdt. A DOF fixed by constraintFilter() must stay fixed (its rows of S zero,
+  /// its z, y and force zero). Called only when hasBlockConstraints(); the default throws
+  /// std::logic_error.
+  virtual void blockConstraints(std::span<const double> X, std::span<const double> dXdt, double t,
+                                double h, const BlockConstraints& out) const;
+
+  /// After a step with block constraints: the impulse (N s per DOF) the constraints exerted,
+  /// A dv - b of the step's unfiltered system (zero, up to the solver's tolerance, in the free
+  /// directions), with X the state at the start of the step. A contact whose impulse pulls
+  /// the particle into the surface can then be released for the next step (Baraff & Witkin
+  /// 1998, section 5.3). Default: ignored.
+  virtual void constraintImpulses(std::span<const double> X, std::span<const double> impulse) {
+    (void)X;
+    (void)impulse;
+  }
 };
 
 }  // namespace phase

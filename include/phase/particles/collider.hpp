@@ -1,9 +1,12 @@
 #pragma once
 /// \file
-/// Colliders keep particles out of solid shapes. They act between steps, on the particle side:
-/// after a step, every particle found inside a collider is put back on its surface and its
-/// velocity relative to the collider loses its inward part (restitution) and some of its
-/// tangential part (Coulomb friction). The ODE solver never knows.
+/// Colliders keep particles out of solid shapes. An implicit step that honours block
+/// constraints (baraff_witkin) holds the particles in contact inside its solve (Baraff & Witkin
+/// 1998, section 5: ParticleSystem::blockConstraints, once the colliders are attached with
+/// ParticleSystem::setContactColliders). Between steps, on the particle side, every particle
+/// found inside a collider is put back on its surface and its velocity relative to the
+/// collider loses its inward part (restitution) and some of its tangential part (Coulomb
+/// friction): all of the contact handling for the other methods, a fail-safe for those.
 
 #include <memory>
 #include <string_view>
@@ -53,12 +56,18 @@ class Collider {
 /// The colliders of a scene, applied to a particle system after each step.
 class Colliders {
  public:
+  /// m: a particle less than this inside a collider (a contact of the solve ends on the
+  /// surface up to rounding) is left alone between steps.
+  static constexpr double kContactSlop = 1e-12;
+
   void add(std::unique_ptr<Collider> collider) { colliders_.push_back(std::move(collider)); }
   bool empty() const { return colliders_.empty(); }
   const std::vector<std::unique_ptr<Collider>>& all() const { return colliders_; }
 
-  /// Projects every non-pinned particle found inside a collider at time t onto its surface and
-  /// applies the contact response. Returns the number of contacts resolved.
+  /// Projects every non-pinned particle found inside a collider at time t (deeper than
+  /// kContactSlop) onto its surface and applies the contact response. Returns the number of
+  /// contacts resolved, also counted in the system's contactStats().failSafeProjections.
+  /// Attaches these colliders to the system as its contact colliders (setContactColliders).
   std::size_t resolve(ParticleSystem& system, double t) const;
 
  private:

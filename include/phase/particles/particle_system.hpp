@@ -32,6 +32,18 @@
 
 namespace phase {
 
+class Colliders;
+
+/// What the colliders did to a particle system, counted since it was made.
+struct ContactStats {
+  /// Particle-steps held by a contact inside an implicit step (blockConstraints).
+  std::uint64_t solveContacts = 0;
+  /// Particles the between-step projection (Colliders::resolve) found inside a collider and
+  /// put back: the fail-safe's work where the contacts are in the solve, all of the contact
+  /// handling for the methods that do not honour block constraints (explicit ones).
+  std::uint64_t failSafeProjections = 0;
+};
+
 struct Particle {
   Vec3 position = Vec3::Zero();  ///< m
   Vec3 velocity = Vec3::Zero();  ///< m/s
@@ -124,6 +136,17 @@ class ParticleSystem : public PhysicalSystem,
     return strainLimiter_.apply(state_, mass_, inverseMass_, pinned_);
   }
 
+  /// The colliders whose contacts implicit steps that honour block constraints (baraff_witkin)
+  /// put inside their solve (Baraff & Witkin 1998, section 5; see blockConstraints()); null:
+  /// none. Not owned: they must outlive the steps, or be detached with nullptr first.
+  /// Colliders::resolve() attaches the colliders it is called with, so a scene whose colliders
+  /// act between steps gets its contacts in the solve from its second step on.
+  void setContactColliders(const Colliders* colliders) { contactColliders_ = colliders; }
+  const Colliders* contactColliders() const { return contactColliders_; }
+  const ContactStats& contactStats() const { return contactStats_; }
+  /// Adds n projections to contactStats().failSafeProjections (Colliders::resolve does).
+  void countFailSafeProjections(std::size_t n) { contactStats_.failSafeProjections += n; }
+
   /// When an emitter made particle i (Particle::bornAt), NaN for one that was not emitted.
   double bornAt(std::size_t i) const { return bornAt_[i]; }
 
@@ -159,6 +182,29 @@ class ParticleSystem : public PhysicalSystem,
   bool hasForceJacobianBlocks() const override { return hasForceJacobians(); }
   void forceJacobianBlocks(std::span<const double> X, double t, BlockSparseMatrix& dFdx,
                            BlockSparseMatrix& dFdv, ForceJacobianMode mode) const override;
+  /// True when contact colliders are attached (setContactColliders) and there is one.
+  bool hasBlockConstraints() const override;
+  /// The contacts of the step (Baraff & Witkin 1998, sections 5 and 6). A free particle at
+  /// signed distance d from a collider (outward normal n, collider velocity u_c at t + h) is
+  /// held when it is inside (d < 0), would reach the surface by its velocity alone
+  /// (d + h (v - u_c) . n <= 0), or lies within kContactDistance of it, unless that contact
+  /// pulled it in over the last step (constraintImpulses: released, section 5.3); and, on a
+  /// later pass of the step, when the trial end state is inside. Of several colliders, the
+  /// one it approaches fastest. A held particle ends the step on the surface: its relative
+  /// normal velocity is set to -max(d, 0) / h (z along n, S = I - n n^T), and one inside is
+  /// moved out by y = -d n (position alteration), not by a velocity that would throw it off
+  /// afterwards. Coulomb friction with the collider's coefficient mu, against the normal
+  /// velocity change dn of the contact (the last step's impulse / m where it held and pushed,
+  /// else the predicted one): when the predicted tangential relative velocity is at most
+  /// mu dn the particle sticks (static friction: S = 0, its velocity the collider's);
+  /// otherwise it slides under a force mu m dn / h against its tangential velocity, taken
+  /// explicitly (a friction force, not a filter). Counted in contactStats().solveContacts.
+  void blockConstraints(std::span<const double> X, std::span<const double> dXdt, double t, double h,
+                        const BlockConstraints& out) const override;
+  /// Keeps the normal impulse of each held particle for the release test of the next step.
+  void constraintImpulses(std::span<const double> X, std::span<const double> impulse) override;
+  /// m: a free particle this close to a collider is held by it in the solve.
+  static constexpr double kContactDistance = 1e-3;
 
   // JacobianProvider: the pattern of df/dX only (the values come from the force Jacobians).
   /// Per particle i: dx_i'/dv_i, and dv_i'/dx_j, dv_i'/dv_j for i itself and every particle j
@@ -184,6 +230,15 @@ class ParticleSystem : public PhysicalSystem,
   std::vector<Surface> surfaces_;
   std::vector<std::unique_ptr<Force>> forces_;
   StrainLimiter strainLimiter_;
+  const Colliders* contactColliders_ = nullptr;
+  // Counted by blockConstraints(), a const query of the step; nothing else reads it there.
+  mutable ContactStats contactStats_;
+  // Per particle, for the contacts of the solve: held in this step (by blockConstraints,
+  // between its passes), held in the last one, its normal impulse then (N s), the normal.
+  mutable std::vector<std::uint8_t> contactHeld_;
+  mutable std::vector<std::uint8_t> contactHeldLast_;
+  mutable std::vector<double> contactImpulse_;
+  mutable std::vector<Vec3> contactNormal_;
 };
 
 }  // namespace phase

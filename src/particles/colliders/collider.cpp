@@ -17,6 +17,7 @@ Collider::Collider(const ContactMaterial& material) : material_(material) {
 }
 
 std::size_t Colliders::resolve(ParticleSystem& system, double t) const {
+  system.setContactColliders(this);
   std::size_t contacts = 0;
   for (std::size_t i = 0; i < system.particleCount(); ++i) {
     if (system.pinned(i)) continue;
@@ -27,7 +28,7 @@ std::size_t Colliders::resolve(ParticleSystem& system, double t) const {
     for (const auto& collider : colliders_) {
       Vec3 n;
       const double d = collider->distance(x, t, n);
-      if (d >= 0) continue;
+      if (d >= -kContactSlop) continue;
       touched = true;
       x -= d * n;  // back onto the surface along the normal
       // Response in the collider's frame: reflect the inward normal speed by the restitution,
@@ -51,6 +52,7 @@ std::size_t Colliders::resolve(ParticleSystem& system, double t) const {
       ++contacts;
     }
   }
+  system.countFailSafeProjections(contacts);
   return contacts;
 }
 

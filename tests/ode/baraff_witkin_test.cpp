@@ -302,7 +302,9 @@ TEST(BaraffWitkin, BlockConstraintsAreSolvedInTheFilteredPCG) {
         for (std::size_t i = 0; i < 2 * w; ++i)
           EXPECT_EQ(X[i], 0.0);  // the fixed body stays exactly put
       }
-      EXPECT_EQ(chain.constraintCalls, 4);
+      // Per step a first call and one with the trial end state, which adds nothing: one pass.
+      EXPECT_EQ(chain.constraintCalls, 8);
+      EXPECT_EQ(stepper.lastConstraintPasses(), 1);
       EXPECT_EQ(stepper.lastConstrainedBlocks(), 1u);
       EXPECT_EQ(stepper.cgLimitHits(), 0u);
     }

@@ -202,12 +202,14 @@ TEST(ContactSolve, ClothOnABallNeedsNoFailSafeOnceItLiesThere) {
   std::uint64_t lateProjections = 0, lateIterations = 0;
   int maxIterations = 0;
   double deepest = INFINITY;
+  int passes = 0;
   for (int k = 0; k < steps; ++k) {
     const std::uint64_t before = drop.cloth->contactStats().failSafeProjections;
     stepper.step(*drop.cloth, k * kFrame, kFrame);
     deepest = std::min(deepest, drop.deepest());  // before the fail-safe
     drop.ball.resolve(*drop.cloth, (k + 1) * kFrame);
     maxIterations = std::max(maxIterations, stepper.lastIterations());
+    passes += stepper.lastConstraintPasses();
     if (k >= steps / 2) {
       lateProjections += drop.cloth->contactStats().failSafeProjections - before;
       lateIterations += static_cast<std::uint64_t>(stepper.lastIterations());
@@ -228,12 +230,12 @@ TEST(ContactSolve, ClothOnABallNeedsNoFailSafeOnceItLiesThere) {
   ::testing::Test::RecordProperty("max_stretch", std::to_string(drop.maxStretch()));
   std::printf(
       "cloth on ball: %llu contacts in the solve, %llu fail-safe (%llu late), %.2f CG "
-      "iterations per late step, max %d, stretch %.2f %%, deepest %.3g m\n",
+      "iterations per late step, max %d, stretch %.2f %%, deepest %.3g m, %.2f passes per step\n",
       static_cast<unsigned long long>(stats.solveContacts),
       static_cast<unsigned long long>(stats.failSafeProjections),
       static_cast<unsigned long long>(lateProjections),
       static_cast<double>(lateIterations) / (steps - steps / 2), maxIterations,
-      100 * drop.maxStretch(), deepest);
+      100 * drop.maxStretch(), deepest, static_cast<double>(passes) / steps);
 }
 
 TEST(ContactSolve, TheFiltersAreSymmetricProjectionsAndZLiesInTheConstrainedDirections) {

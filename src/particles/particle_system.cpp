@@ -373,7 +373,7 @@ void ParticleSystem::blockConstraints(std::span<const double> X, std::span<const
     const Eigen::Map<const Vec3> v(X.data() + kParticleStride * i + 3);
     const Eigen::Map<const Vec3> a(dXdt.data() + kParticleStride * i + 3);
     // A contact that pulled the particle in over the last step is released (section 5.3)
-    // unless the particle is inside or would reach the surface by its velocity alone.
+    // unless the particle is inside, or the trial end state of this step is.
     const bool released = contactHeldLast_[i] && contactImpulse_[i] < 0;
     // The collider the particle is held against: of those it touches, the one it approaches
     // fastest.
@@ -391,7 +391,9 @@ void ParticleSystem::blockConstraints(std::span<const double> X, std::span<const
         const Eigen::Map<const Vec3> x1(out.trial.data() + kParticleStride * i);
         touches = collider->distance(x1, t + h, unused) < 0;
       } else {
-        touches = d < 0 || reach <= 0 || (d <= kContactDistance && !released);
+        // A released particle leaves the surface with the normal velocity of the surface, so
+        // only the trial (or being inside) holds it again.
+        touches = d < 0 || (!released && (reach <= 0 || d <= kContactDistance));
       }
       if (!touches) continue;
       if (contact == nullptr || reach < closest) {

@@ -187,12 +187,12 @@ class ParticleSystem : public PhysicalSystem,
   /// The contacts of the step (Baraff & Witkin 1998, sections 5 and 6). A free particle at
   /// signed distance d from a collider (outward normal n, collider velocity u_c at t + h) is
   /// held when it is inside (d < 0), would reach the surface by its velocity alone
-  /// (d + h (v - u_c) . n <= 0), or lies within kContactDistance of it, unless that contact
-  /// pulled it in over the last step (constraintImpulses: released, section 5.3); and, on a
-  /// later pass of the step, when the trial end state is inside. Of several colliders, the
-  /// one it approaches fastest. A held particle ends the step on the surface: its relative
-  /// normal velocity is set to -max(d, 0) / h (z along n, S = I - n n^T), and one inside is
-  /// moved out by y = -d n (position alteration), not by a velocity that would throw it off
+  /// (d + h (v - u_c) . n <= 0), or lies within kContactDistance of it, these two unless
+  /// that contact pulled it in over the last step (constraintImpulses: released, section
+  /// 5.3); and, on a later pass of the step, when the trial end state is inside. Of several
+  /// colliders, the one it approaches fastest. A held particle ends the step on the surface: its
+  /// relative normal velocity is set to -max(d, 0) / h (z along n, S = I - n n^T), and one inside
+  /// is moved out by y = -d n (position alteration), not by a velocity that would throw it off
   /// afterwards. Coulomb friction with the collider's coefficient mu, against the normal
   /// velocity change dn of the contact (the last step's impulse / m where it held and pushed,
   /// else the predicted one): when the predicted tangential relative velocity is at most

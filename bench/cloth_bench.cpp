@@ -148,6 +148,22 @@ struct ContactRun {
   std::uint64_t projections = 0, projectionsLate = 0;  // fail-safe particle projections
 };
 
+/// The fail-safe projections of the last step: the particle system's counter where it has
+/// one (SceneRunStats::contacts counts the contacts of the solve too), else, on main, all of
+/// SceneRunStats::contacts (the projection was all the contact handling there).
+template <class System>
+std::uint64_t failSafe(const System& system, std::uint64_t stepContacts, std::uint64_t& last) {
+  if constexpr (requires { system.contactStats().failSafeProjections; }) {
+    const std::uint64_t now = system.contactStats().failSafeProjections;
+    const std::uint64_t since = now - last;
+    last = now;
+    return since;
+  } else {
+    (void)last;
+    return stepContacts;
+  }
+}
+
 ContactRun contactRun(phase::Scene scene, double duration) {
   const double h = 1.0 / 60;
   auto stepper = phase::makeStepper("baraff_witkin");
@@ -155,18 +171,19 @@ ContactRun contactRun(phase::Scene scene, double duration) {
   ContactRun run;
   const int steps = static_cast<int>(std::lround(duration / h));
   const int late = steps / 2;
-  std::uint64_t iterations = 0, iterationsLate = 0;
+  std::uint64_t iterations = 0, iterationsLate = 0, lastFailSafe = 0;
   const auto start = Clock::now();
   for (int k = 0; k < steps; ++k) {
     const phase::SceneStep step = phase::stepScene(scene, *stepper, k * h, (k + 1) * h);
     if (!step.finite) throw std::runtime_error("diverged");
     const double stretch = maxStretch(*scene.particles, scene.particles->state());
     run.stretch = std::max(run.stretch, stretch);
-    run.projections += step.scene.contacts;
+    const std::uint64_t projections = failSafe(*scene.particles, step.scene.contacts, lastFailSafe);
+    run.projections += projections;
     iterations += static_cast<std::uint64_t>(bw->lastIterations());
     if (k >= late) {
       run.stretchLate = std::max(run.stretchLate, stretch);
-      run.projectionsLate += step.scene.contacts;
+      run.projectionsLate += projections;
       iterationsLate += static_cast<std::uint64_t>(bw->lastIterations());
     }
   }

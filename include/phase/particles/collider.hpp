@@ -65,8 +65,10 @@ class Colliders {
   const std::vector<std::unique_ptr<Collider>>& all() const { return colliders_; }
 
   /// Projects every non-pinned particle found inside a collider at time t (deeper than
-  /// kContactSlop) onto its surface and applies the contact response. Returns the number of
-  /// contacts resolved, also counted in the system's contactStats().failSafeProjections.
+  /// kContactSlop) onto its surface and applies the contact response: the fail-safe, counted
+  /// in the system's contactStats().failSafeProjections. Returns the number of contacts
+  /// resolved since the last call: those projections plus the particle-steps the system's
+  /// implicit steps held in their solve (contactStats().solveContacts).
   /// Attaches these colliders to the system as its contact colliders (setContactColliders).
   std::size_t resolve(ParticleSystem& system, double t) const;
 

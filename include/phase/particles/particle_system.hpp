@@ -146,6 +146,12 @@ class ParticleSystem : public PhysicalSystem,
   const ContactStats& contactStats() const { return contactStats_; }
   /// Adds n projections to contactStats().failSafeProjections (Colliders::resolve does).
   void countFailSafeProjections(std::size_t n) { contactStats_.failSafeProjections += n; }
+  /// The contacts held in the solve since the last call (Colliders::resolve reports them).
+  std::size_t takeSolveContactsSinceResolve() {
+    const std::uint64_t since = contactStats_.solveContacts - reportedSolveContacts_;
+    reportedSolveContacts_ = contactStats_.solveContacts;
+    return static_cast<std::size_t>(since);
+  }
 
   /// When an emitter made particle i (Particle::bornAt), NaN for one that was not emitted.
   double bornAt(std::size_t i) const { return bornAt_[i]; }
@@ -233,6 +239,7 @@ class ParticleSystem : public PhysicalSystem,
   const Colliders* contactColliders_ = nullptr;
   // Counted by blockConstraints(), a const query of the step; nothing else reads it there.
   mutable ContactStats contactStats_;
+  std::uint64_t reportedSolveContacts_ = 0;
   // Per particle, for the contacts of the solve: held in this step (by blockConstraints,
   // between its passes), held in the last one, its normal impulse then (N s), the normal.
   mutable std::vector<std::uint8_t> contactHeld_;

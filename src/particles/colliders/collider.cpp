@@ -53,7 +53,9 @@ std::size_t Colliders::resolve(ParticleSystem& system, double t) const {
     }
   }
   system.countFailSafeProjections(contacts);
-  return contacts;
+  // The contacts the solve held since the last call count as resolved too (SceneRunStats::
+  // contacts: contacts handled, in the solve or here).
+  return contacts + system.takeSolveContactsSinceResolve();
 }
 
 }  // namespace phase

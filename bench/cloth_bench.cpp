@@ -8,6 +8,8 @@
 // between-step projections (the fail-safe, SceneRunStats::contacts), CG iterations per step and
 // the largest stretch after any step, over the whole run and over its second second (the cloth
 // lying on the ball). It uses only what main has too, so that it measures main the same way.
+// `phase_bench_cloth contacts FILE.toml ...` does the same for scene files (baraff_witkin at
+// h = 1/60 s over 2 s, whatever the file says).
 #include <fmt/format.h>
 
 #include <chrono>
@@ -193,6 +195,21 @@ ContactRun contactRun(phase::Scene scene, double duration) {
   return run;
 }
 
+int contactScenes(const std::vector<std::string>& files) {
+  fmt::print(
+      "| scene | wall s / sim s | CG it / step | late CG it / step | max stretch | late max "
+      "stretch | fail-safe projections | late fail-safe |\n");
+  fmt::print("|---|---:|---:|---:|---:|---:|---:|---:|\n");
+  for (const std::string& file : files) {
+    const ContactRun r = contactRun(phase::loadScene(file), 2.0);
+    fmt::print("| {} | {:.3g} | {:.1f} | {:.1f} | {:.1f} % | {:.1f} % | {} | {} |\n", file,
+               r.wallPerSecond, r.iterations, r.iterationsLate, 100 * r.stretch,
+               100 * r.stretchLate, r.projections, r.projectionsLate);
+    std::fflush(stdout);
+  }
+  return 0;
+}
+
 int contactTable(const std::vector<int>& sizes) {
   fmt::print(
       "| case | wall s / sim s | CG it / step | late CG it / step | max stretch | late max "
@@ -215,6 +232,9 @@ int contactTable(const std::vector<int>& sizes) {
 
 int main(int argc, char** argv) {
   std::vector<int> sizes{32, 64, 128};
+  if (argc > 2 && std::string(argv[1]) == "contacts" && std::string(argv[2]).ends_with(".toml")) {
+    return contactScenes(std::vector<std::string>(argv + 2, argv + argc));
+  }
   if (argc > 1 && std::string(argv[1]) == "contacts") {
     std::vector<int> n;
     for (int k = 2; k < argc; ++k)

@@ -16,6 +16,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "cloth_on_sphere.hpp"
 #include "phase/ode/baraff_witkin.hpp"
 #include "phase/ode/stepper.hpp"
 #include "phase/particles/forces/springs.hpp"
@@ -35,30 +36,9 @@ integrator = "{}"
 dt = {}
 duration = {}
 fps = 30
-
-[[cloth]]
-columns = {}
-rows = {}
-width = 1.0
-height = 1.0
-mass = {}
-origin = [-0.5, 1.0, -0.5]
-orientation = "horizontal"{}
-structural = {{ stiffness = 500, damping = 0.1 }}
-shear = {{ stiffness = 100, damping = 0.05 }}
-flex = {{ stiffness = 20, damping = 0.01 }}
-
-[drag]
-coefficient = 0.001
-
-[[collider]]
-type = "sphere"
-center = [0, 0.3, 0]
-radius = 0.3
-friction = 0.3
 )",
-                                       integrator, dt, duration, n, n, 0.5 / (n * n),
-                                       strainLimit ? "" : "\nmax_stretch = 1e9");
+                                       integrator, dt, duration) +
+                           clothOnSphereToml(n, strainLimit ? "" : "max_stretch = 1e9");
   return phase::parseScene(text, fmt::format("cloth {}x{}", n, n));
 }
 

@@ -6,7 +6,8 @@
 
 #include <string>
 
-inline std::string clothOnSphereToml(int n) {
+/// `clothKeys`: more lines for the [[cloth]] table (for example "max_stretch = 1e9").
+inline std::string clothOnSphereToml(int n, const std::string& clothKeys = "") {
   return fmt::format(R"(
 [[cloth]]
 columns = {0}
@@ -16,6 +17,7 @@ height = 1.0
 mass = {1}
 origin = [-0.5, 1.0, -0.5]
 orientation = "horizontal"
+{2}
 structural = {{ stiffness = 500, damping = 0.1 }}
 shear = {{ stiffness = 100, damping = 0.05 }}
 flex = {{ stiffness = 20, damping = 0.01 }}
@@ -29,5 +31,5 @@ center = [0, 0.3, 0]
 radius = 0.3
 friction = 0.3
 )",
-                     n, 0.5 / (n * n));
+                     n, 0.5 / (n * n), clothKeys);
 }

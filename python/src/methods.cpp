@@ -39,7 +39,8 @@ void bindMethods(py::module_& m) {
       "Threads of the library's loops from now on (n >= 1; the default is every core). Results "
       "are bit-identical for every count.");
   m.def("threads", &threads, "The number of threads the library's loops use.");
-  m.def("hardware_threads", &hardwareThreads, "The machine's hardware threads: set_threads' default.");
+  m.def("hardware_threads", &hardwareThreads,
+        "The machine's hardware threads: set_threads' default.");
 }
 
 }  // namespace phase::python

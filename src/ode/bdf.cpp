@@ -103,6 +103,11 @@ class Bdf final : public ErrorControlledStepper, public CountsSolverWork {
       scale_.resize(n);
     }
     system.getState(state_);
+    fixedStep_ = true;  // for fail()'s message
+    struct Reset {
+      bool& flag;
+      ~Reset() { flag = false; }
+    } reset{fixedStep_};
     attempt(system, t, state_, h, next_, error_);
     for (std::size_t i = 0; i < n; ++i)
       scale_[i] = atol(i) + rtol_ * std::max(std::abs(state_[i]), std::abs(next_[i]));
@@ -151,11 +156,14 @@ class Bdf final : public ErrorControlledStepper, public CountsSolverWork {
   [[noreturn]] void fail(const std::string& why, double t, double h,
                          StepFailureKind kind = StepFailureKind::newton) const {
     throw StepFailure("bdf: " + why + " at t = " + formatNumber(t) + " (h = " + formatNumber(h) +
-                          ", order " + std::to_string(order_) + "): the step is retried smaller",
+                          ", order " + std::to_string(order_) + "): " +
+                          (fixedStep_ ? "a fixed step cannot shrink: try a smaller dt"
+                                      : "the step is retried smaller"),
                       kind);
   }
 
   BdfOptions options_;
+  bool fixedStep_ = false;  // inside step(): a failure cannot be retried smaller
   detail::IterationMatrix matrix_;
   detail::BackwardDifferences history_;
   std::vector<double> weights_, predicted_, psi_, y_, d_, f_, fPredicted_, residual_, delta_;

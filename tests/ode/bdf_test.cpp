@@ -291,6 +291,21 @@ TEST(Bdf, NewtonFailureRetriesWithASmallerStep) {
   EXPECT_NEAR(system.state()[0], 1 / std::sqrt(1 + 2 / eps), 1e-4 / std::sqrt(1 + 2 / eps));
 }
 
+TEST(Bdf, AFixedStepWhoseNewtonFailsSaysToTakeASmallerDt) {
+  // y' = y^2 from 1 at a fixed step of 2: no solution of the implicit equation near y_pred.
+  auto blowUp = makeOdeSystem(
+      [](std::span<const double> y, double, std::span<double> f) { f[0] = y[0] * y[0]; }, {1.0});
+  IntegrateOptions options;
+  options.method = "bdf";
+  options.adaptive = false;
+  options.dt = 2.0;
+  const auto r = integrate(blowUp, 0.0, 2.0, options);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.message.find("a fixed step cannot shrink: try a smaller dt"), std::string::npos)
+      << r.message;
+  EXPECT_EQ(r.message.find("retried"), std::string::npos) << r.message;
+}
+
 TEST(Bdf, FixedStepsRunAtTheGivenStep) {
   // adaptive = false: steps of exactly dt (the order still chosen from the estimates).
   auto system = oscillator();

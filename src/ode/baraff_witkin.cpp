@@ -19,6 +19,18 @@ namespace phase {
 namespace {
 // Values per chunk of the vector loops shared among threads (threads.hpp).
 constexpr std::size_t kGrain = 8192;
+
+/// out = a b for w x w row-major blocks (out overlaps neither).
+void multiplyBlocks(const double* a, const double* b, double* out, std::size_t w) {
+  for (std::size_t r = 0; r < w; ++r) {
+    for (std::size_t c = 0; c < w; ++c) {
+      double sum = 0;
+      for (std::size_t l = 0; l < w; ++l)
+        sum += a[r * w + l] * b[l * w + c];
+      out[r * w + c] = sum;
+    }
+  }
+}
 }  // namespace
 
 struct BaraffWitkin::Matrices {
@@ -287,28 +299,12 @@ void BaraffWitkin::filterMatrix() {
       } else {
         double T[kMax * kMax];
         if (kj == detail::BlockFilter::general) {  // T = B S_j
-          const double* Sj = S.block(j);
-          for (std::size_t r = 0; r < w; ++r) {
-            for (std::size_t c = 0; c < w; ++c) {
-              double sum = 0;
-              for (std::size_t l = 0; l < w; ++l)
-                sum += block[r * w + l] * Sj[l * w + c];
-              T[r * w + c] = sum;
-            }
-          }
+          multiplyBlocks(block, S.block(j), T, w);
         } else {
           std::copy(block, block + w * w, T);
         }
         if (kb == detail::BlockFilter::general) {  // B = S_b T
-          const double* Sb = S.block(b);
-          for (std::size_t r = 0; r < w; ++r) {
-            for (std::size_t c = 0; c < w; ++c) {
-              double sum = 0;
-              for (std::size_t l = 0; l < w; ++l)
-                sum += Sb[r * w + l] * T[l * w + c];
-              block[r * w + c] = sum;
-            }
-          }
+          multiplyBlocks(S.block(b), T, block, w);
         } else {
           std::copy(T, T + w * w, block);
         }

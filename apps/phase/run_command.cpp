@@ -141,8 +141,11 @@ int runCommand(const SimulationSettings& settings, std::ostream& out,
                result.stats.newtonIterations, result.stats.convergenceFailures);
   }
   if (result.scene.contacts + result.scene.born + result.scene.expired > 0) {
-    fmt::print(out, "  contacts {}, particles born {}, expired {}\n", result.scene.contacts,
-               result.scene.born, result.scene.expired);
+    fmt::print(out,
+               "  contacts {} ({} held in the solve, {} projected between steps), particles born "
+               "{}, expired {}\n",
+               result.scene.contacts, result.scene.contacts - result.scene.failSafeProjections,
+               result.scene.failSafeProjections, result.scene.born, result.scene.expired);
   }
   if (result.scene.strainSweeps > 0) {
     const auto steps = std::max<std::uint64_t>(result.stats.steps, 1);

@@ -179,6 +179,8 @@ IntegrateReport integrateSystem(OdeSystem& system, double t0, double t1, const s
       // Output times are step ends (whole steps of at most dt fill each interval), never
       // interpolated across a step the colliders changed afterwards.
       o.stepsEndOnOutputTimes = true;
+      // A method that holds contacts in its solve (baraff_witkin) has them from the first step.
+      particles->setContactColliders(&particles->colliders);
     }
     o.betweenSteps = [&signals, particles, colliders](double, double tEnd) {
       signals.poll();

@@ -14,7 +14,9 @@ SceneRunStats actBetweenSteps(Scene& scene, double t0, double t1) {
   ParticleSystem* particles = scene.particles;
   if (particles == nullptr) return acted;  // a system without particles: nothing can act
   // Collisions, the strain limit, then births and deaths.
+  const std::uint64_t projectedBefore = particles->contactStats().failSafeProjections;
   acted.contacts = scene.colliders.resolve(*particles, t1);
+  acted.failSafeProjections = particles->contactStats().failSafeProjections - projectedBefore;
   const StrainLimitStats limited = particles->limitStrain();
   acted.strainCorrections = limited.corrections;
   acted.strainSweeps = limited.sweeps;
@@ -25,8 +27,20 @@ SceneRunStats actBetweenSteps(Scene& scene, double t0, double t1) {
   return acted;
 }
 
+// Hands the scene's colliders to its particle system, so that a method that holds contacts in
+// its solve (baraff_witkin) has them from the first step on rather than only after the first
+// between-step projection. Done where a run starts, not at load: a Scene may be moved after
+// loading, and the system keeps a pointer.
+namespace {
+void attachContactColliders(Scene& scene) {
+  if (scene.particles != nullptr && !scene.colliders.empty())
+    scene.particles->setContactColliders(&scene.colliders);
+}
+}  // namespace
+
 SceneStep stepScene(Scene& scene, Stepper& stepper, double t0, double t1) {
   SceneStep result;
+  attachContactColliders(scene);
   stepper.step(*scene.system, t0, t1 - t0);
   if (scene.particles != nullptr) {
     result.finite = allFinite(scene.particles->state());
@@ -63,6 +77,7 @@ SceneRunResult runScene(Scene& scene, const FrameObserver& frame, const StepObse
   options.outputTimes = frameTimes(scene.settings.duration, scene.settings.fps);
   options.observer = frame;
   SceneRunResult result;
+  attachContactColliders(scene);
   if (scene.actsBetweenSteps()) {
     // Colliders and emitters act after every step, at the scene's step (an adaptive method
     // too), rounded down so that whole steps fill each frame.

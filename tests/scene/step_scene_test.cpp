@@ -27,8 +27,33 @@ TEST(StepScene, TheColliderActsAfterTheStep) {
   const SceneStep step = stepScene(scene, *stepper, 0, 0.1);
   ASSERT_TRUE(step.finite);
   EXPECT_EQ(step.scene.contacts, 1u);
-  EXPECT_GE(scene.particles->state()[1], 0.0);  // y: back on the ground, not 9 cm under it
-  EXPECT_GE(scene.particles->state()[4], 0.0);  // and no longer moving into it
+  EXPECT_EQ(step.scene.failSafeProjections, 1u);  // euler knows nothing of contacts
+  EXPECT_GE(scene.particles->state()[1], 0.0);    // y: back on the ground, not 9 cm under it
+  EXPECT_GE(scene.particles->state()[4], 0.0);    // and no longer moving into it
+}
+
+TEST(StepScene, AnImplicitStepHoldsTheContactFromTheFirstStep) {
+  // A particle at rest on the ground under gravity. baraff_witkin holds it there inside its
+  // solve (the scene's colliders are attached before the first step), so the between-step
+  // projection, the fail-safe, has nothing to do, not even once. Before the colliders were
+  // attached at the first step, that step fell into the ground and was projected back.
+  Scene scene = parseScene(R"(
+[[points]]
+positions = [[0, 0, 0]]
+[[collider]]
+type = "plane"
+)",
+                           "resting");
+  auto stepper = makeStepper("baraff_witkin");
+  for (int k = 0; k < 3; ++k) {
+    const SceneStep step = stepScene(scene, *stepper, k / 60.0, (k + 1) / 60.0);
+    ASSERT_TRUE(step.finite);
+    EXPECT_EQ(step.scene.failSafeProjections, 0u) << "step " << k;
+    EXPECT_EQ(step.scene.contacts, 1u) << "step " << k;  // held in the solve
+    EXPECT_NEAR(scene.particles->state()[1], 0.0, 1e-9) << "step " << k;
+    EXPECT_NEAR(scene.particles->state()[4], 0.0, 1e-9) << "step " << k;
+  }
+  EXPECT_EQ(scene.particles->contactStats().failSafeProjections, 0u);
 }
 
 TEST(StepScene, EmittersAddAndLifetimesRemove) {

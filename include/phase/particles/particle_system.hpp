@@ -139,8 +139,8 @@ class ParticleSystem : public PhysicalSystem,
   /// The colliders whose contacts implicit steps that honour block constraints (baraff_witkin)
   /// put inside their solve (Baraff & Witkin 1998, section 5; see blockConstraints()); null:
   /// none. Not owned: they must outlive the steps, or be detached with nullptr first.
-  /// Colliders::resolve() attaches the colliders it is called with, so a scene whose colliders
-  /// act between steps gets its contacts in the solve from its second step on.
+  /// runScene and stepScene attach a scene's colliders before its first step, and
+  /// Colliders::resolve() attaches the colliders it is called with.
   void setContactColliders(const Colliders* colliders) { contactColliders_ = colliders; }
   const Colliders* contactColliders() const { return contactColliders_; }
   const ContactStats& contactStats() const { return contactStats_; }

@@ -27,9 +27,15 @@ using FrameObserver = std::function<void(double t, std::span<const double> X)>;
 using StepObserver = std::function<void(double t)>;
 
 struct SceneRunStats {
-  std::uint64_t contacts = 0;  ///< collider contacts resolved
-  std::uint64_t born = 0;      ///< particles emitted
-  std::uint64_t expired = 0;   ///< particles removed at the end of their lifetime
+  /// Collider contacts handled: held inside an implicit step (baraff_witkin) or projected
+  /// back out between steps; `failSafeProjections` of them were projections.
+  std::uint64_t contacts = 0;
+  /// Particles the between-step projection put back out of a collider. Under a method that
+  /// holds contacts in its solve this is the fail-safe's work and should stay near zero; under
+  /// any other method it is all of the contact handling.
+  std::uint64_t failSafeProjections = 0;
+  std::uint64_t born = 0;     ///< particles emitted
+  std::uint64_t expired = 0;  ///< particles removed at the end of their lifetime
   /// The cloth strain limiter: links shortened, sweeps over the links, and steps after which
   /// it stopped at its sweep limit with a link still past its limit (see StrainLimiter).
   std::uint64_t strainCorrections = 0;
@@ -39,6 +45,7 @@ struct SceneRunStats {
   bool acted() const { return contacts + born + expired + strainCorrections > 0; }
   SceneRunStats& operator+=(const SceneRunStats& o) {
     contacts += o.contacts;
+    failSafeProjections += o.failSafeProjections;
     born += o.born;
     expired += o.expired;
     strainCorrections += o.strainCorrections;

@@ -46,3 +46,18 @@ target_link_libraries(phase_bench_brusselator PRIVATE phase::phase phase_options
 target_include_directories(phase_bench_brusselator PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(phase_bench_brusselator PRIVATE
   PHASE_REFERENCE_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+
+# The network's part of the scaling model (docs/scaling.md): message latency, bandwidth and an
+# MPI_Allreduce between two ranks. Only where MPI is installed; run it under mpirun -np 2.
+find_package(MPI COMPONENTS CXX QUIET)
+if(MPI_CXX_FOUND)
+  add_executable(phase_bench_mpi_pingpong mpi_pingpong_bench.cpp)
+  target_link_libraries(phase_bench_mpi_pingpong PRIVATE MPI::MPI_CXX phase_options)
+endif()
+
+# The cloth on the ball under phase's baraff_witkin and under Bullet's soft-body cloth (Debian's
+# libbullet-dev, linked here only) at 1, 4 and 10 substeps per frame (docs/cloth.md).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
+add_executable(phase_bench_cloth_bullet cloth_bullet_bench.cpp)
+target_link_libraries(phase_bench_cloth_bullet PRIVATE phase::phase fmt::fmt PkgConfig::BULLET phase_options)

@@ -37,7 +37,7 @@ test=(
   pybind11-dev python3-dev python3-pytest python3-scipy
 )
 # The benchmarks: Google Benchmark, and the peers measured in the same binaries.
-bench=(libbenchmark-dev libboost-dev libsundials-dev gnuplot-nox)
+bench=(libbenchmark-dev libboost-dev libsundials-dev libbullet-dev gnuplot-nox)
 fuzz=(clang libclang-rt-14-dev)
 format=(clang-format)
 

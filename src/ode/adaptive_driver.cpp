@@ -12,6 +12,7 @@
 #include "phase/ode/auto_switching.hpp"
 #include "phase/ode/controller.hpp"
 #include "phase/ode/number_format.hpp"
+#include "phase/ode/reduction.hpp"
 #include "root_finding.hpp"
 
 namespace phase::detail {
@@ -109,6 +110,10 @@ double AdaptiveRun::initialStep(double t0, double t1) {
     dnf += (f0_[i] / sk) * (f0_[i] / sk);
     dny += (x_[i] / sk) * (x_[i] / sk);
   }
+  double norms[2] = {dnf, dny};  // over all processes when the state is split
+  globalSums(norms);
+  dnf = norms[0];
+  dny = norms[1];
   double h = (dnf <= 1e-10 || dny <= 1e-10) ? 1e-6 : std::sqrt(dny / dnf) * 0.01;
   h = std::min({h, o_.hmax, t1 - t0});
   for (std::size_t i = 0; i < n_; ++i)
@@ -119,6 +124,7 @@ double AdaptiveRun::initialStep(double t0, double t1) {
     const double sk = atol(i) + o_.rtol * std::abs(x_[i]);
     der2 += ((f1_[i] - f0_[i]) / sk) * ((f1_[i] - f0_[i]) / sk);
   }
+  der2 = globalSum(der2);
   der2 = std::sqrt(der2) / h;
   const double der12 = std::max(der2, std::sqrt(dnf));
   const double h1 =

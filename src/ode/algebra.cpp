@@ -8,6 +8,7 @@
 #include <emmintrin.h>
 #endif
 
+#include "phase/ode/reduction.hpp"
 #include "phase/ode/threads.hpp"
 
 namespace phase {
@@ -129,24 +130,26 @@ void copyVector(std::span<const double> from, std::span<double> to) {
   });
 }
 
+// The three reductions below are global over processes when a split system's run installed
+// its Reduction (reduction.hpp); otherwise globalSum/globalAll are the identity.
 double weightedSquareSum(std::span<const double> error, std::span<const double> scale) {
-  return parallelSum(error.size(), kGrain, [&](std::size_t begin, std::size_t end) {
+  return globalSum(parallelSum(error.size(), kGrain, [&](std::size_t begin, std::size_t end) {
     double sum = 0;
     for (std::size_t i = begin; i < end; ++i) {
       const double r = error[i] / scale[i];
       sum += r * r;
     }
     return sum;
-  });
+  }));
 }
 
 double dotProduct(std::span<const double> x, std::span<const double> y) {
-  return parallelSum(x.size(), kGrain, [&](std::size_t begin, std::size_t end) {
+  return globalSum(parallelSum(x.size(), kGrain, [&](std::size_t begin, std::size_t end) {
     double sum = 0;
     for (std::size_t i = begin; i < end; ++i)
       sum += x[i] * y[i];
     return sum;
-  });
+  }));
 }
 
 bool allFinite(std::span<const double> values) {
@@ -158,7 +161,7 @@ bool allFinite(std::span<const double> values) {
       sum += values[i] * 0.0;
     return sum;
   });
-  return probe == 0.0;
+  return globalAll(probe == 0.0);
 }
 
 }  // namespace phase

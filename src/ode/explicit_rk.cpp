@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "phase/ode/reduction.hpp"
 #include "phase/ode/state_view.hpp"
 
 namespace phase {
@@ -187,9 +188,14 @@ double ExplicitRungeKutta::errorNorm(std::span<const double> error,
     sum5 += r5 * r5;
     sum3 += r3 * r3;
   }
+  // Over all processes when the state is split (reduction.hpp): one message for all three.
+  double sums[3] = {sum5, sum3, static_cast<double>(error.size())};
+  globalSums(sums);
+  sum5 = sums[0];
+  sum3 = sums[1];
   const double denominator = sum5 + 0.01 * sum3;
   if (denominator <= 0) return 0.0;
-  return sum5 / std::sqrt(static_cast<double>(error.size()) * denominator);
+  return sum5 / std::sqrt(sums[2] * denominator);
 }
 
 void ExplicitRungeKutta::accept(const OdeSystem& system) {

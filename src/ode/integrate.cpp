@@ -8,6 +8,7 @@
 #include "drivers.hpp"
 #include "phase/ode/auto_switching.hpp"
 #include "phase/ode/implicit.hpp"
+#include "phase/ode/reduction.hpp"
 #include "phase/ode/stepper.hpp"
 
 namespace phase {
@@ -110,6 +111,8 @@ std::string_view toString(IntegrateFailure failure) {
 IntegrateResult integrate(OdeSystem& system, Stepper& stepper, double t0, double t1,
                           const IntegrateOptions& options) {
   validate(t0, t1, options);
+  // A system split among processes sums its reductions over them for the whole run.
+  const ReductionScope reductions(dynamic_cast<const Reduction*>(&system));
   const std::string name(stepper.name());
   auto* controlled = dynamic_cast<ErrorControlledStepper*>(&stepper);
   if (options.adaptive && controlled != nullptr && controlled->hasErrorEstimate()) {

@@ -12,6 +12,7 @@
 
 #include "phase/ode/algebra.hpp"
 #include "phase/ode/controller.hpp"
+#include "phase/ode/reduction.hpp"
 #include "phase/ode/stepper.hpp"
 
 namespace phase {
@@ -58,10 +59,12 @@ class ErrorControlledStepper : public Stepper {
 
   /// The scalar the controller compares with 1 after attempt(): by default the weighted RMS
   /// norm sqrt(mean((error_i / scale_i)^2)) with scale_i = atol_i + rtol max(|x_i|, |xNew_i|).
-  /// A method with a combined estimate (dop853) overrides it.
+  /// A method with a combined estimate (dop853) overrides it. The mean is over the global
+  /// dimension when the state is split among processes (reduction.hpp).
   virtual double errorNorm(std::span<const double> error, std::span<const double> scale) const {
     const double sum = weightedSquareSum(error, scale);
-    return error.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(error.size()));
+    const double n = globalCount(error.size());
+    return n == 0 ? 0.0 : std::sqrt(sum / n);
   }
 
   /// The last attempt is accepted: keep what the next step may reuse (an FSAL stage) and what

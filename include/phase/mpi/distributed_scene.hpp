@@ -1,0 +1,127 @@
+#pragma once
+/// \file
+/// A particle scene split among MPI ranks by space (docs/architecture.md, "Across machines").
+///
+/// Every rank loads the whole scene, then keeps its part: the space is cut into slabs along x
+/// (SlabPartition), a rank owns the particles of its slab and keeps, as ghosts, copies of the
+/// particles that a force couples to one of its own (a spring across the cut: Force::
+/// addJacobianCouplings). Its OdeSystem is the state of its own particles only; before each
+/// evaluation of f the ghosts' states come from their owners (one message per neighbour), so
+/// f of an owned particle is the same sum, in the same order, as in the one-rank run.
+///
+/// The particles of the loaded scene keep the rank of their first slab (the forces that name
+/// them were built there); emitted particles, which no force names, belong to the slab they
+/// are in and migrate between steps. Every rank runs the emitters alike (the same random
+/// sequence) and keeps the births in its slab. Global ids are the one-rank run's order
+/// (particles of the scene, then births), so gathered states match that run's columns.
+///
+/// What stays serial: the cloth strain limiter (a Gauss–Seidel sweep over all links with a
+/// momentum correction per cloth) runs on rank 0 on the gathered state, and rank 0 keeps a
+/// mirror of the whole scene for it and for the energy of the frames.
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "phase/mpi/communicator.hpp"
+#include "phase/ode/ode_system.hpp"
+#include "phase/scene/run_scene.hpp"
+#include "phase/scene/scene.hpp"
+
+namespace phase::mpi {
+
+/// Slabs along x: rank r owns [bounds[r-1], bounds[r]) (the first and last are unbounded).
+struct SlabPartition {
+  std::vector<double> bounds;  ///< size - 1 increasing cuts
+  int owner(double x) const;
+  /// Cuts at the quantiles of the scene's particles' x (equal counts per rank); a scene that
+  /// starts empty is cut evenly across its emitters' birth balls.
+  static SlabPartition of(const Scene& scene, int ranks);
+};
+
+/// A frame as integrate() reports it, gathered: `global` (rank 0 only; empty elsewhere) is the
+/// state of every particle in global-id order, as the one-rank run would report it; `owned`
+/// and `ids` are this rank's particles (its VTK piece).
+struct DistributedFrame {
+  double t = 0;
+  std::span<const double> global;
+  std::span<const double> owned;
+  std::span<const std::uint64_t> ids;
+};
+using DistributedFrameObserver = std::function<void(const DistributedFrame&)>;
+
+class DistributedScene final : public OdeSystem, public WorldReduction {
+ public:
+  /// `scene`: the whole scene as loaded on this rank; it is cut down to this rank's part.
+  /// `mirror`: on rank 0 a second copy of the whole scene (null on the others). Throws
+  /// std::invalid_argument for a scene without particles.
+  DistributedScene(Scene& scene, std::unique_ptr<Scene> mirror);
+
+  /// Runs the scene with its settings, like runScene, on every rank. Only methods that need
+  /// nothing but f are offered (the explicit and adaptive Runge–Kutta family): others throw
+  /// std::invalid_argument naming the method.
+  SceneRunResult run(const DistributedFrameObserver& frame, const StepObserver& afterStep = {});
+
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+  /// The whole scene (rank 0), for energies and exports; null on other ranks.
+  const Scene* mirror() const { return mirror_.get(); }
+  /// Dimension of the whole scene at the start (as the one-rank run reports it).
+  std::size_t globalInitialDimension() const { return 6 * initialCount_; }
+  /// This rank's particles and ghosts now.
+  std::size_t ownedCount() const { return owned_.size(); }
+  std::size_t ghostCount() const { return ghostCount_; }
+  /// Doubles this rank sends per evaluation of f (ghost states), and in how many messages.
+  std::size_t ghostDoublesSent() const;
+  std::size_t ghostMessages() const;
+
+  std::size_t dimension() const override { return 6 * owned_.size(); }
+  void getState(std::span<double> X) const override;
+  void setState(std::span<const double> X) override;
+  void evaluateDerivatives(std::span<const double> X, double t,
+                           std::span<double> dXdt) const override;
+
+ private:
+  /// What acts between steps, distributed: colliders on each rank, the strain limit on rank
+  /// 0, births kept where they are born, migration, expiry. Collective.
+  SceneRunStats actBetweenSteps(double t0, double t1, bool& changed);
+  void strainLimit(SceneRunStats& stats);
+  void migrate(std::size_t firstBorn, double t1, std::uint64_t& expired, std::uint64_t& moved);
+  /// Owned particles' states to rank 0, in global-id order there (`out`, rank 0 only), with
+  /// the counts and order each rank sent (for scattering back).
+  void gather(std::span<const double> owned, std::vector<double>& out);
+  void reindex();
+
+  Scene& scene_;
+  ParticleSystem& local_;
+  std::unique_ptr<Scene> mirror_;
+  SlabPartition slabs_;
+  int rank_ = 0, size_ = 1;
+  std::size_t initialCount_ = 0;    // particles in the loaded scene
+  std::size_t initialLocal_ = 0;    // of them, kept here: local indices [0, initialLocal_)
+  std::uint64_t nextId_ = 0;        // the next birth's global id
+  std::vector<std::uint64_t> id_;   // per local particle
+  std::vector<std::uint32_t> staticOwned_;  // owned among [0, initialLocal_)
+  std::vector<std::uint32_t> owned_;        // local indices of owned particles, in order
+  std::vector<std::uint64_t> ownedIds_;
+  std::size_t ghostCount_ = 0;
+  bool actsBetweenSteps_ = false;
+  bool strainLimited_ = false;
+  // Ghost exchange with each peer: local indices of the particles sent (owned here) and of
+  // the ghosts received, in increasing global id on both sides.
+  struct Peer {
+    int rank = 0;
+    std::vector<std::uint32_t> send, receive;
+  };
+  std::vector<Peer> peers_;
+  mutable std::vector<double> x_, f_, sendBuffer_, receiveBuffer_;
+  // Gathering (rank 0): per-rank counts and the order of the ids gathered.
+  std::vector<int> counts_, displacements_;
+  std::vector<std::uint64_t> gatheredIds_;
+  std::vector<std::size_t> order_;
+  std::vector<double> gathered_, globalState_;
+};
+
+}  // namespace phase::mpi

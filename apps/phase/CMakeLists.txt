@@ -24,3 +24,9 @@ target_link_libraries(phase_cli PRIVATE phase_cli_lib phase_options)
 install(TARGETS phase_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # Progress on a terminal, and the NumPy export.
 target_sources(phase_cli_lib PRIVATE progress.cpp export_npz.cpp)
+# phase run under mpirun: the scene split among the ranks (phase::mpi, where CMake found MPI).
+if(PHASE_HAVE_MPI)
+  target_sources(phase_cli_lib PRIVATE run_distributed.cpp export_pvtp.cpp)
+  target_link_libraries(phase_cli_lib PUBLIC phase::mpi)
+  target_compile_definitions(phase_cli_lib PRIVATE PHASE_HAVE_MPI)
+endif()

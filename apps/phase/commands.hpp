@@ -17,6 +17,10 @@ inline constexpr const char* kDefaultOutput = "out";
 /// `progress`: where the progress line and step-count warning go (progress.hpp); none by default.
 int runCommand(const SimulationSettings& settings, std::ostream& out,
                const std::vector<std::string>& formats = {}, const ProgressOptions& progress = {});
+/// `phase run` started by mpirun (run_distributed.cpp; only built with MPI): the scene split
+/// among the ranks, states.csv and energy.csv gathered on rank 0, vtk as per-rank pieces.
+int runDistributedCommand(const SimulationSettings& settings, std::ostream& out,
+                          const std::vector<std::string>& formats);
 /// `plotsDir`: --plots; empty for none (see compare_plots.hpp).
 int compareCommand(const SimulationSettings& settings, std::ostream& out,
                    const std::string& plotsDir = "", const ProgressOptions& progress = {});

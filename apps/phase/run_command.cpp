@@ -18,6 +18,10 @@
 #include "phase/ode/threads.hpp"
 #include "phase/scene/run_scene.hpp"
 #include "progress.hpp"
+#include "states_csv.hpp"
+#ifdef PHASE_HAVE_MPI
+#include "phase/mpi/communicator.hpp"
+#endif
 
 namespace phase::cli {
 namespace {
@@ -29,8 +33,8 @@ std::string stateHeader(std::size_t dimension) {
   return header;
 }
 
-/// states.csv from the rows written to `body`: the header names as many columns as the
-/// largest state had, and shorter rows (fewer particles alive then) end in empty fields.
+}  // namespace
+
 void assembleStates(AtomicFile& states, const std::filesystem::path& body, std::size_t columns) {
   states.write(stateHeader(columns));
   states.write("\n");
@@ -46,10 +50,13 @@ void assembleStates(AtomicFile& states, const std::filesystem::path& body, std::
   }
 }
 
-}  // namespace
-
 int runCommand(const SimulationSettings& settings, std::ostream& out,
                const std::vector<std::string>& formats, const ProgressOptions& progressOptions) {
+#ifdef PHASE_HAVE_MPI
+  // Started by mpirun: split the scene among the ranks (run_distributed.cpp). A plain run
+  // never initialises MPI.
+  if (mpi::launchedByMpirun()) return runDistributedCommand(settings, out, formats);
+#endif
   Scene scene = loadSimulation(settings);
   const std::string outDir =
       !scene.settings.output.empty() ? scene.settings.output : std::string(kDefaultOutput);

@@ -361,7 +361,7 @@ void DistributedScene::migrate(std::size_t firstBorn, double t1, std::uint64_t& 
 SceneRunStats DistributedScene::actBetweenSteps(double t0, double t1, bool& changed) {
   SceneRunStats acted;
   // Colliders act on each particle alone: each rank on its own (and its ghosts, which the
-  // next exchange overwrites; their contacts are not counted).
+  // next exchange overwrites).
   const std::size_t contacts = scene_.colliders.resolve(local_, t1);
   if (strainLimited_) strainLimit(acted);
   const std::size_t firstBorn = local_.particleCount();

@@ -73,6 +73,8 @@ class DistributedScene final : public OdeSystem, public WorldReduction {
   /// This rank's particles and ghosts now.
   std::size_t ownedCount() const { return owned_.size(); }
   std::size_t ghostCount() const { return ghostCount_; }
+  /// Mass of the k-th owned particle (in the order of the state and of DistributedFrame::ids).
+  double ownedMass(std::size_t k) const { return local_.mass(owned_[k]); }
   /// Doubles this rank sends per evaluation of f (ghost states), and in how many messages.
   std::size_t ghostDoublesSent() const;
   std::size_t ghostMessages() const;

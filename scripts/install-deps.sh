@@ -3,7 +3,7 @@
 #
 #   install-deps.sh demo    build the library and the command line, run and render the demo
 #   install-deps.sh test    demo + what the tests add (GoogleTest, Xvfb, xdotool, gnuplot,
-#                           and the readers of our exports: xmllint, VTK, meshio, NumPy)
+#                           the readers of our exports: xmllint, VTK, meshio, NumPy; Open MPI)
 #   install-deps.sh bench   demo + the benchmarks and their peers (Google Benchmark,
 #                           Boost.Odeint, SUNDIALS: the peers pull in MPI, HDF5 and Fortran)
 #   install-deps.sh fuzz    demo + clang and its libFuzzer runtime
@@ -30,11 +30,13 @@ demo=(
 # for the plot test, and the readers users open our files with: xmllint, VTK's Python reader,
 # meshio and NumPy for the mesh, VTK and npz exports (the volumes are read back in C++). The
 # Python module (pybind11, built when these are present) and its pytest suite, which compares
-# phase.solve_ivp with SciPy's.
+# phase.solve_ivp with SciPy's. Open MPI for phase::mpi (built when CMake finds MPI) and its
+# tests, which run `phase run` under mpirun -np 2 against the one-rank run.
 test=(
   libgtest-dev libgmock-dev xvfb xauth xdotool gnuplot-nox libxml2-utils
   python3 python3-numpy python3-vtk9 python3-meshio
   pybind11-dev python3-dev python3-pytest python3-scipy
+  libopenmpi-dev openmpi-bin
 )
 # The benchmarks: Google Benchmark, and the peers measured in the same binaries.
 bench=(libbenchmark-dev libboost-dev libsundials-dev gnuplot-nox)

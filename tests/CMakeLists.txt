@@ -148,15 +148,22 @@ if(PHASE_BUILD_APPS)
 endif()
 
 # phase::mpi (only where CMake found MPI): programs run under mpirun on 2 ranks. The MCA
-# setting keeps Open MPI to shared memory and TCP on this host, which also works in a chroot
-# without /dev/shm (scripts/fresh-check.sh); root (CI) needs --allow-run-as-root.
+# settings keep Open MPI on this host (plm isolated: no ssh; messages over TCP on loopback
+# rather than shared memory), which also works in a chroot whose /dev/shm or network differ
+# (scripts/fresh-check.sh); root (CI) needs --allow-run-as-root.
 if(PHASE_HAVE_MPI)
   set(PHASE_MPIRUN ${MPIEXEC_EXECUTABLE} --oversubscribe --allow-run-as-root
                    ${MPIEXEC_NUMPROC_FLAG} 2)
-  set(PHASE_MPI_ENV OMPI_MCA_btl=self,tcp OMPI_MCA_rmaps_base_oversubscribe=1
+  set(PHASE_MPI_ENV OMPI_MCA_plm=isolated OMPI_MCA_btl=self,tcp OMPI_MCA_rmaps_base_oversubscribe=1
                     OMPI_MCA_btl_tcp_if_include=lo OMPI_MCA_oob_tcp_if_include=lo)
   add_executable(phase_mpi_tests mpi/split_ode_test.cpp)
   target_link_libraries(phase_mpi_tests PRIVATE phase::mpi GTest::gtest phase_options)
   add_test(NAME mpi_split_ode COMMAND ${PHASE_MPIRUN} $<TARGET_FILE:phase_mpi_tests>)
   set_tests_properties(mpi_split_ode PROPERTIES TIMEOUT 120 ENVIRONMENT "${PHASE_MPI_ENV}")
+endif()
+if(PHASE_HAVE_MPI AND PHASE_BUILD_APPS AND readback_python)
+  add_test(NAME mpi_phase_run
+           COMMAND ${readback_python} ${CMAKE_CURRENT_SOURCE_DIR}/mpi/check_distributed_run.py
+                   $<TARGET_FILE:phase_cli> ${CMAKE_CURRENT_BINARY_DIR}/mpi-run ${PHASE_MPIRUN})
+  set_tests_properties(mpi_phase_run PROPERTIES TIMEOUT 300 ENVIRONMENT "${PHASE_MPI_ENV}")
 endif()

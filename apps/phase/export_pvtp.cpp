@@ -23,9 +23,10 @@ std::string vtpPieceText(std::span<const double> state, std::span<const double> 
     return s;
   };
   out += "      <PointData Vectors=\"velocity\">\n";
-  out += "        <DataArray type=\"Float64\" Name=\"velocity\" NumberOfComponents=\"3\" "
-         "format=\"ascii\">\n         " +
-         triples(3) + "\n        </DataArray>\n";
+  out +=
+      "        <DataArray type=\"Float64\" Name=\"velocity\" NumberOfComponents=\"3\" "
+      "format=\"ascii\">\n         " +
+      triples(3) + "\n        </DataArray>\n";
   out += "        <DataArray type=\"Float64\" Name=\"mass\" format=\"ascii\">\n         ";
   for (double m : masses)
     out += fmt::format(" {}", m);
@@ -34,15 +35,18 @@ std::string vtpPieceText(std::span<const double> state, std::span<const double> 
   for (std::uint64_t id : ids)
     out += fmt::format(" {}", id);
   out += "\n        </DataArray>\n      </PointData>\n      <Points>\n";
-  out += "        <DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n         " +
-         triples(0) + "\n        </DataArray>\n      </Points>\n";
+  out +=
+      "        <DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n         " +
+      triples(0) + "\n        </DataArray>\n      </Points>\n";
   if (n > 0) {
-    out += "      <Verts>\n        <DataArray type=\"Int64\" Name=\"connectivity\" "
-           "format=\"ascii\">\n         ";
+    out +=
+        "      <Verts>\n        <DataArray type=\"Int64\" Name=\"connectivity\" "
+        "format=\"ascii\">\n         ";
     for (std::size_t k = 0; k < n; ++k)
       out += fmt::format(" {}", k);
-    out += "\n        </DataArray>\n        <DataArray type=\"Int64\" Name=\"offsets\" "
-           "format=\"ascii\">\n         ";
+    out +=
+        "\n        </DataArray>\n        <DataArray type=\"Int64\" Name=\"offsets\" "
+        "format=\"ascii\">\n         ";
     for (std::size_t k = 1; k <= n; ++k)
       out += fmt::format(" {}", k);
     out += "\n        </DataArray>\n      </Verts>\n";
@@ -61,7 +65,8 @@ std::string pvtpText(const std::vector<std::string>& pieces) {
       "      <PDataArray type=\"Float64\" Name=\"mass\"/>\n"
       "      <PDataArray type=\"Int64\" Name=\"id\"/>\n"
       "    </PPointData>\n"
-      "    <PPoints>\n      <PDataArray type=\"Float64\" NumberOfComponents=\"3\"/>\n    </PPoints>\n";
+      "    <PPoints>\n      <PDataArray type=\"Float64\" NumberOfComponents=\"3\"/>\n    "
+      "</PPoints>\n";
   for (const std::string& piece : pieces)
     out += fmt::format("    <Piece Source=\"{}\"/>\n", piece);
   out += "  </PPolyData>\n</VTKFile>\n";

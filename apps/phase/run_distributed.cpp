@@ -72,7 +72,8 @@ class PieceExport {
       std::error_code error;
       fs::remove_all(target_, error);
       fs::rename(staging_, target_, error);
-      if (error) throw RunFailure("cannot move frames into " + target_.string() + ": " + error.message());
+      if (error)
+        throw RunFailure("cannot move frames into " + target_.string() + ": " + error.message());
       committed_ = true;
     }
     return target_;
@@ -130,8 +131,8 @@ int runDistributedCommand(const SimulationSettings& settings, std::ostream& out,
   MPI_Barrier(MPI_COMM_WORLD);
   std::unique_ptr<PieceExport> pieces;
   if (vtk) {
-    pieces = std::make_unique<PieceExport>(folder, exportName(settings.system), rank, size,
-                                           stagingPid);
+    pieces =
+        std::make_unique<PieceExport>(folder, exportName(settings.system), rank, size, stagingPid);
   }
 
   const std::size_t initialDimension = run.globalInitialDimension();
@@ -185,22 +186,23 @@ int runDistributedCommand(const SimulationSettings& settings, std::ostream& out,
                                    ? fmt::format("adaptive, rtol = {}, atol = {}", s.rtol, s.atol)
                                    : fmt::format("dt = {} s", s.dt);
   const int threadCount = threads();
-  fmt::print(out, "phase run: {} (dimension {}{}), {}, {}, duration {} s, {} rank{}, {} thread{} each\n",
-             scene.source, initialDimension, varied ? fmt::format(", up to {}", widest) : "",
-             s.integrator, stepping, s.duration, size, size == 1 ? "" : "s", threadCount,
-             threadCount == 1 ? "" : "s");
-  fmt::print(out,
-             "  steps {} ({} rejected), f evaluations {} per rank, frames {}, wall {:.3g} s ({:.3g}x "
-             "real time)\n",
-             result.stats.steps, result.stats.rejected, result.stats.evaluations, frames, wall,
-             wall > 0 ? s.duration / wall : 0.0);
+  fmt::print(
+      out, "phase run: {} (dimension {}{}), {}, {}, duration {} s, {} rank{}, {} thread{} each\n",
+      scene.source, initialDimension, varied ? fmt::format(", up to {}", widest) : "", s.integrator,
+      stepping, s.duration, size, size == 1 ? "" : "s", threadCount, threadCount == 1 ? "" : "s");
+  fmt::print(
+      out,
+      "  steps {} ({} rejected), f evaluations {} per rank, frames {}, wall {:.3g} s ({:.3g}x "
+      "real time)\n",
+      result.stats.steps, result.stats.rejected, result.stats.evaluations, frames, wall,
+      wall > 0 ? s.duration / wall : 0.0);
   fmt::print(out,
              "  split by x into {} slabs: {} ghost particles, {} messages of {} doubles per f "
              "evaluation in all\n",
              size, total[0], total[1], total[2]);
   if (result.scene.contacts + result.scene.born + result.scene.expired > 0) {
-    fmt::print(out, "  contacts {}, particles born {}, expired {}\n", result.scene.contacts,
-               result.scene.born, result.scene.expired);
+    fmt::print(out, "  contacts {}, particles born {}, expired {}, migrated between ranks {}\n",
+               result.scene.contacts, result.scene.born, result.scene.expired, run.migrated());
   }
   if (result.scene.strainSweeps > 0) {
     const auto steps = std::max<std::uint64_t>(result.stats.steps, 1);
@@ -215,7 +217,8 @@ int runDistributedCommand(const SimulationSettings& settings, std::ostream& out,
              first.total(), last.total(), last.total() - first.total());
   fmt::print(out, "  wrote {} and {}\n", (folder / "states.csv").string(),
              energyFile->path().string());
-  if (!vtkFolder.empty()) fmt::print(out, "  wrote {}{}\n", vtkFolder.string(), fs::path::preferred_separator);
+  if (!vtkFolder.empty())
+    fmt::print(out, "  wrote {}{}\n", vtkFolder.string(), fs::path::preferred_separator);
   return 0;
 }
 

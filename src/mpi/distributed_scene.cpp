@@ -322,7 +322,8 @@ void DistributedScene::migrate(std::size_t firstBorn, double t1, std::uint64_t& 
     }
   }
   // Counts, then the particles, to every rank (most are empty).
-  std::vector<int> sendCounts(size_), receiveCounts(size_), sendOffsets(size_), receiveOffsets(size_);
+  std::vector<int> sendCounts(size_), receiveCounts(size_), sendOffsets(size_),
+      receiveOffsets(size_);
   std::vector<double> sendBuffer;
   for (int r = 0; r < size_; ++r) {
     sendCounts[r] = static_cast<int>(outgoing[r].size());
@@ -378,9 +379,11 @@ SceneRunStats DistributedScene::actBetweenSteps(double t0, double t1, bool& chan
       emitter.emit(*mirror_->particles, t0, t1);
     mirror_->particles->removeExpired(t1);
   }
-  double sums[6] = {static_cast<double>(contacts), static_cast<double>(acted.strainCorrections),
+  double sums[6] = {static_cast<double>(contacts),
+                    static_cast<double>(acted.strainCorrections),
                     static_cast<double>(acted.strainSweeps),
-                    static_cast<double>(acted.strainUnconverged), static_cast<double>(expired),
+                    static_cast<double>(acted.strainUnconverged),
+                    static_cast<double>(expired),
                     static_cast<double>(moved)};
   sumOverProcesses(sums);
   acted.contacts = static_cast<std::uint64_t>(sums[0]);
@@ -388,6 +391,7 @@ SceneRunStats DistributedScene::actBetweenSteps(double t0, double t1, bool& chan
   acted.strainSweeps = static_cast<std::uint64_t>(sums[2]);
   acted.strainUnconverged = static_cast<std::uint64_t>(sums[3]);
   acted.expired = static_cast<std::uint64_t>(sums[4]);
+  migrated_ += static_cast<std::uint64_t>(sums[5]);
   changed = acted.acted() || sums[5] > 0;
   return acted;
 }
@@ -399,9 +403,10 @@ SceneRunResult DistributedScene::run(const DistributedFrameObserver& frame,
   if (s.threads > 0) setThreads(s.threads);
   auto stepper = makeStepper(s.integrator, s.options);
   if (dynamic_cast<ExplicitRungeKutta*>(stepper.get()) == nullptr) {
-    throw std::invalid_argument("integrator '" + s.integrator +
-                                "' does not run on a state split among ranks yet: under mpirun "
-                                "use an explicit or adaptive Runge-Kutta method (rk4, dopri5, ...)");
+    throw std::invalid_argument(
+        "integrator '" + s.integrator +
+        "' does not run on a state split among ranks yet: under mpirun "
+        "use an explicit or adaptive Runge-Kutta method (rk4, dopri5, ...)");
   }
   IntegrateOptions options;
   options.rtol = s.rtol;

@@ -9,13 +9,17 @@ thread_local const Reduction* active = nullptr;
 
 }  // namespace
 
-const Reduction* activeReduction() { return active; }
+const Reduction* activeReduction() {
+  return active;
+}
 
 ReductionScope::ReductionScope(const Reduction* reduction) : previous_(active) {
   active = reduction;
 }
 
-ReductionScope::~ReductionScope() { active = previous_; }
+ReductionScope::~ReductionScope() {
+  active = previous_;
+}
 
 double globalSum(double local) {
   if (active == nullptr) return local;
@@ -27,10 +31,16 @@ void globalSums(std::span<double> local) {
   if (active != nullptr) active->sumOverProcesses(local);
 }
 
-double globalMax(double local) { return active == nullptr ? local : active->maxOverProcesses(local); }
+double globalMax(double local) {
+  return active == nullptr ? local : active->maxOverProcesses(local);
+}
 
-bool globalAll(bool local) { return active == nullptr ? local : active->allProcesses(local); }
+bool globalAll(bool local) {
+  return active == nullptr ? local : active->allProcesses(local);
+}
 
-double globalCount(std::size_t localCount) { return globalSum(static_cast<double>(localCount)); }
+double globalCount(std::size_t localCount) {
+  return globalSum(static_cast<double>(localCount));
+}
 
 }  // namespace phase

@@ -136,11 +136,17 @@ void compareWithWholeRing(const std::string& method, bool adaptive, double toler
   EXPECT_LE(worst, tolerance) << method << " on rank " << phase::mpi::worldRank();
 }
 
-TEST(SplitOde, Rk4IsBitIdenticalToTheOneRankRun) { compareWithWholeRing("rk4", false, 0.0); }
+TEST(SplitOde, Rk4IsBitIdenticalToTheOneRankRun) {
+  compareWithWholeRing("rk4", false, 0.0);
+}
 
-TEST(SplitOde, Dopri5MatchesTheOneRankRun) { compareWithWholeRing("dopri5", true, 1e-12); }
+TEST(SplitOde, Dopri5MatchesTheOneRankRun) {
+  compareWithWholeRing("dopri5", true, 1e-12);
+}
 
-TEST(SplitOde, Dop853MatchesTheOneRankRun) { compareWithWholeRing("dop853", true, 1e-12); }
+TEST(SplitOde, Dop853MatchesTheOneRankRun) {
+  compareWithWholeRing("dop853", true, 1e-12);
+}
 
 TEST(SplitOde, ReductionsAreGlobalInsideAScopeOnly) {
   const int size = phase::mpi::worldSize();

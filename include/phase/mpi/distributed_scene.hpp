@@ -78,6 +78,8 @@ class DistributedScene final : public OdeSystem, public WorldReduction {
   /// Doubles this rank sends per evaluation of f (ghost states), and in how many messages.
   std::size_t ghostDoublesSent() const;
   std::size_t ghostMessages() const;
+  /// Particles that moved from one rank to another between steps, over all ranks, so far.
+  std::uint64_t migrated() const { return migrated_; }
 
   std::size_t dimension() const override { return 6 * owned_.size(); }
   void getState(std::span<double> X) const override;
@@ -101,16 +103,17 @@ class DistributedScene final : public OdeSystem, public WorldReduction {
   std::unique_ptr<Scene> mirror_;
   SlabPartition slabs_;
   int rank_ = 0, size_ = 1;
-  std::size_t initialCount_ = 0;    // particles in the loaded scene
-  std::size_t initialLocal_ = 0;    // of them, kept here: local indices [0, initialLocal_)
-  std::uint64_t nextId_ = 0;        // the next birth's global id
-  std::vector<std::uint64_t> id_;   // per local particle
+  std::size_t initialCount_ = 0;            // particles in the loaded scene
+  std::size_t initialLocal_ = 0;            // of them, kept here: local indices [0, initialLocal_)
+  std::uint64_t nextId_ = 0;                // the next birth's global id
+  std::vector<std::uint64_t> id_;           // per local particle
   std::vector<std::uint32_t> staticOwned_;  // owned among [0, initialLocal_)
   std::vector<std::uint32_t> owned_;        // local indices of owned particles, in order
   std::vector<std::uint64_t> ownedIds_;
   std::size_t ghostCount_ = 0;
   bool actsBetweenSteps_ = false;
   bool strainLimited_ = false;
+  std::uint64_t migrated_ = 0;
   // Ghost exchange with each peer: local indices of the particles sent (owned here) and of
   // the ghosts received, in increasing global id on both sides.
   struct Peer {

@@ -1,0 +1,132 @@
+#!/usr/bin/env python3
+"""`phase run` under mpirun -np 2 against the one-rank run of the same scene: states.csv and
+energy.csv agree to 1e-12 (the fixed-step scenes bit for bit: f of each particle is the same
+sum in the same order on its rank), the summary says how many ranks and threads ran, emitted
+particles migrated, and --format vtk reads back with VTK's XMLPPolyDataReader as one data set
+per frame holding every particle of that frame's states.csv row, at its position, by id.
+
+Usage: check_distributed_run.py PHASE WORKDIR MPIRUN...  (exit 0 passed, 1 failed)
+"""
+import csv
+import shutil
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+TOLERANCE = 1e-12
+failures = []
+
+
+def check(ok, what):
+    if not ok:
+        failures.append(what)
+    return ok
+
+
+def run(command):
+    done = subprocess.run(command, capture_output=True, text=True, timeout=120)
+    if done.returncode != 0:
+        print(" ".join(command), "\n", done.stdout, done.stderr)
+        sys.exit(1)
+    return done.stdout
+
+
+def rows(path):
+    with open(path) as f:
+        return list(csv.reader(f))
+
+
+def compare_csv(one, two, name):
+    a, b = rows(one), rows(two)
+    if not check(a[0] == b[0] and len(a) == len(b), f"{name}: header or row count differ"):
+        return
+    worst, identical = 0.0, True
+    for ra, rb in zip(a[1:], b[1:]):
+        if not check(len(ra) == len(rb), f"{name}: row lengths differ at t = {ra[0]}"):
+            return
+        for x, y in zip(ra, rb):
+            if x == y:
+                continue
+            identical = False
+            if not check(x != "" and y != "", f"{name}: a field is empty on one side only"):
+                return
+            worst = max(worst, abs(float(x) - float(y)))
+    check(worst <= TOLERANCE, f"{name}: largest difference {worst:.3g} > {TOLERANCE}")
+    print(f"  {name}: {len(a) - 1} rows, {'bit-identical' if identical else f'max |diff| {worst:.3g}'}")
+
+
+def check_vtk(out, states):
+    import vtk
+    from vtk.util.numpy_support import vtk_to_numpy
+
+    pvds = list((out / "vtk").glob("*.pvd"))
+    if not check(len(pvds) == 1, f"{out}/vtk: {len(pvds)} .pvd files"):
+        return
+    datasets = ET.parse(pvds[0]).getroot().find("Collection").findall("DataSet")
+    table = rows(states)[1:]
+    check(len(datasets) == len(table), f"pvd: {len(datasets)} data sets, {len(table)} frames")
+    for d, row in zip(datasets, table):
+        check(abs(float(d.get("timestep")) - float(row[0])) <= 1e-12, "pvd timestep")
+        values = [float(v) for v in row[1:] if v != ""]
+        reader = vtk.vtkXMLPPolyDataReader()
+        reader.SetFileName(str(pvds[0].parent / d.get("file")))
+        reader.Update()
+        data = reader.GetOutput()
+        n = len(values) // 6
+        if not check(data.GetNumberOfPoints() == n,
+                     f"t = {row[0]}: {data.GetNumberOfPoints()} points, states.csv has {n}"):
+            continue
+        if n == 0:
+            continue
+        points = vtk_to_numpy(data.GetPoints().GetData())
+        ids = vtk_to_numpy(data.GetPointData().GetArray("id"))
+        check(sorted(ids.tolist()) == sorted(set(ids.tolist())), "duplicate ids")
+        # The ids rank the particles: the k-th smallest is column block k of states.csv.
+        order = sorted(range(n), key=lambda k: ids[k])
+        worst = max(abs(points[k][c] - values[6 * j + c]) for j, k in enumerate(order)
+                    for c in range(3))
+        check(worst == 0.0, f"t = {row[0]}: positions differ from states.csv by {worst}")
+    print(f"  vtk: {len(datasets)} frames read back as one data set each")
+
+
+def main():
+    phase, work, mpirun = sys.argv[1], Path(sys.argv[2]), sys.argv[3:]
+    scenes = Path(__file__).resolve().parents[2] / "scenes"
+    cases = [
+        # births, migration across the cut and expiry (lifetime 3 s)
+        ("smoke", [str(scenes / "smoke.toml"), "--duration", "3.2", "--fps", "10"], True),
+        # springs across the cut (ghosts), colliders, the strain limit; an adaptive method
+        # (which scenes with colliders run at their fixed step)
+        ("cloth", [str(scenes / "cloth-on-sphere.toml"), "--duration", "0.3",
+                   "--integrator", "dopri5"], True),
+        # truly adaptive: step sizes from the error norms summed over the ranks
+        ("chain", [str(scenes / "pendulum-chain.toml"), "--duration", "0.5",
+                   "--integrator", "dopri5"], False),
+    ]
+    shutil.rmtree(work, ignore_errors=True)
+    for name, args, vtk in cases:
+        print(name)
+        one, two = work / f"{name}-1", work / f"{name}-2"
+        fmt = ["--format", "vtk"] if vtk else []
+        run([phase, "run", *args, "--threads", "1", "--out", str(one)])
+        summary = run([*mpirun, phase, "run", *args, *fmt, "--threads", "1", "--out", str(two)])
+        check("2 ranks, 1 thread each" in summary, f"{name}: summary: {summary.splitlines()[0]}")
+        if name == "smoke":
+            migrated = [l for l in summary.splitlines() if "migrated between ranks" in l]
+            check(migrated and int(migrated[0].split()[-1]) > 0,
+                  f"smoke: no particle migrated: {migrated}")
+        if name == "cloth":
+            check("ghost particles" in summary and " 0 ghost" not in summary,
+                  f"cloth: no ghosts: {summary}")
+        compare_csv(one / "states.csv", two / "states.csv", f"{name} states.csv")
+        compare_csv(one / "energy.csv", two / "energy.csv", f"{name} energy.csv")
+        if vtk:
+            check_vtk(two, two / "states.csv")
+    for f in failures:
+        print("FAILED:", f)
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

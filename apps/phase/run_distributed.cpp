@@ -111,6 +111,7 @@ int runDistributedCommand(const SimulationSettings& settings, std::ostream& out,
       throw UsageError("--format " + f + " is not written under mpirun (csv and vtk are)");
     }
   }
+  mpi::DistributedScene::checkMethod(scene.settings);
   std::unique_ptr<Scene> mirror;
   if (rank == 0) mirror = std::make_unique<Scene>(loadSimulation(settings));
   mpi::DistributedScene run(scene, std::move(mirror));

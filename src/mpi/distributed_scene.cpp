@@ -206,8 +206,8 @@ void DistributedScene::evaluateDerivatives(std::span<const double> X, double t,
   }
   sendBuffer_.resize(sendSize);
   receiveBuffer_.resize(receiveSize);
-  std::vector<MPI_Request> requests;
-  requests.reserve(2 * peers_.size());
+  std::vector<MPI_Request>& requests = requests_;  // kept: f allocates nothing once sized
+  requests.clear();
   std::size_t so = 0, ro = 0;
   for (const Peer& p : peers_) {
     if (!p.receive.empty()) {
@@ -396,18 +396,25 @@ SceneRunStats DistributedScene::actBetweenSteps(double t0, double t1, bool& chan
   return acted;
 }
 
+void DistributedScene::checkMethod(const SceneSettings& s) {
+  // The Runge-Kutta family needs f alone; the implicit methods would need distributed
+  // Jacobians and linear solves, the symplectic ones the masses (MechanicalSystem).
+  const auto stepper = makeStepper(s.integrator, s.options);
+  if (dynamic_cast<const ExplicitRungeKutta*>(stepper.get()) == nullptr) {
+    throw std::invalid_argument("integrator '" + s.integrator +
+                                "' does not run on a state split among ranks: under mpirun "
+                                "use an explicit or adaptive Runge-Kutta method (rk4, dopri5, "
+                                "dop853, ...)");
+  }
+}
+
 SceneRunResult DistributedScene::run(const DistributedFrameObserver& frame,
                                      const StepObserver& afterStep) {
   const SceneSettings& s = scene_.settings;
   checkSettings(s);
   if (s.threads > 0) setThreads(s.threads);
+  checkMethod(s);
   auto stepper = makeStepper(s.integrator, s.options);
-  if (dynamic_cast<ExplicitRungeKutta*>(stepper.get()) == nullptr) {
-    throw std::invalid_argument(
-        "integrator '" + s.integrator +
-        "' does not run on a state split among ranks yet: under mpirun "
-        "use an explicit or adaptive Runge-Kutta method (rk4, dopri5, ...)");
-  }
   IntegrateOptions options;
   options.rtol = s.rtol;
   options.atol = s.atol;

@@ -123,6 +123,13 @@ def main():
         compare_csv(one / "energy.csv", two / "energy.csv", f"{name} energy.csv")
         if vtk:
             check_vtk(two, two / "states.csv")
+    # A method that needs more than f is refused by name, before anything is written.
+    refused = subprocess.run([*mpirun, phase, "run", str(scenes / "cloth-on-sphere.toml"),
+                              "--integrator", "bdf", "--out", str(work / "refused")],
+                             capture_output=True, text=True, timeout=120)
+    check(refused.returncode != 0 and "does not run on a state split among ranks" in
+          refused.stderr + refused.stdout, f"bdf under mpirun: {refused.returncode} {refused.stderr}")
+    check(not (work / "refused" / "states.csv").exists(), "bdf under mpirun wrote states.csv")
     for f in failures:
         print("FAILED:", f)
     return 1 if failures else 0

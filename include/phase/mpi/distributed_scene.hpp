@@ -25,6 +25,8 @@
 #include <span>
 #include <vector>
 
+#include <mpi.h>
+
 #include "phase/mpi/communicator.hpp"
 #include "phase/ode/ode_system.hpp"
 #include "phase/scene/run_scene.hpp"
@@ -63,6 +65,8 @@ class DistributedScene final : public OdeSystem, public WorldReduction {
   /// nothing but f are offered (the explicit and adaptive Runge–Kutta family): others throw
   /// std::invalid_argument naming the method.
   SceneRunResult run(const DistributedFrameObserver& frame, const StepObserver& afterStep = {});
+  /// Throws run()'s std::invalid_argument for a method that needs more than f.
+  static void checkMethod(const SceneSettings& settings);
 
   int rank() const { return rank_; }
   int size() const { return size_; }
@@ -122,6 +126,7 @@ class DistributedScene final : public OdeSystem, public WorldReduction {
   };
   std::vector<Peer> peers_;
   mutable std::vector<double> x_, f_, sendBuffer_, receiveBuffer_;
+  mutable std::vector<MPI_Request> requests_;
   // Gathering (rank 0): per-rank counts and the order of the ids gathered.
   std::vector<int> counts_, displacements_;
   std::vector<std::uint64_t> gatheredIds_;

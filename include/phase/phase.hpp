@@ -1,7 +1,8 @@
 #pragma once
 /// \file
 /// The whole public API of phase: every header under include/phase
-/// (tests/ode/public_header_test.cpp checks that none is missing).
+/// (tests/ode/public_header_test.cpp checks that none is missing) but those of the optional
+/// phase::mpi (include/phase/mpi, where MPI was found).
 
 // The solver side: knows only X, t and f.
 #include "phase/ode/algebra.hpp"
@@ -21,6 +22,7 @@
 #include "phase/ode/number_format.hpp"
 #include "phase/ode/ode_system.hpp"
 #include "phase/ode/radau.hpp"
+#include "phase/ode/reduction.hpp"
 #include "phase/ode/rosenbrock.hpp"
 #include "phase/ode/second_order_system.hpp"
 #include "phase/ode/state_view.hpp"

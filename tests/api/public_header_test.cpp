@@ -26,6 +26,8 @@ TEST(PublicHeaders, PhaseHppIncludesEveryPublicHeader) {
     if (!entry.is_regular_file() || entry.path().extension() != ".hpp") continue;
     const std::string name = fs::relative(entry.path(), include).generic_string();
     if (name == "phase/phase.hpp") continue;
+    // phase::mpi is optional (built where MPI is found) and not part of phase::phase.
+    if (name.starts_with("phase/mpi/")) continue;
     ++headers;
     EXPECT_NE(text.str().find("#include \"" + name + "\""), std::string::npos)
         << name << " is not included by phase/phase.hpp";

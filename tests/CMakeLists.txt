@@ -165,5 +165,6 @@ if(PHASE_HAVE_MPI AND PHASE_BUILD_APPS AND readback_python)
   add_test(NAME mpi_phase_run
            COMMAND ${readback_python} ${CMAKE_CURRENT_SOURCE_DIR}/mpi/check_distributed_run.py
                    $<TARGET_FILE:phase_cli> ${CMAKE_CURRENT_BINARY_DIR}/mpi-run ${PHASE_MPIRUN})
-  set_tests_properties(mpi_phase_run PROPERTIES TIMEOUT 300 ENVIRONMENT "${PHASE_MPI_ENV}")
+  set_tests_properties(mpi_phase_run PROPERTIES TIMEOUT 300 ENVIRONMENT
+    "${PHASE_MPI_ENV};PHASE_REQUIRE_EXPORT_READERS=${require_readers}")
 endif()

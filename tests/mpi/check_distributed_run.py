@@ -8,6 +8,7 @@ per frame holding every particle of that frame's states.csv row, at its position
 Usage: check_distributed_run.py PHASE WORKDIR MPIRUN...  (exit 0 passed, 1 failed)
 """
 import csv
+import os
 import shutil
 import subprocess
 import sys
@@ -90,6 +91,19 @@ def check_vtk(out, states):
     print(f"  vtk: {len(datasets)} frames read back as one data set each")
 
 
+def have_vtk():
+    """VTK's Python module (Debian: python3-vtk9); without it the read-back is skipped, or
+    fails where PHASE_REQUIRE_EXPORT_READERS=1 (CI), like the other export read-back tests."""
+    try:
+        import vtk  # noqa: F401
+        return True
+    except ImportError:
+        required = os.environ.get("PHASE_REQUIRE_EXPORT_READERS", "0") == "1"
+        check(not required, f"{sys.executable} cannot import vtk (Debian: python3-vtk9)")
+        print("  vtk: SKIPPED (no vtk module)")
+        return False
+
+
 def main():
     phase, work, mpirun = sys.argv[1], Path(sys.argv[2]), sys.argv[3:]
     scenes = Path(__file__).resolve().parents[2] / "scenes"
@@ -121,7 +135,7 @@ def main():
                   f"cloth: no ghosts: {summary}")
         compare_csv(one / "states.csv", two / "states.csv", f"{name} states.csv")
         compare_csv(one / "energy.csv", two / "energy.csv", f"{name} energy.csv")
-        if vtk:
+        if vtk and have_vtk():
             check_vtk(two, two / "states.csv")
     # A method that needs more than f is refused by name, before anything is written.
     refused = subprocess.run([*mpirun, phase, "run", str(scenes / "cloth-on-sphere.toml"),

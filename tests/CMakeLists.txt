@@ -156,10 +156,12 @@ if(PHASE_HAVE_MPI)
                    ${MPIEXEC_NUMPROC_FLAG} 2)
   set(PHASE_MPI_ENV OMPI_MCA_plm=isolated OMPI_MCA_btl=self,tcp OMPI_MCA_rmaps_base_oversubscribe=1
                     OMPI_MCA_btl_tcp_if_include=lo OMPI_MCA_oob_tcp_if_include=lo)
-  add_executable(phase_mpi_tests mpi/split_ode_test.cpp)
+  add_executable(phase_mpi_tests mpi/split_ode_test.cpp mpi/distributed_scene_test.cpp)
   target_link_libraries(phase_mpi_tests PRIVATE phase::mpi GTest::gtest phase_options)
-  add_test(NAME mpi_split_ode COMMAND ${PHASE_MPIRUN} $<TARGET_FILE:phase_mpi_tests>)
-  set_tests_properties(mpi_split_ode PROPERTIES TIMEOUT 120 ENVIRONMENT "${PHASE_MPI_ENV}")
+  target_compile_definitions(phase_mpi_tests PRIVATE PHASE_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes"
+                                                     $<$<BOOL:${PHASE_SANITIZE}>:PHASE_SANITIZED>)
+  add_test(NAME mpi_library COMMAND ${PHASE_MPIRUN} $<TARGET_FILE:phase_mpi_tests>)
+  set_tests_properties(mpi_library PROPERTIES TIMEOUT 120 ENVIRONMENT "${PHASE_MPI_ENV}")
 endif()
 if(PHASE_HAVE_MPI AND PHASE_BUILD_APPS AND readback_python)
   add_test(NAME mpi_phase_run

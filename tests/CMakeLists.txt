@@ -156,6 +156,12 @@ if(PHASE_HAVE_MPI)
                    ${MPIEXEC_NUMPROC_FLAG} 2)
   set(PHASE_MPI_ENV OMPI_MCA_plm=isolated OMPI_MCA_btl=self,tcp OMPI_MCA_rmaps_base_oversubscribe=1
                     OMPI_MCA_btl_tcp_if_include=lo OMPI_MCA_oob_tcp_if_include=lo)
+  # Sanitized: Open MPI keeps what MPI_Init allocates, partly in plugins that MPI_Finalize
+  # unloads (frames LeakSanitizer cannot name or suppress; none is phase's), so leak checking
+  # is off for these programs; ASan's other checks and UBSan stay on.
+  if(PHASE_SANITIZE)
+    list(APPEND PHASE_MPI_ENV ASAN_OPTIONS=detect_leaks=0)
+  endif()
   add_executable(phase_mpi_tests mpi/split_ode_test.cpp mpi/distributed_scene_test.cpp)
   target_link_libraries(phase_mpi_tests PRIVATE phase::mpi GTest::gtest phase_options)
   target_compile_definitions(phase_mpi_tests PRIVATE PHASE_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes"

@@ -146,3 +146,33 @@ if(PHASE_BUILD_APPS)
     phase_readback_test(circle circle --run "--duration 1" --circle)
   endif()
 endif()
+
+# phase::mpi (only where CMake found MPI): programs run under mpirun on 2 ranks. The MCA
+# settings keep Open MPI on this host (plm isolated: no ssh; messages over TCP on loopback
+# rather than shared memory), which also works in a chroot whose /dev/shm or network differ
+# (scripts/fresh-check.sh); root (CI) needs --allow-run-as-root.
+if(PHASE_HAVE_MPI)
+  set(PHASE_MPIRUN ${MPIEXEC_EXECUTABLE} --oversubscribe --allow-run-as-root
+                   ${MPIEXEC_NUMPROC_FLAG} 2)
+  set(PHASE_MPI_ENV OMPI_MCA_plm=isolated OMPI_MCA_btl=self,tcp OMPI_MCA_rmaps_base_oversubscribe=1
+                    OMPI_MCA_btl_tcp_if_include=lo OMPI_MCA_oob_tcp_if_include=lo)
+  # Sanitized: Open MPI keeps what MPI_Init allocates, partly in plugins that MPI_Finalize
+  # unloads (frames LeakSanitizer cannot name or suppress; none is phase's), so leak checking
+  # is off for these programs; ASan's other checks and UBSan stay on.
+  if(PHASE_SANITIZE)
+    list(APPEND PHASE_MPI_ENV ASAN_OPTIONS=detect_leaks=0)
+  endif()
+  add_executable(phase_mpi_tests mpi/split_ode_test.cpp mpi/distributed_scene_test.cpp)
+  target_link_libraries(phase_mpi_tests PRIVATE phase::mpi GTest::gtest phase_options)
+  target_compile_definitions(phase_mpi_tests PRIVATE PHASE_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes"
+                                                     $<$<BOOL:${PHASE_SANITIZE}>:PHASE_SANITIZED>)
+  add_test(NAME mpi_library COMMAND ${PHASE_MPIRUN} $<TARGET_FILE:phase_mpi_tests>)
+  set_tests_properties(mpi_library PROPERTIES TIMEOUT 120 ENVIRONMENT "${PHASE_MPI_ENV}")
+endif()
+if(PHASE_HAVE_MPI AND PHASE_BUILD_APPS AND readback_python)
+  add_test(NAME mpi_phase_run
+           COMMAND ${readback_python} ${CMAKE_CURRENT_SOURCE_DIR}/mpi/check_distributed_run.py
+                   $<TARGET_FILE:phase_cli> ${CMAKE_CURRENT_BINARY_DIR}/mpi-run ${PHASE_MPIRUN})
+  set_tests_properties(mpi_phase_run PROPERTIES TIMEOUT 300 ENVIRONMENT
+    "${PHASE_MPI_ENV};PHASE_REQUIRE_EXPORT_READERS=${require_readers}")
+endif()

@@ -25,6 +25,7 @@ target_link_libraries(phase_bench_strain_limit PRIVATE phase::phase fmt::fmt pha
 # Stiff problems against SUNDIALS CVODE (linked here only, never into the library), and the
 # Baraff-Witkin cloth step. Uses the test-local step loop and problems under tests/.
 find_package(SUNDIALS REQUIRED CONFIG PATHS /usr/lib/x86_64-linux-gnu/cmake/sundials)
+# stiff_cvode.hpp, stiff_rows.hpp; phase_stiff_verdict judges issue 12's goal from the rows.
 add_executable(phase_bench_stiff stiff_bench.cpp)
 target_link_libraries(phase_bench_stiff PRIVATE phase::phase phase_options SUNDIALS::cvode_shared
                       SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
@@ -32,6 +33,8 @@ target_link_libraries(phase_bench_stiff PRIVATE phase::phase phase_options SUNDI
 target_include_directories(phase_bench_stiff PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(phase_bench_stiff PRIVATE
   PHASE_REFERENCE_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+
+add_executable(phase_stiff_verdict stiff_verdict.cpp)
 
 # 1 against 2 threads on the cloth (baraff_witkin) and a large smoke plume (rk4).
 add_executable(phase_bench_threads threads_bench.cpp)

@@ -14,6 +14,11 @@
 // Usage: phase_bench_brusselator [rtol ...]   (default 1e-4 1e-6 1e-8). At N = 128 the direct
 // solvers run at the first rtol only (Eigen's SparseLU takes about 5 s per factorisation there);
 // PHASE_BENCH_QUICK=1 leaves radau5 and rodas5p out at N = 128.
+// PHASE_BENCH_DATA=FILE also writes every row to FILE (bench/stiff_rows.hpp) for
+// phase_stiff_verdict, as problem brusselator32 / brusselator128 in three columns: neither (no
+// Jacobian, no preconditioner; coloured differences use only the pattern), preconditioned (the
+// system's preconditioners, given to both codes) and analytic (phase only: CVODE has no sparse
+// direct solver here, Debian's SUNDIALS is built without KLU).
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sunlinsol/sunlinsol_spgmr.h>
@@ -31,6 +36,7 @@
 #include "phase/ode/integrate.hpp"
 #include "phase/ode/method_options.hpp"
 #include "phase/ode/threads.hpp"
+#include "stiff_rows.hpp"
 #include "support/brusselator.hpp"
 
 namespace {
@@ -49,6 +55,8 @@ std::vector<double> readReference32() {
 }
 
 struct Config {
+  const char* id;      // the data file's solver name
+  const char* column;  // the data file's column
   const char* label;
   const char* method;
   bool analytic;
@@ -174,19 +182,36 @@ int main(int argc, char** argv) {
   // One thread: on a shared machine OpenMP's barriers in phase's vector loops (allFinite, ...)
   // spun for 89 % of the time of bdf + gmres at N = 128 (perf) and made the timings meaningless.
   phase::setThreads(1);
+  std::FILE* data = nullptr;
+  if (const char* path = std::getenv("PHASE_BENCH_DATA")) {
+    data = std::fopen(path, "w");
+    if (data == nullptr) {
+      std::fprintf(stderr, "phase_bench_brusselator: cannot write %s\n", path);
+      return 1;
+    }
+    std::fprintf(data, "%s\n", phase::bench::kStiffRowHeader);
+  }
+  auto write = [data](int N, const char* column, const char* solver, double rtol, long steps,
+                      long rejected, long f, long jacobians, long factorizations, double wall,
+                      double error, bool ok) {
+    if (data == nullptr) return;
+    phase::bench::writeRow(data, {"brusselator" + std::to_string(N), column, solver, rtol, steps,
+                                  rejected, f, jacobians, factorizations, wall, error, ok});
+    std::fflush(data);
+  };
   const phase::MethodOptions sparse = phase::MethodOptions{}.set("linear_solver", "sparse_lu");
   const std::vector<Config> configs = {
-      {"bdf, sparse LU, analytic J", "bdf", true, sparse},
-      {"bdf, sparse LU, coloured differences", "bdf", false, sparse},
-      {"bdf, gmres, block-diagonal preconditioner", "bdf", false,
+      {"bdf_lu", "analytic", "bdf, sparse LU, analytic J", "bdf", true, sparse},
+      {"bdf_lu_coloured", "neither", "bdf, sparse LU, coloured differences", "bdf", false, sparse},
+      {"bdf_gmres_bd", "preconditioned", "bdf, gmres, block-diagonal preconditioner", "bdf", false,
        phase::MethodOptions{}.set("linear_solver", "gmres")},
-      {"bdf, gmres, no preconditioner", "bdf", false,
+      {"bdf_gmres", "neither", "bdf, gmres, no preconditioner", "bdf", false,
        phase::MethodOptions{}.set("linear_solver", "gmres").set("preconditioner", "none")},
-      {"bdf, gmres, symmetric block Gauss-Seidel preconditioner", "bdf", false,
-       phase::MethodOptions{}.set("linear_solver", "gmres"),
+      {"bdf_gmres_gs", "preconditioned", "bdf, gmres, symmetric block Gauss-Seidel preconditioner",
+       "bdf", false, phase::MethodOptions{}.set("linear_solver", "gmres"),
        phase::test::BrusselatorPreconditioner::symmetricGaussSeidel},
-      {"rodas5p, sparse LU, analytic J", "rodas5p", true, sparse},
-      {"radau5, sparse LU, analytic J", "radau5", true, sparse},
+      {"rodas5p_lu", "analytic", "rodas5p, sparse LU, analytic J", "rodas5p", true, sparse},
+      {"radau5_lu", "analytic", "radau5, sparse LU, analytic J", "radau5", true, sparse},
   };
   for (const int N : {32, 128}) {
     std::vector<double> reference;
@@ -194,7 +219,12 @@ int main(int argc, char** argv) {
     if (N == 32 && gAlpha == 0.002) {
       reference = readReference32();
     } else {
-      const Config gmres{"", "bdf", false, phase::MethodOptions{}.set("linear_solver", "gmres"),
+      const Config gmres{"",
+                         "",
+                         "",
+                         "bdf",
+                         false,
+                         phase::MethodOptions{}.set("linear_solver", "gmres"),
                          phase::test::BrusselatorPreconditioner::symmetricGaussSeidel};
       reference = run(N, gmres, 1e-10).X;
       referenceName = "phase bdf+gmres (Gauss-Seidel) 1e-10";
@@ -211,6 +241,7 @@ int main(int argc, char** argv) {
           {"CVODE BDF, SPGMR, no preconditioner", 0},
           {"CVODE BDF, SPGMR, block-diagonal preconditioner", 1},
           {"CVODE BDF, SPGMR, symmetric block Gauss-Seidel preconditioner", 2}};
+      const char* cvodeIds[] = {"cvode_spgmr", "cvode_spgmr_bd", "cvode_spgmr_gs"};
       for (const auto& [label, which] : cvodeConfigs) {
         const CvodeRow r =
             runCvode(N, rtol, which > 0,
@@ -219,6 +250,8 @@ int main(int argc, char** argv) {
         std::printf("| %s | %.0e | %.3f | %ld | %ld | %ld | 0 | %ld | %ld | %.2e%s |\n", label,
                     rtol, r.wall, r.steps, r.rejected, r.f, r.setups, r.iterations,
                     maxDifference(r.X, reference), r.ok ? "" : " (failed)");
+        write(N, which == 0 ? "neither" : "preconditioned", cvodeIds[which], rtol, r.steps,
+              r.rejected, r.f, 0, r.setups, r.wall, maxDifference(r.X, reference), r.ok);
         std::fflush(stdout);
       }
     }
@@ -241,10 +274,15 @@ int main(int argc, char** argv) {
                       static_cast<unsigned long long>(s.factorizations),
                       static_cast<unsigned long long>(s.linearIterations),
                       maxDifference(r.X, reference), r.result.ok() ? "" : " (failed)");
+          write(N, c.column, c.id, rtol, static_cast<long>(s.steps), static_cast<long>(s.rejected),
+                static_cast<long>(s.evaluations), static_cast<long>(s.jacobians),
+                static_cast<long>(s.factorizations), r.wall, maxDifference(r.X, reference),
+                r.result.ok());
           std::fflush(stdout);
         }
       }
     }
   }
+  if (data != nullptr) std::fclose(data);
   return 0;
 }

@@ -1,20 +1,22 @@
 // Stiff problems side by side in one binary: SUNDIALS CVODE (BDF, dense direct solver) against
-// phase's bdf and Rosenbrock methods on Robertson (to t = 1e11) and HIRES at rtol 1e-4, 1e-6, 1e-8,
-// then the Baraff-Witkin cloth step at 32x32 and 64x64. Prints markdown tables.
+// phase's rodas4, rodas5p, radau5, bdf, auto (and rosenbrock23 at rtol >= 1e-6) on Robertson
+// (to t = 1e11), HIRES, the Oregonator and Van der Pol (epsilon = 1e-6), each in two columns:
+// the analytic Jacobian given to both codes (CVODE through CVodeSetJacFn) and neither given one
+// (CVODE's dense difference quotients, phase's dense differences), at rtol 1e-4 ... 1e-10 with
+// atol scaled per problem as in tests/ode/stiff_runs.hpp. Each row is the fastest of 3 runs.
+// Prints markdown tables and writes the rows to a data file (bench/stiff_rows.hpp) for
+// bench/stiff_work_precision.gp and phase_stiff_verdict. Then the Baraff-Witkin cloth step at
+// 32x32 and 64x64.
 //
-// phase's Rosenbrock methods run through phase::integrate (the library's adaptive driver:
-// PI controller, automatic first step, per-component atol). SUNDIALS is linked here only,
-// never into the library.
-#include <cvode/cvode.h>
-#include <nvector/nvector_serial.h>
-#include <sunlinsol/sunlinsol_dense.h>
-#include <sunmatrix/sunmatrix_dense.h>
-
+// Usage: phase_bench_stiff [data file]   (default out/bench/stiff.dat; the directory must exist)
+// PHASE_BENCH_NO_CLOTH=1 leaves the cloth table out.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -22,18 +24,15 @@
 #include "phase/ode/baraff_witkin.hpp"
 #include "phase/ode/implicit.hpp"
 #include "phase/ode/integrate.hpp"
+#include "stiff_cvode.hpp"
+#include "stiff_rows.hpp"
 #include "support/cloth_patch.hpp"
 #include "support/reference.hpp"
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-struct Row {
-  std::string solver;
-  long steps = 0, rejected = 0, f = 0, jacobians = 0, factorizations = 0;
-  double wall = 0, error = 0;
-};
+using phase::bench::StiffRow;
 
 double worstRelative(const std::vector<double>& y, const std::vector<double>& reference) {
   double worst = 0;
@@ -42,103 +41,81 @@ double worstRelative(const std::vector<double>& y, const std::vector<double>& re
   return worst;
 }
 
+template <class System>
+std::unique_ptr<phase::OdeSystem> boxed(System system) {
+  return std::make_unique<System>(std::move(system));
+}
+
 struct Problem {
-  std::string name;
+  std::string name, title;
   double t1;
-  std::vector<double> y0, reference;
+  std::vector<double> reference;
   std::function<std::vector<double>(double)> atol;  // per component, for an rtol
-  std::function<std::unique_ptr<phase::OdeSystem>()> make;
-  bool analyticJacobian;
+  std::function<std::unique_ptr<phase::OdeSystem>(bool analytic)> make;
 };
 
-int cvodeRhs(sunrealtype t, N_Vector y, N_Vector ydot, void* data) {
-  const auto& system = *static_cast<const phase::OdeSystem*>(data);
-  const auto n = static_cast<std::size_t>(N_VGetLength(y));
-  system.evaluateDerivatives({N_VGetArrayPointer(y), n}, t, {N_VGetArrayPointer(ydot), n});
-  return 0;
+std::vector<Problem> problems() {
+  using namespace phase::test;
+  return {
+      {"robertson", "Robertson (t = 1e11)", 1e11, referenceArray({"robertson", "y_end"}),
+       [](double rtol) {
+         return std::vector<double>{rtol * 1e-10, rtol * 1e-16, rtol * 1e-4};
+       },
+       [](bool analytic) {
+         return analytic ? boxed(Robertson()) : boxed(robertsonWithoutJacobian());
+       }},
+      {"hires", "HIRES (t = 321.8122)", 321.8122, referenceArray({"hires", "y_end"}),
+       [](double rtol) { return std::vector<double>(8, rtol * 1e-4); },
+       [](bool analytic) { return analytic ? boxed(hiresWithJacobian()) : boxed(hires()); }},
+      {"orego", "Oregonator (t = 360)", 360.0, referenceArray({"orego", "y_end"}),
+       [](double rtol) { return std::vector<double>(3, rtol * 1e-2); },
+       [](bool analytic) { return analytic ? boxed(oregoWithJacobian()) : boxed(orego()); }},
+      {"vdpol", "Van der Pol, epsilon = 1e-6 (t = 2)", 2.0,
+       std::vector<double>(kVanDerPolAt2, kVanDerPolAt2 + 2),
+       [](double rtol) { return std::vector<double>(2, rtol); },
+       [](bool analytic) {
+         return analytic ? boxed(vanDerPolWithJacobian()) : boxed(vanDerPol());
+       }},
+  };
 }
 
-int cvodeRobertsonJacobian(sunrealtype, N_Vector y, N_Vector, SUNMatrix J, void*, N_Vector,
-                           N_Vector, N_Vector) {
-  const double* v = N_VGetArrayPointer(y);
-  SM_ELEMENT_D(J, 0, 0) = -0.04;
-  SM_ELEMENT_D(J, 0, 1) = 1e4 * v[2];
-  SM_ELEMENT_D(J, 0, 2) = 1e4 * v[1];
-  SM_ELEMENT_D(J, 2, 0) = 0;
-  SM_ELEMENT_D(J, 2, 1) = 6e7 * v[1];
-  SM_ELEMENT_D(J, 2, 2) = 0;
-  for (int c = 0; c < 3; ++c)
-    SM_ELEMENT_D(J, 1, c) = -SM_ELEMENT_D(J, 0, c) - SM_ELEMENT_D(J, 2, c);
-  return 0;
-}
-
-Row runCvode(const Problem& p, double rtol) {
-  auto system = p.make();
-  const auto n = static_cast<sunindextype>(p.y0.size());
-  SUNContext ctx;
-  SUNContext_Create(nullptr, &ctx);
-  N_Vector y = N_VNew_Serial(n, ctx);
-  N_Vector atol = N_VNew_Serial(n, ctx);
-  const auto a = p.atol(rtol);
-  for (sunindextype i = 0; i < n; ++i) {
-    NV_Ith_S(y, i) = p.y0[static_cast<std::size_t>(i)];
-    NV_Ith_S(atol, i) = a[static_cast<std::size_t>(i)];
+StiffRow runCvode(const Problem& p, bool analytic, double rtol) {
+  auto system = p.make(analytic);
+  const auto r = phase::bench::runCvodeDense(*system, p.t1, rtol, p.atol(rtol), analytic);
+  StiffRow row{p.name, analytic ? "analytic" : "neither", "cvode", rtol};
+  row.ok = r.ok;
+  if (!r.ok) {
+    std::fprintf(stderr, "CVODE failed on %s (%s) at rtol %g: flag %d at t = %g\n", p.name.c_str(),
+                 row.column.c_str(), rtol, r.flag, r.tReached);
   }
-  const auto start = Clock::now();
-  void* mem = CVodeCreate(CV_BDF, ctx);
-  CVodeInit(mem, cvodeRhs, 0.0, y);
-  CVodeSetUserData(mem, system.get());
-  CVodeSVtolerances(mem, rtol, atol);
-  SUNMatrix A = SUNDenseMatrix(n, n, ctx);
-  SUNLinearSolver solver = SUNLinSol_Dense(y, A, ctx);
-  CVodeSetLinearSolver(mem, solver, A);
-  if (p.analyticJacobian) CVodeSetJacFn(mem, cvodeRobertsonJacobian);
-  CVodeSetMaxNumSteps(mem, 1'000'000);
-  sunrealtype t = 0;
-  CVode(mem, p.t1, y, &t, CV_NORMAL);
-  Row row{"CVODE BDF (dense)"};
-  row.wall = std::chrono::duration<double>(Clock::now() - start).count();
-  long steps, f, fJ, jac, setups, fails;
-  CVodeGetNumSteps(mem, &steps);
-  CVodeGetNumRhsEvals(mem, &f);
-  CVodeGetNumLinRhsEvals(mem, &fJ);
-  CVodeGetNumJacEvals(mem, &jac);
-  CVodeGetNumLinSolvSetups(mem, &setups);
-  CVodeGetNumErrTestFails(mem, &fails);
-  row.steps = steps;
-  row.rejected = fails;
-  row.f = f + fJ;
-  row.jacobians = jac;
-  row.factorizations = setups;
-  std::vector<double> result(p.y0.size());
-  for (sunindextype i = 0; i < n; ++i)
-    result[static_cast<std::size_t>(i)] = NV_Ith_S(y, i);
-  row.error = worstRelative(result, p.reference);
-  CVodeFree(&mem);
-  SUNLinSolFree(solver);
-  SUNMatDestroy(A);
-  N_VDestroy(y);
-  N_VDestroy(atol);
-  SUNContext_Free(&ctx);
+  row.wall = r.wall;
+  row.steps = r.steps;
+  row.rejected = r.rejected;
+  row.f = r.f;
+  row.jacobians = r.jacobians;
+  row.factorizations = r.setups;
+  row.error = worstRelative(r.y, p.reference);
   return row;
 }
 
-Row runPhase(const Problem& p, const std::string& method, double rtol) {
-  auto system = p.make();
+StiffRow runPhase(const Problem& p, bool analytic, const std::string& method, double rtol) {
+  auto system = p.make(analytic);
   phase::IntegrateOptions options;
   options.method = method;
   options.rtol = rtol;
   options.atolPerComponent = p.atol(rtol);
+  options.maxSteps = 1'000'000;
   const auto start = Clock::now();
   const auto r = phase::integrate(*system, 0.0, p.t1, options);
-  Row row{"phase " + method + (r.ok() ? "" : " (FAILED)")};
+  StiffRow row{p.name, analytic ? "analytic" : "neither", method, rtol};
   row.wall = std::chrono::duration<double>(Clock::now() - start).count();
+  row.ok = r.ok();
   row.steps = static_cast<long>(r.stats.steps);
   row.rejected = static_cast<long>(r.stats.rejected);
   row.f = static_cast<long>(r.stats.evaluations);
   row.jacobians = static_cast<long>(r.stats.jacobians);
   row.factorizations = static_cast<long>(r.stats.factorizations);
-  std::vector<double> y(p.y0.size());
+  std::vector<double> y(system->dimension());
   system->getState(y);
   row.error = worstRelative(y, p.reference);
   return row;
@@ -146,56 +123,49 @@ Row runPhase(const Problem& p, const std::string& method, double rtol) {
 
 /// The fastest of three runs (the counts are the same each time).
 template <class F>
-Row best(F run) {
-  Row row = run();
-  for (int k = 0; k < 2; ++k) {
-    Row again = run();
-    row.wall = std::min(row.wall, again.wall);
-  }
+StiffRow best(F run) {
+  StiffRow row = run();
+  for (int k = 0; k < 2; ++k)
+    row.wall = std::min(row.wall, run().wall);
   return row;
 }
 
-void stiffTables() {
-  std::vector<Problem> problems{
-      {"Robertson (t = 1e11)",
-       1e11,
-       {1, 0, 0},
-       phase::test::referenceArray({"robertson", "y_end"}),
-       [](double rtol) {
-         return std::vector<double>{rtol * 1e-10, rtol * 1e-16, rtol * 1e-4};
-       },
-       [] { return std::make_unique<phase::test::Robertson>(); },
-       true},
-      {"HIRES (t = 321.8122)",
-       321.8122,
-       {1, 0, 0, 0, 0, 0, 0, 0.0057},
-       phase::test::referenceArray({"hires", "y_end"}),
-       [](double rtol) { return std::vector<double>(8, rtol * 1e-4); },
-       [] {
-         return std::unique_ptr<phase::OdeSystem>(
-             new decltype(phase::test::hires())(phase::test::hires()));
-       },
-       false},
-  };
-  for (const auto& p : problems) {
-    std::printf("\n### %s\n\n", p.name.c_str());
-    std::printf(
-        "| rtol | solver | steps | rejected | f evals | Jacobians | LU | wall ms | worst rel. "
-        "error |\n");
-    std::printf("|---|---|---|---|---|---|---|---|---|\n");
-    for (double rtol : {1e-4, 1e-6, 1e-8}) {
-      std::vector<Row> rows{best([&] { return runCvode(p, rtol); })};
-      for (const std::string method : {"bdf", "rodas4", "rosenbrock23"}) {
-        if (method == "rosenbrock23" && rtol < 1e-6) continue;
-        rows.push_back(best([&] { return runPhase(p, method, rtol); }));
+void stiffTables(const char* dataPath) {
+  std::FILE* data = std::fopen(dataPath, "w");
+  if (data == nullptr) {
+    std::fprintf(stderr, "phase_bench_stiff: cannot write %s\n", dataPath);
+    std::exit(1);
+  }
+  std::fprintf(data, "%s\n", phase::bench::kStiffRowHeader);
+  const std::vector<double> rtols{1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10};
+  for (const auto& p : problems()) {
+    for (const bool analytic : {true, false}) {
+      std::printf("\n### %s, %s\n\n", p.title.c_str(),
+                  analytic ? "analytic Jacobian given to both" : "no Jacobian given to either");
+      std::printf(
+          "| rtol | solver | steps | rejected | f evals | Jacobians | LU | wall ms | worst rel. "
+          "error |\n");
+      std::printf("|---|---|---|---|---|---|---|---|---|\n");
+      for (double rtol : rtols) {
+        std::vector<StiffRow> rows{best([&] { return runCvode(p, analytic, rtol); })};
+        for (const std::string method :
+             {"rodas4", "rodas5p", "radau5", "bdf", "auto", "rosenbrock23"}) {
+          if (method == "rosenbrock23" && rtol < 1e-6) continue;  // order 2: too many steps
+          rows.push_back(best([&] { return runPhase(p, analytic, method, rtol); }));
+        }
+        for (const StiffRow& r : rows) {
+          std::printf("| %g | %s%s | %ld | %ld | %ld | %ld | %ld | %.3f | %.2e |\n", rtol,
+                      r.solver == "cvode" ? "CVODE BDF (dense)" : r.solver.c_str(),
+                      r.ok ? "" : " (FAILED)", r.steps, r.rejected, r.f, r.jacobians,
+                      r.factorizations, 1e3 * r.wall, r.error);
+          phase::bench::writeRow(data, r);
+        }
+        std::fflush(stdout);
       }
-      for (const Row& r : rows) {
-        std::printf("| %g | %s | %ld | %ld | %ld | %ld | %ld | %.3f | %.2e |\n", rtol,
-                    r.solver.c_str(), r.steps, r.rejected, r.f, r.jacobians, r.factorizations,
-                    1e3 * r.wall, r.error);
-      }
+      std::fprintf(data, "\n\n");  // one gnuplot index per problem and column
     }
   }
+  std::fclose(data);
 }
 
 const char* preconditionerName(phase::BaraffWitkinPreconditioner p) {
@@ -258,8 +228,8 @@ void clothTable() {
 
 }  // namespace
 
-int main() {
-  stiffTables();
-  clothTable();
+int main(int argc, char** argv) {
+  stiffTables(argc > 1 ? argv[1] : "out/bench/stiff.dat");
+  if (std::getenv("PHASE_BENCH_NO_CLOTH") == nullptr) clothTable();
   return 0;
 }

@@ -37,6 +37,8 @@ class IterationMatrix {
     if (matrixFree_) weights_.assign(weights.begin(), weights.end());
   }
   void clearScale() { jacobian_.clearScale(); }
+  /// Forward or central finite differences (JacobianEvaluator::setDifferenceScheme).
+  void setDifferenceScheme(DifferenceScheme scheme) { jacobian_.setDifferenceScheme(scheme); }
 
   /// Matrix-free: where the system's preconditioner is set up by the next factorize() (X is
   /// copied). Counts no Jacobian.

@@ -25,6 +25,18 @@ std::string_view toString(JacobianSource source) {
   return "?";
 }
 
+std::string_view toString(DifferenceScheme scheme) {
+  switch (scheme) {
+    case DifferenceScheme::automatic:
+      return "automatic";
+    case DifferenceScheme::forward:
+      return "forward";
+    case DifferenceScheme::central:
+      return "central";
+  }
+  return "?";
+}
+
 using Sparse = Eigen::SparseMatrix<double>;
 using detail::entryIndex;
 
@@ -50,7 +62,8 @@ struct JacobianEvaluator::Impl {
 
   // Finite differences: columns grouped by colour.
   std::vector<std::size_t> groupStart, groupColumns;
-  std::vector<double> xp, fp, delta;
+  std::vector<double> xp, fp, fm, delta;
+  DifferenceScheme scheme = DifferenceScheme::forward;
   std::vector<double> weights;  // setScale's; empty: unscaled increments
   double h = 0;
   double rtol = 0;  // setScale's; 0: no typical-size floor
@@ -60,7 +73,11 @@ struct JacobianEvaluator::Impl {
   void setUpColouring();
   void evaluateDifferences(const OdeSystem& sys, std::span<const double> X, double t,
                            std::span<const double> f0);
-  double increment(double x, double w, double minInc, bool scaled) const;
+  double increment(double x, double w, double minInc, bool scaled, double root) const;
+  bool central() const {
+    return scheme == DifferenceScheme::central ||
+           (scheme == DifferenceScheme::automatic && rtol > 0 && rtol <= kCentralDifferencesRtol);
+  }
 };
 
 namespace {
@@ -228,30 +245,37 @@ void JacobianEvaluator::Impl::setUpColouring() {
     groupColumns[fill[static_cast<std::size_t>(colour[c])]++] = c;
   xp.resize(n);
   fp.resize(n);
+  fm.resize(n);
   delta.resize(n);
 }
 
 namespace {
 constexpr double kRoundoff = std::numeric_limits<double>::epsilon();
-// Without error weights: sqrt(u) max(|x|, 1), right for components of order 1 and above (a
+// The relative increment: u^(1/2) for forward differences (truncation sigma |f''| / 2 against
+// rounding u |f| / sigma), u^(1/3) for central ones (truncation sigma^2 |f^(3)| / 6).
+const double kForwardRoot = std::sqrt(kRoundoff);
+const double kCentralRoot = std::cbrt(kRoundoff);
+// Without error weights: root max(|x|, 1), right for components of order 1 and above (a
 // smaller floor, as Hairer's sqrt(u max(1e-5, |x|)), loses digits to rounding in f there).
-double unscaledIncrement(double x) {
-  return std::sqrt(kRoundoff) * std::max(std::abs(x), 1.0);
+double unscaledIncrement(double x, double root) {
+  return root * std::max(std::abs(x), 1.0);
 }
 }  // namespace
 
-double JacobianEvaluator::Impl::increment(double x, double w, double minInc, bool scaled) const {
-  if (!scaled) return unscaledIncrement(x);
+double JacobianEvaluator::Impl::increment(double x, double w, double minInc, bool scaled,
+                                          double root) const {
+  if (!scaled) return unscaledIncrement(x, root);
   // CVODE's sigma_j = max(sqrt(u) |x_j|, minInc w_j): relative to x_j when it is well above
-  // its weight, else a fraction of the weight, the size of what the error control resolves.
-  double sigma = std::max(std::sqrt(kRoundoff) * std::abs(x), minInc * w);
+  // its weight, else a fraction of the weight, the size of what the error control resolves
+  // (root = u^(1/3) for central differences).
+  double sigma = std::max(root * std::abs(x), minInc * w);
   // The typical-size floor (see setScale): w / rtol = |x| + atol / rtol.
-  if (rtol > 0) sigma = std::max(sigma, std::sqrt(kRoundoff) * w / rtol);
+  if (rtol > 0) sigma = std::max(sigma, root * w / rtol);
   // A huge minInc (a step far beyond what f0 allows) must not push x_j out of its range: at
   // most 1 % of x_j's size (its typical size when rtol is known).
   const double size = rtol > 0 ? std::max(w / rtol, w) : std::max(std::abs(x), w);
   sigma = std::min(sigma, 0.01 * size);
-  if (!(sigma > 0) || !std::isfinite(sigma)) sigma = unscaledIncrement(x);  // w_j = 0, NaN
+  if (!(sigma > 0) || !std::isfinite(sigma)) sigma = unscaledIncrement(x, root);  // w_j = 0, NaN
   return sigma;
 }
 
@@ -272,26 +296,42 @@ void JacobianEvaluator::Impl::evaluateDifferences(const OdeSystem& sys, std::spa
     const double m = 1000 * std::abs(h) * kRoundoff * static_cast<double>(n) * fnorm;
     if (m > 0 && std::isfinite(m)) minInc = m;
   }
+  const bool centred = central();
+  const double root = centred ? kCentralRoot : kForwardRoot;
   std::copy(X.begin(), X.end(), xp.begin());
   double* values = J.valuePtr();
   const auto* outer = J.outerIndexPtr();
   const auto* inner = J.innerIndexPtr();
+  const double* base = centred ? fm.data() : f0.data();
+  constexpr double kInfinity = std::numeric_limits<double>::infinity();
   for (std::size_t g = 0; g + 1 < groupStart.size(); ++g) {
     // Each column of a group keeps its own increment: the group shares only the evaluation.
     for (std::size_t k = groupStart[g]; k < groupStart[g + 1]; ++k) {
       const std::size_t c = groupColumns[k];
-      const double step = increment(X[c], scaled ? weights[c] : 0.0, minInc, scaled);
+      const double step = increment(X[c], scaled ? weights[c] : 0.0, minInc, scaled, root);
       xp[c] = X[c] + step;
-      if (xp[c] == X[c]) xp[c] = std::nextafter(X[c], std::numeric_limits<double>::infinity());
+      if (xp[c] == X[c]) xp[c] = std::nextafter(X[c], kInfinity);
       delta[c] = xp[c] - X[c];
     }
     sys.evaluateDerivatives(xp, t, fp);
     ++evaluations;
+    if (centred) {
+      // The same increment the other way; delta becomes the whole (exact) span X+ - X-.
+      for (std::size_t k = groupStart[g]; k < groupStart[g + 1]; ++k) {
+        const std::size_t c = groupColumns[k];
+        const double plus = xp[c];
+        xp[c] = X[c] - delta[c];
+        if (xp[c] == X[c]) xp[c] = std::nextafter(X[c], -kInfinity);
+        delta[c] = plus - xp[c];
+      }
+      sys.evaluateDerivatives(xp, t, fm);
+      ++evaluations;
+    }
     for (std::size_t k = groupStart[g]; k < groupStart[g + 1]; ++k) {
       const std::size_t c = groupColumns[k];
       for (auto e = outer[c]; e < outer[c + 1]; ++e) {
         const auto r = static_cast<std::size_t>(inner[e]);
-        values[e] = (fp[r] - f0[r]) / delta[c];
+        values[e] = (fp[r] - base[r]) / delta[c];
       }
       xp[c] = X[c];
     }
@@ -349,6 +389,13 @@ void JacobianEvaluator::clearScale() {
   impl_->weights.clear();
   impl_->h = 0;
   impl_->rtol = 0;
+}
+
+void JacobianEvaluator::setDifferenceScheme(DifferenceScheme scheme) {
+  impl_->scheme = scheme;
+}
+DifferenceScheme JacobianEvaluator::differenceScheme() const {
+  return impl_->central() ? DifferenceScheme::central : DifferenceScheme::forward;
 }
 
 JacobianSource JacobianEvaluator::source() const {

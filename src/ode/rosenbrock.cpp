@@ -24,7 +24,10 @@ const double kDefaultAtol = IntegrateOptions{}.atol;
 class RosenbrockBase : public ErrorControlledStepper, public CountsSolverWork {
  public:
   explicit RosenbrockBase(const RosenbrockOptions& options)
-      : matrix_(options.jacobian, options.linear) {}
+      : matrix_(options.jacobian, options.linear) {
+    // No W-method: a Jacobian error costs order, so central differences at tight rtol.
+    matrix_.setDifferenceScheme(DifferenceScheme::automatic);
+  }
 
   void step(OdeSystem& system, double t, double h) override {
     requireStepSize(h);

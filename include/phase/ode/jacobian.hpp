@@ -70,6 +70,25 @@ enum class JacobianSource {
 
 std::string_view toString(JacobianSource source);
 
+/// How finite differences approximate a column of df/dX.
+enum class DifferenceScheme {
+  forward,    ///< (f(X + sigma e_j) - f(X)) / sigma: one evaluation per colour, error O(sigma)
+  central,    ///< (f(X + sigma e_j) - f(X - sigma e_j)) / (2 sigma): two, error O(sigma^2)
+  automatic,  ///< central when the scale's rtol (setScale) is at most kCentralDifferencesRtol
+};
+
+/// DifferenceScheme::automatic uses central differences at and below this rtol. Forward
+/// differences are good to about sqrt(u) ~ 1e-8 of an entry, which a Rosenbrock method (no
+/// W-method: its order needs the exact J) feels at tight tolerances: with them rodas4 on the
+/// stiff cloth missed its analytic run's error by 6 times at rtol 1e-7 and 40 times at 1e-8
+/// (1.3 times at 1e-6), and on HIRES by 3.4 and 10 times at 1e-9 and 1e-10; with central ones
+/// it is within 1.1 times everywhere (docs/stiff.md, Jacobians). The Rosenbrock methods use
+/// automatic; bdf and radau5 (Newton iterations, which a slightly wrong J only slows) keep
+/// forward differences, which cost half the evaluations of f.
+inline constexpr double kCentralDifferencesRtol = 1e-7;
+
+std::string_view toString(DifferenceScheme scheme);
+
 /// Evaluates df/dX of one system. The result always includes the diagonal in its structure
 /// (so that I - c J has the structure of J). Allocates only when the dimension changes.
 class JacobianEvaluator {
@@ -103,6 +122,15 @@ class JacobianEvaluator {
   /// rounding errors of 10^4 in entries of 10^6 (rodas4 then missed its error by 10 times).
   void setScale(std::span<const double> weights, double h, double rtol = 0);
   void clearScale();
+
+  /// Forward (the default) or central differences (automatic: central when setScale's rtol is
+  /// positive and at most kCentralDifferencesRtol). Central differences cost twice the evaluations
+  /// of f per Jacobian and use increments of u^(1/3) instead of u^(1/2) times the same scale (the
+  /// balance of an O(sigma^2) truncation error against the rounding error u |f| / sigma), so
+  /// an entry is good to about u^(2/3) ~ 4e-11 of its size instead of 1e-8.
+  void setDifferenceScheme(DifferenceScheme scheme);
+  /// The scheme the next difference Jacobian uses (automatic resolved with the current scale).
+  DifferenceScheme differenceScheme() const;
 
   /// The source used by the last evaluate().
   JacobianSource source() const;

@@ -47,7 +47,11 @@ bench: bench-build
 	build/release/bench/phase_bench_work_precision out/bench/work_precision.dat
 	gnuplot -e "data='out/bench/work_precision.dat'; png='out/bench/work_precision.png'" bench/work_precision.gp
 	build/release/bench/phase_bench_cloth
-	@echo "bench: work-precision plot in out/bench/work_precision.png"
+	mkdir -p out/bench
+	build/release/bench/phase_bench_stiff out/bench/stiff.dat
+	build/release/bench/phase_stiff_verdict out/bench/stiff.dat
+	gnuplot -e "data='out/bench/stiff.dat'; png='out/bench/stiff_work_precision.png'" bench/stiff_work_precision.gp
+	@echo "bench: work-precision plots in out/bench/work_precision.png, out/bench/stiff_work_precision.png"
 
 # The scene parser under libFuzzer for FUZZ_SECONDS, seeded with the shipped scenes and the
 # malformed examples of the tests.

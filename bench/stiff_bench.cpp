@@ -1,5 +1,6 @@
 // Stiff problems side by side in one binary: SUNDIALS CVODE (BDF, dense direct solver) against
-// phase's rodas4, rodas5p, radau5, bdf, auto (and rosenbrock23 at rtol >= 1e-6) on Robertson
+// phase's rodas4, rodas5p, radau5, bdf, auto, auto_rodas5p (auto with stiff = rodas5p) and
+// rosenbrock23 (at rtol >= 1e-6) on Robertson
 // (to t = 1e11), HIRES, the Oregonator and Van der Pol (epsilon = 1e-6), each in two columns:
 // the analytic Jacobian given to both codes (CVODE through CVodeSetJacFn) and neither given one
 // (CVODE's dense difference quotients, phase's dense differences), at rtol 1e-4 ... 1e-10 with
@@ -24,6 +25,7 @@
 #include "phase/ode/baraff_witkin.hpp"
 #include "phase/ode/implicit.hpp"
 #include "phase/ode/integrate.hpp"
+#include "phase/ode/method_options.hpp"
 #include "stiff_cvode.hpp"
 #include "stiff_rows.hpp"
 #include "support/cloth_patch.hpp"
@@ -101,12 +103,16 @@ StiffRow runCvode(const Problem& p, bool analytic, double rtol) {
 StiffRow runPhase(const Problem& p, bool analytic, const std::string& method, double rtol) {
   auto system = p.make(analytic);
   phase::IntegrateOptions options;
-  options.method = method;
   options.rtol = rtol;
   options.atolPerComponent = p.atol(rtol);
   options.maxSteps = 1'000'000;
-  const auto start = Clock::now();
-  const auto r = phase::integrate(*system, 0.0, p.t1, options);
+  const auto start = Clock::now();  // the stepper is made inside, as CVODE's memory is
+  // auto_rodas5p: auto with rodas5p as its stiff method (its default is rodas4).
+  const bool autoRodas5p = method == "auto_rodas5p";
+  auto stepper = phase::makeStepper(
+      autoRodas5p ? "auto" : method,
+      autoRodas5p ? phase::MethodOptions{}.set("stiff", "rodas5p") : phase::MethodOptions{});
+  const auto r = phase::integrate(*system, *stepper, 0.0, p.t1, options);
   StiffRow row{p.name, analytic ? "analytic" : "neither", method, rtol};
   row.wall = std::chrono::duration<double>(Clock::now() - start).count();
   row.ok = r.ok();
@@ -146,10 +152,11 @@ void stiffTables(const char* dataPath) {
           "| rtol | solver | steps | rejected | f evals | Jacobians | LU | wall ms | worst rel. "
           "error |\n");
       std::printf("|---|---|---|---|---|---|---|---|---|\n");
+      std::vector<StiffRow> block;
       for (double rtol : rtols) {
         std::vector<StiffRow> rows{best([&] { return runCvode(p, analytic, rtol); })};
         for (const std::string method :
-             {"rodas4", "rodas5p", "radau5", "bdf", "auto", "rosenbrock23"}) {
+             {"rodas4", "rodas5p", "radau5", "bdf", "auto", "auto_rodas5p", "rosenbrock23"}) {
           if (method == "rosenbrock23" && rtol < 1e-6) continue;  // order 2: too many steps
           rows.push_back(best([&] { return runPhase(p, analytic, method, rtol); }));
         }
@@ -158,11 +165,17 @@ void stiffTables(const char* dataPath) {
                       r.solver == "cvode" ? "CVODE BDF (dense)" : r.solver.c_str(),
                       r.ok ? "" : " (FAILED)", r.steps, r.rejected, r.f, r.jacobians,
                       r.factorizations, 1e3 * r.wall, r.error);
-          phase::bench::writeRow(data, r);
+          block.push_back(r);
         }
         std::fflush(stdout);
       }
-      std::fprintf(data, "\n\n");  // one gnuplot index per problem and column
+      // Grouped by solver (stable: rtol order kept), so that each solver's points are one
+      // unbroken line in gnuplot; one gnuplot index per problem and column.
+      std::stable_sort(block.begin(), block.end(),
+                       [](const StiffRow& a, const StiffRow& b) { return a.solver < b.solver; });
+      for (const StiffRow& r : block)
+        phase::bench::writeRow(data, r);
+      std::fprintf(data, "\n\n");
     }
   }
   std::fclose(data);

@@ -6,7 +6,8 @@
 //     linear in log error between two runs that bracket CVODE's error), the least over methods
 //     (never above the measured reading).
 // Goal: interpolated ratio <= 0.5 on the small problems, <= 1 on the Brusselator. And `auto`
-// (where measured) within 2 times the best phase method at each such error.
+// (where measured) within 2 times the best phase method other than auto's variants (such as
+// auto_rodas5p) at each such error.
 //
 // Then issue 12's item-1 bar, from the same rows: with differences (column neither) every phase
 // method takes at most 1.3 times the steps it takes with the analytic Jacobian and reaches an
@@ -136,6 +137,7 @@ int main(int argc, char** argv) {
   struct Summary {
     double worst = 0, worstAuto = 0;
     int targets = 0, met = 0, autoMet = 0, autoTargets = 0;
+    std::map<std::string, double> worstVariant;  // auto_* / best, worst over the targets
   };
   std::map<std::pair<std::string, std::string>, Summary> summaries;
   for (const auto& key : order) {
@@ -159,9 +161,14 @@ int main(int argc, char** argv) {
           }
           if (method == "auto") {
             autoCost = i;
-          } else {
+          } else if (method.rfind("auto", 0) != 0) {  // auto's variants are not "the best"
             bestNonAuto = std::min(bestNonAuto, i);
           }
+        }
+        for (const auto& [method, curve] : methods) {
+          if (method.rfind("auto_", 0) != 0 || !std::isfinite(bestNonAuto)) continue;
+          double& w = sum.worstVariant[method];
+          w = std::max(w, costAt(curve, c.error).second / bestNonAuto);
         }
         const double r = bestInterpolated / c.wall;
         const bool met = r <= goal;
@@ -204,6 +211,12 @@ int main(int argc, char** argv) {
                     ? (std::to_string(s.autoMet) + " of " + std::to_string(s.autoTargets)).c_str()
                     : "-",
                 s.autoTargets ? ratio(s.worstAuto).c_str() : "-");
+  }
+  std::printf("\n| problem | column | auto variant | worst variant / best |\n|---|---|---|---|\n");
+  for (const auto& key : order) {
+    for (const auto& [variant, w] : summaries[key].worstVariant)
+      std::printf("| %s | %s | %s | %s |\n", key.first.c_str(), key.second.c_str(), variant.c_str(),
+                  ratio(w).c_str());
   }
   itemOneBar(rows);
   return 0;

@@ -281,9 +281,10 @@ double JacobianEvaluator::Impl::increment(double x, double w, double minInc, boo
 
 void JacobianEvaluator::Impl::evaluateDifferences(const OdeSystem& sys, std::span<const double> X,
                                                   double t, std::span<const double> f0) {
-  // Forward differences with increments sigma_j (see setScale), rounded so that X_j + delta_j
-  // is exact. The truncation error is sigma_j |d2f/dX_j^2| / 2 and the rounding error
-  // u |f| / sigma_j: the increment must follow the scale of X_j, not 1.
+  // Forward (or central) differences with increments sigma_j (see setScale), rounded so that
+  // X_j + delta_j is exact. The truncation error is sigma_j |d2f/dX_j^2| / 2 (central:
+  // sigma_j^2 |d3f/dX_j^3| / 6) and the rounding error u |f| / sigma_j: the increment must
+  // follow the scale of X_j, not 1.
   const bool scaled = weights.size() == n;
   double minInc = 1;
   if (scaled) {

@@ -82,9 +82,9 @@ enum class DifferenceScheme {
 /// W-method: its order needs the exact J) feels at tight tolerances: with them rodas4 on the
 /// stiff cloth missed its analytic run's error by 6 times at rtol 1e-7 and 40 times at 1e-8
 /// (1.3 times at 1e-6), and on HIRES by 3.4 and 10 times at 1e-9 and 1e-10; with central ones
-/// it is within 1.1 times everywhere (docs/stiff.md, Jacobians). The Rosenbrock methods use
-/// automatic; bdf and radau5 (Newton iterations, which a slightly wrong J only slows) keep
-/// forward differences, which cost half the evaluations of f.
+/// it is within 1.1 times there and 2 times on Robertson at 1e-10 (docs/stiff.md, Jacobians). The
+/// Rosenbrock methods use automatic; bdf and radau5 (Newton iterations, which a slightly wrong J
+/// only slows) keep forward differences, which cost half the evaluations of f.
 inline constexpr double kCentralDifferencesRtol = 1e-7;
 
 std::string_view toString(DifferenceScheme scheme);

@@ -120,6 +120,7 @@ void ParticleSystem::removeParticles(std::vector<std::size_t> indices) {
   for (auto& force : forces_)
     force->particlesRemoved(newIndex);
   strainLimiter_.particlesRemoved(newIndex);
+  if (!selfCollision_.empty()) selfCollision_.particlesRemoved(newIndex);
 }
 
 void ParticleSystem::addTriangle(const Triangle& triangle) {

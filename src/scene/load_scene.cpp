@@ -198,7 +198,23 @@ void readCloth(TableReader& r, ParticleSystem& system) {
       o.pinnedIndices.push_back(static_cast<std::size_t>(*i));
     }
   }
+  // Self-collision: a thickness below half the particle spacing, so that a flat cloth's own
+  // neighbours are never within it (5 mm unless the cloth is finer: a quarter of its spacing).
+  const bool selfCollision = r.boolean("self_collision", false);
+  const double spacing = std::min(o.width / (o.columns - 1), o.height / (o.rows - 1));
+  const double thickness = r.number("thickness", std::min(0.005, 0.25 * spacing), Range::positive);
+  if (r.has("thickness") && !(thickness < 0.5 * spacing)) {
+    r.fail(*r.node("thickness"), "thickness: must be below half the particle spacing (" +
+                                     formatNumber(0.5 * spacing) + " m here), got " +
+                                     formatNumber(thickness));
+  }
   located(r, [&] { addCloth(system, o); });
+  if (selfCollision) {
+    const Surface& surface = system.surfaces().back();
+    const auto triangles = std::span<const Triangle>(system.triangles())
+                               .subspan(surface.firstTriangle, surface.triangleCount);
+    system.selfCollision().addSurface(triangles, thickness, system.state());
+  }
 }
 
 void readPoints(TableReader& r, ParticleSystem& system) {

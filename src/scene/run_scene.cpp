@@ -13,12 +13,17 @@ SceneRunStats actBetweenSteps(Scene& scene, double t0, double t1) {
   SceneRunStats acted;
   ParticleSystem* particles = scene.particles;
   if (particles == nullptr) return acted;  // a system without particles: nothing can act
-  // Collisions, the strain limit, then births and deaths.
+  // Collisions, the strain limit, self-collisions, then births and deaths.
   acted.contacts = scene.colliders.resolve(*particles, t1);
   const StrainLimitStats limited = particles->limitStrain();
   acted.strainCorrections = limited.corrections;
   acted.strainSweeps = limited.sweeps;
   acted.strainUnconverged = limited.unconverged;
+  if (!particles->selfCollision().empty()) {  // last: what moved before it is checked too
+    const SelfCollisionStats self = particles->resolveSelfCollisions(t1 - t0);
+    acted.selfCollisionImpulses = self.proximityImpulses + self.collisionImpulses;
+    acted.impactZoneSteps = self.impactZoneSteps;
+  }
   for (Emitter& emitter : scene.emitters)
     acted.born += emitter.emit(*particles, t0, t1);
   acted.expired = particles->removeExpired(t1);

@@ -28,6 +28,7 @@
 #include "phase/particles/force.hpp"
 #include "phase/particles/particle_state.hpp"
 #include "phase/particles/physical_system.hpp"
+#include "phase/particles/self_collision.hpp"
 #include "phase/particles/strain_limit.hpp"
 
 namespace phase {
@@ -136,6 +137,16 @@ class ParticleSystem : public PhysicalSystem,
     return strainLimiter_.apply(state_, mass_, inverseMass_, pinned_);
   }
 
+  /// The surfaces that collide with themselves (and each other) between steps (a cloth's
+  /// self_collision); removing particles renumbers them too.
+  SelfCollision& selfCollision() { return selfCollision_; }
+  const SelfCollision& selfCollision() const { return selfCollision_; }
+  /// Resolves the self-collisions of the step of length h that ended in the current state
+  /// (SelfCollision::apply; it remembers where the step started from its last call).
+  SelfCollisionStats resolveSelfCollisions(double h) {
+    return selfCollision_.apply(state_, mass_, inverseMass_, pinned_, h);
+  }
+
   /// The colliders whose contacts implicit steps that honour block constraints (baraff_witkin)
   /// put inside their solve (Baraff & Witkin 1998, section 5; see blockConstraints()); null:
   /// none. Not owned: they must outlive the steps, or be detached with nullptr first.
@@ -236,6 +247,7 @@ class ParticleSystem : public PhysicalSystem,
   std::vector<Surface> surfaces_;
   std::vector<std::unique_ptr<Force>> forces_;
   StrainLimiter strainLimiter_;
+  SelfCollision selfCollision_;
   const Colliders* contactColliders_ = nullptr;
   // Counted by blockConstraints(), a const query of the step; nothing else reads it there.
   mutable ContactStats contactStats_;

@@ -35,8 +35,15 @@ struct SceneRunStats {
   std::uint64_t strainCorrections = 0;
   std::uint64_t strainSweeps = 0;
   std::uint64_t strainUnconverged = 0;
+  /// Cloth self-collision (SelfCollision): impulses of proximity and of collisions along the
+  /// steps, and steps that needed rigid impact zones.
+  std::uint64_t selfCollisionImpulses = 0;
+  std::uint64_t impactZoneSteps = 0;
   /// Anything acted (the state changed from outside the method).
-  bool acted() const { return contacts + born + expired + strainCorrections > 0; }
+  bool acted() const {
+    return contacts + born + expired + strainCorrections + selfCollisionImpulses + impactZoneSteps >
+           0;
+  }
   SceneRunStats& operator+=(const SceneRunStats& o) {
     contacts += o.contacts;
     born += o.born;
@@ -44,6 +51,8 @@ struct SceneRunStats {
     strainCorrections += o.strainCorrections;
     strainSweeps += o.strainSweeps;
     strainUnconverged += o.strainUnconverged;
+    selfCollisionImpulses += o.selfCollisionImpulses;
+    impactZoneSteps += o.impactZoneSteps;
     return *this;
   }
 };
@@ -61,7 +70,8 @@ struct SceneStep {
 };
 
 /// What acts on a scene between the steps t0 -> t1 and the next: the colliders push particles
-/// back out at t1, the cloth strain limiter shortens overstretched springs, the emitters add
+/// back out at t1, the cloth strain limiter shortens overstretched springs, cloth that collides
+/// with itself is kept from passing through itself (SelfCollision), the emitters add
 /// those born in (t0, t1], and particles that expired by t1 are removed. runScene and the viewer
 /// pass it to integrate() as the between-steps hook.
 SceneRunStats actBetweenSteps(Scene& scene, double t0, double t1);

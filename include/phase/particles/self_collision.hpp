@@ -1,0 +1,145 @@
+#pragma once
+/// \file
+/// Cloth self-collision after a step (Bridson, Fedkiw & Anderson, "Robust treatment of
+/// collisions, contact and friction for cloth animation", SIGGRAPH 2002), for any integrator:
+/// given every mesh particle's position x0 at the step's start (kept from the end of the last
+/// call) and the step's result x1, v1, it works on the average velocities vbar = (x1 - x0) / h:
+///
+/// 1. proximity: every point–triangle and edge–edge pair closer than the thickness at x0 whose
+///    relative normal velocity is below 0.1 (thickness - distance) / h gets an impulse that
+///    raises it to that (an inelastic stop plus a gentle push apart);
+/// 2. continuous collision detection of the motion x0 + t h vbar (ccd.hpp): each pair that
+///    becomes coplanar while touching gets an inelastic impulse that leaves it separating at
+///    0.1 thickness / h, Gauss–Seidel over the pairs, pass after pass until a pass finds none;
+/// 3. rigid impact zones when that has not converged after a few passes: the particles of
+///    colliding pairs are merged into zones, and each zone moves with the rigid velocity field
+///    that keeps its linear and angular momentum (v = V + w x (x0 - c); a zone with a pinned
+///    particle does not move); zones grow until a pass finds no collision between zones. The
+///    motion within a zone is an invertible affine map of x0, so it creates no crossing there,
+///    and every pass that finds one merges zones: it ends, at worst with one zone.
+///
+/// Then x1 = x0 + h vbar and v1 changes by what vbar did. Impulses act along a pair's normal
+/// with the weights of ccd.hpp and m^-1 (zero for a pinned particle), so a free mesh keeps its
+/// linear momentum. The broad phase is a bounding-volume hierarchy built once per mesh over its
+/// triangles and one over its edges, refitted to the swept boxes every pass; nothing is
+/// allocated per call after the first.
+///
+/// Every surface added is checked against itself and against the other surfaces added; a pair
+/// uses the larger of its particles' thicknesses.
+
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "phase/particles/ccd.hpp"
+#include "phase/particles/particle_state.hpp"
+
+namespace phase {
+
+/// What one or more apply() calls did.
+struct SelfCollisionStats {
+  std::uint64_t proximityImpulses = 0;  ///< repulsions at the step's start
+  std::uint64_t collisionImpulses = 0;  ///< impulses for collisions along the step
+  std::uint64_t collisionPasses = 0;    ///< passes of continuous detection, the last included
+  std::uint64_t impactZoneSteps = 0;    ///< steps that needed rigid impact zones
+  std::uint64_t largestImpactZone = 0;  ///< particles, the largest zone of any step
+  SelfCollisionStats& operator+=(const SelfCollisionStats& o) {
+    proximityImpulses += o.proximityImpulses;
+    collisionImpulses += o.collisionImpulses;
+    collisionPasses += o.collisionPasses;
+    impactZoneSteps += o.impactZoneSteps;
+    largestImpactZone = std::max(largestImpactZone, o.largestImpactZone);
+    return *this;
+  }
+};
+
+class SelfCollision {
+ public:
+  /// Adds the triangles (particle indices of `state`, 6 doubles a particle) of one surface with
+  /// its thickness (m, > 0 and finite); their particles' positions in `state` become the start
+  /// of the next step. Throws std::invalid_argument for a bad thickness or an index past the
+  /// state.
+  void addSurface(std::span<const std::array<std::uint32_t, 3>> triangles, double thickness,
+                  std::span<const double> state);
+
+  bool empty() const { return triangles_.empty(); }
+
+  /// Continuous passes before impact zones take over (>= 1); 8 unless set.
+  void setMaxPasses(int passes);
+
+  /// The next step starts from `state` (after the state was replaced by hand).
+  void restart(std::span<const double> state);
+
+  /// Resolves the step of length h (s, > 0) that ended in `state` (changed in place). `mass`,
+  /// `inverseMass`, `pinned` as for the StrainLimiter. The positions it leaves become the next
+  /// step's start.
+  SelfCollisionStats apply(std::span<double> state, std::span<const double> mass,
+                           std::span<const double> inverseMass,
+                           std::span<const std::uint8_t> pinned, double h);
+
+  /// Renumbers after particles were removed (Force::particlesRemoved's map); the triangles and
+  /// edges with a removed particle are dropped and the hierarchies rebuilt.
+  void particlesRemoved(std::span<const std::size_t> newIndex);
+
+ private:
+  struct Box {
+    Vec3 lo, hi;
+  };
+  struct Node {
+    Box box;
+    std::int32_t left = -1, right = -1;  // children; a leaf has left < 0
+    std::int32_t item = -1;              // a leaf's primitive
+  };
+  struct Tree {
+    std::vector<Node> nodes;  // parents before children (refit runs backwards)
+    void build(std::span<const Box> boxes);
+    void refit(std::span<const Box> boxes);
+    template <class Visit>
+    void query(const Box& box, Visit&& visit) const;
+  };
+  // A collision found in a detection pass: kind, the four local vertices, what was found.
+  struct Found {
+    PairKind kind;
+    std::array<std::uint32_t, 4> v;
+    Impact impact;
+  };
+
+  void rebuild();
+  void sweptBoxes(bool swept);
+  // Finds the colliding pairs of the motion x0 + t h vbar; with respond, applies an impulse to
+  // each when found (Gauss–Seidel) and counts them, else gathers them in found_ (skipping
+  // pairs inside one impact zone).
+  std::size_t detect(double h, bool respond);
+  template <class Pair>
+  void forEachCandidate(Pair&& pair) const;
+  // Raises the pair's relative normal velocity to targetSpeed; false when it was not below.
+  bool impulse(const std::array<std::uint32_t, 4>& v, const Proximity& near, double targetSpeed);
+  bool impactZones(double h, SelfCollisionStats& stats);
+  std::uint32_t zoneOf(std::uint32_t v);
+  void rigidify(std::span<const std::uint32_t> members);
+
+  // The mesh, in local vertex numbers.
+  std::vector<std::uint32_t> particle_;  // local vertex -> particle
+  std::vector<double> thickness_;        // per local vertex
+  std::vector<std::array<std::uint32_t, 3>> triangles_;
+  std::vector<std::array<std::uint32_t, 2>> edges_;
+  std::vector<Vec3> start_;  // x0 per local vertex
+  int maxPasses_ = 8;
+  double h_ = 1;  // the step of the call in progress
+
+  // Per call (sized once).
+  std::vector<Vec3> vbar_;
+  std::vector<double> invMass_;  // 0 for a pinned particle
+  std::vector<double> vmass_;
+  std::vector<std::uint8_t> vpinned_;
+  std::vector<Box> vertexBox_, triangleBox_, edgeBox_;
+  Tree triangleTree_, edgeTree_;
+  std::vector<Found> found_;
+  std::vector<std::uint32_t> zone_;  // union–find parent
+  std::vector<std::uint8_t> zoneTouched_;
+  std::vector<std::uint32_t> zoneMembers_;
+};
+
+}  // namespace phase

@@ -46,3 +46,7 @@ target_link_libraries(phase_bench_brusselator PRIVATE phase::phase phase_options
 target_include_directories(phase_bench_brusselator PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(phase_bench_brusselator PRIVATE
   PHASE_REFERENCE_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+
+# Cloth self-collision's cost on the cloth dropped on the ball, off against on.
+add_executable(phase_bench_self_collision self_collision_bench.cpp)
+target_link_libraries(phase_bench_self_collision PRIVATE phase::phase fmt::fmt phase_options)

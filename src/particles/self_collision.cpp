@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
@@ -418,6 +419,11 @@ SelfCollisionStats SelfCollision::apply(std::span<double> state, std::span<const
     invMass_[v] = pinned[p] ? 0.0 : inverseMass[p];
     vmass_[v] = mass[p];
   }
+  using Clock = std::chrono::steady_clock;
+  const auto seconds = [](Clock::time_point a, Clock::time_point b) {
+    return std::chrono::duration<double>(b - a).count();
+  };
+  const Clock::time_point begin = Clock::now();
   // 1. Proximity at the step's start.
   sweptBoxes(false);
   triangleTree_.refit(triangleBox_);
@@ -430,6 +436,8 @@ SelfCollisionStats SelfCollision::apply(std::span<double> state, std::span<const
     if (near.distance >= thickness) return;
     if (impulse(v, near, kSeparation * (thickness - near.distance) / h)) ++stats.proximityImpulses;
   });
+  const Clock::time_point proximityEnd = Clock::now();
+  stats.proximitySeconds = seconds(begin, proximityEnd);
   // 2. Continuous detection, pass after pass; 3. impact zones if that does not settle.
   bool settled = false;
   for (int pass = 0; pass < maxPasses_ && !settled; ++pass) {
@@ -438,9 +446,12 @@ SelfCollisionStats SelfCollision::apply(std::span<double> state, std::span<const
     stats.collisionImpulses += found;
     settled = found == 0;
   }
+  const Clock::time_point collisionEnd = Clock::now();
+  stats.collisionSeconds = seconds(proximityEnd, collisionEnd);
   if (!settled) {
     ++stats.impactZoneSteps;
     impactZones(h, stats);
+    stats.zoneSeconds = seconds(collisionEnd, Clock::now());
   }
   // The positions follow the average velocities; the end velocities change as they did.
   for (std::size_t v = 0; v < n; ++v) {

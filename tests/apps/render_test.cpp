@@ -132,6 +132,7 @@ struct Reference {
 
 const Reference kReferences[] = {
     {"cloth-on-sphere", "scenes/cloth-on-sphere.toml", "1.5"},
+    {"cloth-fold", "scenes/cloth-fold.toml", "1.2"},
     {"flag", "scenes/flag.toml", "1"},
     {"pendulum-chain", "scenes/pendulum-chain.toml", "1"},
     {"smoke", "scenes/smoke.toml", "2.5"},

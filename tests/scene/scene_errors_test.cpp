@@ -46,6 +46,11 @@ const Case kCases[] = {
     {"option-for-another-integrator.toml", 5, 21,
      "[simulation] options.newton_iterations: integrator 'rk4' has no option "
      "'newton_iterations'; its options: none"},
+    // [[cloth]] self-collision.
+    {"thickness-past-spacing.toml", 5, 13,
+     "[[cloth]] #1 thickness: must be below half the particle spacing (0.05 m here), got 0.08"},
+    {"negative-thickness.toml", 3, 13, "[[cloth]] #1 thickness: expected a number > 0, got -0.001"},
+    {"self-collision-not-boolean.toml", 4, 18, "self_collision: expected true or false"},
 };
 
 TEST(SceneErrors, EachMalformedFileNamesFileLineColumnAndProblem) {

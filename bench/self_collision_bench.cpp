@@ -58,11 +58,11 @@ fps = 60
   }
   const double wall = since(start);
   fmt::print(
-      "| {} | {} | {:.3f} | {:.3f} | {:.3f} | {:.3f} / {:.3f} / {:.3f} | {:.1f} | {:.1f} | "
+      "| {} | {} | {:.3f} | {:.3f} | {:.3f} | {:.3f} / {:.3f} | {:.1f} | {:.1f} | "
       "{:.2f} | {} ({}) |\n",
       n, selfCollision ? "on" : "off", wall / duration, stepWall / duration, actWall / duration,
-      self.proximitySeconds / duration, self.collisionSeconds / duration,
-      self.zoneSeconds / duration, static_cast<double>(self.proximityImpulses) / steps,
+      self.collisionSeconds / duration, self.zoneSeconds / duration,
+      static_cast<double>(self.proximityImpulses) / steps,
       static_cast<double>(self.collisionImpulses) / steps,
       static_cast<double>(self.collisionPasses) / steps, self.impactZoneSteps,
       self.largestImpactZone);
@@ -74,7 +74,7 @@ int main(int argc, char** argv) {
   const int n = argc > 1 ? std::atoi(argv[1]) : 100;
   const double duration = argc > 2 ? std::atof(argv[2]) : 2.0;
   fmt::print(
-      "| n | self_collision | wall / sim s | step | between steps | proximity / CCD / zones | "
+      "| n | self_collision | wall / sim s | step | between steps | proximity + CCD / zones | "
       "proximity impulses / step | collision impulses / step | passes / step | zone steps "
       "(largest zone) |\n|---|---|---|---|---|---|---|---|---|---|\n");
   run(n, duration, false);

@@ -165,7 +165,7 @@ void SelfCollision::rebuild() {
   zoneTouched_.assign(n, 0);
   zoneMembers_.reserve(n);
   h_ = 1;
-  sweptBoxes(false);
+  sweptBoxes(false, 1.0);
   triangleTree_.build(triangleBox_);
   edgeTree_.build(edgeBox_);
 }
@@ -204,9 +204,9 @@ void SelfCollision::particlesRemoved(std::span<const std::size_t> newIndex) {
 
 // ---- Detection ----
 
-void SelfCollision::sweptBoxes(bool swept) {
+void SelfCollision::sweptBoxes(bool swept, double padding) {
   for (std::size_t v = 0; v < particle_.size(); ++v) {
-    const Vec3 pad = Vec3::Constant(thickness_[v]);
+    const Vec3 pad = Vec3::Constant(padding * thickness_[v]);
     const Vec3 end = swept ? Vec3(start_[v] + h_ * vbar_[v]) : start_[v];
     vertexBox_[v] = {start_[v].cwiseMin(end) - pad, start_[v].cwiseMax(end) + pad};
   }
@@ -261,8 +261,11 @@ bool SelfCollision::impulse(const std::array<std::uint32_t, 4>& v, const Proximi
   return true;
 }
 
-std::size_t SelfCollision::detect(double h, bool respond) {
-  sweptBoxes(true);
+std::size_t SelfCollision::detect(double h, Pass pass, std::uint64_t& proximityImpulses) {
+  const bool respond = pass != Pass::gather;
+  // Proximity looks for pairs within the thickness at the start; continuous detection for
+  // pairs that come within its tolerance along the motion, so its boxes are padded by that.
+  sweptBoxes(true, pass == Pass::proximityAndRespond ? 1.0 : kContactTolerance);
   triangleTree_.refit(triangleBox_);
   edgeTree_.refit(edgeBox_);
   std::size_t count = 0;
@@ -274,16 +277,21 @@ std::size_t SelfCollision::detect(double h, bool respond) {
     const double thickness =
         std::max({thickness_[v[0]], thickness_[v[1]], thickness_[v[2]], thickness_[v[3]]});
     const double tolerance = kContactTolerance * thickness;
-    std::array<Vec3, 4> x, d;
+    const std::array<Vec3, 4> x{start_[v[0]], start_[v[1]], start_[v[2]], start_[v[3]]};
+    const Proximity atStart = pairProximity(kind, x);
+    // 1. Proximity at the start (first pass): a repulsion, before the motion is checked.
+    if (pass == Pass::proximityAndRespond && atStart.distance < thickness &&
+        impulse(v, atStart, kSeparation * (thickness - atStart.distance) / h)) {
+      ++proximityImpulses;
+    }
+    std::array<Vec3, 4> d;
     double reach = 0;  // bounds how much closer the pair can get (see the header of ccd.hpp)
     for (std::size_t k = 0; k < 4; ++k) {
-      x[k] = start_[v[k]];
       d[k] = h * vbar_[v[k]];
       reach = std::max(reach, (d[k] - d[0]).squaredNorm());
     }
     // The weights' magnitudes sum to 2 and to zero in sign, so no pair of points of the two
     // primitives comes closer over the motion than by 2 max |d_k - d_0|.
-    const Proximity atStart = pairProximity(kind, x);
     if (atStart.distance - 2 * std::sqrt(reach) > tolerance) return;
     Impact impact;
     if (!continuousCollision(kind, x, d, tolerance, impact)) return;
@@ -319,7 +327,8 @@ bool SelfCollision::impactZones(double h, SelfCollisionStats& stats) {
   for (std::size_t round = 0; round < n; ++round) {
     found_.clear();
     ++stats.collisionPasses;
-    if (detect(h, false) == 0) return true;
+    std::uint64_t unused = 0;
+    if (detect(h, Pass::gather, unused) == 0) return true;
     for (const Found& f : found_) {
       for (std::size_t k = 1; k < 4; ++k) {
         const std::uint32_t a = zoneOf(f.v[0]), b = zoneOf(f.v[k]);
@@ -424,30 +433,21 @@ SelfCollisionStats SelfCollision::apply(std::span<double> state, std::span<const
     return std::chrono::duration<double>(b - a).count();
   };
   const Clock::time_point begin = Clock::now();
-  // 1. Proximity at the step's start.
-  sweptBoxes(false);
-  triangleTree_.refit(triangleBox_);
-  edgeTree_.refit(edgeBox_);
-  forEachCandidate([&](PairKind kind, const std::array<std::uint32_t, 4>& v) {
-    const double thickness =
-        std::max({thickness_[v[0]], thickness_[v[1]], thickness_[v[2]], thickness_[v[3]]});
-    const std::array<Vec3, 4> x{start_[v[0]], start_[v[1]], start_[v[2]], start_[v[3]]};
-    const Proximity near = pairProximity(kind, x);
-    if (near.distance >= thickness) return;
-    if (impulse(v, near, kSeparation * (thickness - near.distance) / h)) ++stats.proximityImpulses;
-  });
-  const Clock::time_point proximityEnd = Clock::now();
-  stats.proximitySeconds = seconds(begin, proximityEnd);
-  // 2. Continuous detection, pass after pass; 3. impact zones if that does not settle.
+  // 1. Proximity, with the first pass of 2. continuous detection (one traversal for both);
+  // then more passes until one finds nothing, where the first counts only if it applied no
+  // repulsion either (that changed velocities the pass had checked); 3. impact zones if
+  // that does not settle.
   bool settled = false;
   for (int pass = 0; pass < maxPasses_ && !settled; ++pass) {
     ++stats.collisionPasses;
-    const std::size_t found = detect(h, true);
+    const std::uint64_t repulsed = stats.proximityImpulses;
+    const std::size_t found =
+        detect(h, pass == 0 ? Pass::proximityAndRespond : Pass::respond, stats.proximityImpulses);
     stats.collisionImpulses += found;
-    settled = found == 0;
+    settled = found == 0 && stats.proximityImpulses == repulsed;
   }
   const Clock::time_point collisionEnd = Clock::now();
-  stats.collisionSeconds = seconds(proximityEnd, collisionEnd);
+  stats.collisionSeconds = seconds(begin, collisionEnd);
   if (!settled) {
     ++stats.impactZoneSteps;
     impactZones(h, stats);

@@ -7,7 +7,8 @@
 ///
 /// 1. proximity: every point–triangle and edge–edge pair closer than the thickness at x0 whose
 ///    relative normal velocity is below 0.1 (thickness - distance) / h gets an impulse that
-///    raises it to that (an inelastic stop plus a gentle push apart);
+///    raises it to that (an inelastic stop plus a gentle push apart), in the same traversal
+///    as the first pass of 2 (each pair repulsed before its motion is checked);
 /// 2. continuous collision detection of the motion x0 + t h vbar (ccd.hpp): each pair that
 ///    becomes coplanar while touching gets an inelastic impulse that leaves it separating at
 ///    0.1 thickness / h, Gauss–Seidel over the pairs, pass after pass until a pass finds none;
@@ -45,7 +46,12 @@ struct SelfCollisionStats {
   std::uint64_t collisionPasses = 0;    ///< passes of continuous detection, the last included
   std::uint64_t impactZoneSteps = 0;    ///< steps that needed rigid impact zones
   std::uint64_t largestImpactZone = 0;  ///< particles, the largest zone of any step
+  /// Wall time (s) of the proximity and continuous passes and of the impact zones (the broad
+  /// phase included), for measurements.
+  double collisionSeconds = 0, zoneSeconds = 0;
   SelfCollisionStats& operator+=(const SelfCollisionStats& o) {
+    collisionSeconds += o.collisionSeconds;
+    zoneSeconds += o.zoneSeconds;
     proximityImpulses += o.proximityImpulses;
     collisionImpulses += o.collisionImpulses;
     collisionPasses += o.collisionPasses;
@@ -107,11 +113,15 @@ class SelfCollision {
   };
 
   void rebuild();
-  void sweptBoxes(bool swept);
-  // Finds the colliding pairs of the motion x0 + t h vbar; with respond, applies an impulse to
-  // each when found (Gauss–Seidel) and counts them, else gathers them in found_ (skipping
-  // pairs inside one impact zone).
-  std::size_t detect(double h, bool respond);
+  // Per vertex, triangle and edge: the box of x0 (swept false) or of the motion
+  // x0 -> x0 + h vbar, padded by `padding` times the vertices' thickness.
+  void sweptBoxes(bool swept, double padding);
+  enum class Pass { proximityAndRespond, respond, gather };
+  // Finds the colliding pairs of the motion x0 + t h vbar and returns how many; responds to
+  // each when found with an impulse (Gauss–Seidel), or gathers them in found_ (skipping pairs
+  // inside one impact zone). The first pass also repulses pairs within the thickness at x0
+  // (counted in proximityImpulses) before checking their motion.
+  std::size_t detect(double h, Pass pass, std::uint64_t& proximityImpulses);
   template <class Pair>
   void forEachCandidate(Pair&& pair) const;
   // Raises the pair's relative normal velocity to targetSpeed; false when it was not below.

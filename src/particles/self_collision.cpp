@@ -19,6 +19,8 @@ namespace {
 constexpr double kContactTolerance = 1e-3;
 // The separating speed a response leaves, in thickness per step (Bridson et al.'s 0.1).
 constexpr double kSeparation = 0.1;
+// Rounds of impact-zone growth before the whole mesh becomes one zone.
+constexpr std::size_t kZoneRounds = 64;
 
 bool overlap(const Vec3& alo, const Vec3& ahi, const Vec3& blo, const Vec3& bhi) {
   return alo.x() <= bhi.x() && blo.x() <= ahi.x() && alo.y() <= bhi.y() && blo.y() <= ahi.y() &&
@@ -323,8 +325,10 @@ bool SelfCollision::impactZones(double h, SelfCollisionStats& stats) {
   const std::size_t n = particle_.size();
   std::iota(zone_.begin(), zone_.end(), 0u);
   // Every round that finds a collision merges two zones at least, so at most n - 1 rounds
-  // find one; the last round is the one that finds none.
-  for (std::size_t round = 0; round < n; ++round) {
+  // find one. After kZoneRounds rounds (a state gone wild, say) the whole mesh is made one
+  // zone at once, in which nothing can collide.
+  const std::size_t rounds = std::min<std::size_t>(n, kZoneRounds);
+  for (std::size_t round = 0; round < rounds; ++round) {
     found_.clear();
     ++stats.collisionPasses;
     std::uint64_t unused = 0;
@@ -360,7 +364,13 @@ bool SelfCollision::impactZones(double h, SelfCollisionStats& stats) {
       begin = end;
     }
   }
-  return false;  // not reached: n - 1 merges leave one zone, in which nothing collides
+  for (std::uint32_t v = 0; v < n; ++v)
+    zone_[v] = 0;
+  zoneMembers_.resize(n);
+  std::iota(zoneMembers_.begin(), zoneMembers_.end(), 0u);
+  rigidify(zoneMembers_);
+  stats.largestImpactZone = std::max<std::uint64_t>(stats.largestImpactZone, n);
+  return false;
 }
 
 void SelfCollision::rigidify(std::span<const std::uint32_t> members) {

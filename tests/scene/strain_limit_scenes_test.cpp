@@ -102,6 +102,9 @@ TEST_P(ShippedClothScenes, NoSpringIsEverPastTheStretchLimit) {
     SettingsOverrides overrides;
     overrides.integrator = method.name;
     if (method.dt > 0) overrides.dt = method.dt;
+    // The explicit methods at most at 1 ms, where the cloth scenes made for them run
+    // (cloth-fold's 1/120 s is for baraff_witkin; rk4 and verlet are unstable there).
+    if (method.dt == 0) overrides.dt = std::min(scene.settings.dt, 0.001);
     // The first second or so: the drop onto the ball, the ball's swing into the curtain, the
     // flag's first gusts. The test runs under the sanitizers too, ~5 times slower.
     overrides.duration = std::min(scene.settings.duration, large ? 0.5 : method.duration);

@@ -30,11 +30,13 @@
 #include "phase/ode/threads.hpp"
 
 // The particle side: knows nothing of solvers.
+#include "phase/particles/ccd.hpp"
 #include "phase/particles/collider.hpp"
 #include "phase/particles/colliders/plane_collider.hpp"
 #include "phase/particles/colliders/sphere_collider.hpp"
 #include "phase/particles/curl_noise.hpp"
 #include "phase/particles/emitter.hpp"
+#include "phase/particles/exact_predicates.hpp"
 #include "phase/particles/force.hpp"
 #include "phase/particles/force_jacobian.hpp"
 #include "phase/particles/forces/aerodynamics.hpp"
@@ -46,6 +48,7 @@
 #include "phase/particles/particle_state.hpp"
 #include "phase/particles/particle_system.hpp"
 #include "phase/particles/physical_system.hpp"
+#include "phase/particles/self_collision.hpp"
 #include "phase/particles/strain_limit.hpp"
 #include "phase/particles/systems/circle.hpp"
 #include "phase/particles/systems/cloth.hpp"

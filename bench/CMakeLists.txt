@@ -64,3 +64,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
 add_executable(phase_bench_cloth_bullet cloth_bullet_bench.cpp)
 target_link_libraries(phase_bench_cloth_bullet PRIVATE phase::phase fmt::fmt PkgConfig::BULLET phase_options)
+
+# Cloth self-collision's cost on the cloth dropped on the ball, off against on.
+add_executable(phase_bench_self_collision self_collision_bench.cpp)
+target_link_libraries(phase_bench_self_collision PRIVATE phase::phase fmt::fmt phase_options)

@@ -70,7 +70,11 @@ class ViewDrag : public phase::testing::ScratchTest {
                    std::to_string(kWidth) + " --height " + std::to_string(kHeight) +
                    " --record-states " + states.string(),
                "view");
-    std::string mouse = "W=$(timeout 20 xdotool search --sync --name 'phase view') || exit 3\n";
+    // The window mapped and the viewer a second into its loop before the mouse moves: on a
+    // loaded machine a drag sent while the window was still coming up left the bob in place.
+    std::string mouse =
+        "W=$(timeout 20 xdotool search --sync --onlyvisible --name 'phase view') || exit 3\n"
+        "sleep 1\n";
     const auto at = [&](float x, float y) {
       return "xdotool mousemove --window $W " + std::to_string(std::lround(x)) + " " +
              std::to_string(std::lround(y)) + "\n";

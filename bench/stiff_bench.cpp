@@ -1,5 +1,5 @@
 // Stiff problems side by side in one binary: SUNDIALS CVODE (BDF, dense direct solver) against
-// phase's rodas4, rodas5p, radau5, bdf, auto, auto_rodas5p (auto with stiff = rodas5p) and
+// phase's rodas4, rodas5p, radau5, bdf, auto, auto_rodas5p (auto with stiff = rodas5p only) and
 // rosenbrock23 (at rtol >= 1e-6) on Robertson
 // (to t = 1e11), HIRES, the Oregonator and Van der Pol (epsilon = 1e-6), each in two columns:
 // the analytic Jacobian given to both codes (CVODE through CVodeSetJacFn) and neither given one
@@ -107,7 +107,8 @@ StiffRow runPhase(const Problem& p, bool analytic, const std::string& method, do
   options.atolPerComponent = p.atol(rtol);
   options.maxSteps = 1'000'000;
   const auto start = Clock::now();  // the stepper is made inside, as CVODE's memory is
-  // auto_rodas5p: auto with rodas5p as its stiff method (its default is rodas4).
+  // auto_rodas5p: auto with rodas5p as its stiff method at every rtol (its default takes radau5
+  // below rtol 1e-8).
   const bool autoRodas5p = method == "auto_rodas5p";
   auto stepper = phase::makeStepper(
       autoRodas5p ? "auto" : method,

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <mutex>
 #include <optional>
 #include <stdexcept>
 #include <vector>
@@ -10,6 +12,7 @@
 #include "common_options.hpp"
 #include "phase/ode/implicit.hpp"
 #include "phase/ode/integrate.hpp"
+#include "phase/ode/number_format.hpp"
 #include "phase/ode/ode_system.hpp"
 #include "phase/ode/rosenbrock.hpp"
 #include "stepper_families.hpp"
@@ -72,28 +75,21 @@ class AutoSwitching final : public ErrorControlledStepper,
                             public CountsSolverWork,
                             public SwitchesMethods {
  public:
-  /// `explicitProbe` and `stiffProbe` are other instances of the two methods, used once to
-  /// measure their stability (so that the counters of the two that run stay clean).
+  /// `beta`: the explicit method's real stability boundary (realStabilityBoundary).
+  /// `tightMethod` may be null (the stiff method at every rtol).
   AutoSwitching(std::unique_ptr<ErrorControlledStepper> explicitMethod,
                 std::unique_ptr<ErrorControlledStepper> stiffMethod,
-                ErrorControlledStepper& explicitProbe, ErrorControlledStepper& stiffProbe,
+                std::unique_ptr<ErrorControlledStepper> tightMethod, double beta,
                 const AutoOptions& options)
       : explicit_(std::move(explicitMethod)),
-        stiff_(std::move(stiffMethod)),
+        loose_(std::move(stiffMethod)),
+        tight_(std::move(tightMethod)),
+        stiff_(loose_.get()),
+        tightRtol_(options.tightRtol),
         interval_(options.checkInterval),
-        current_(options.startStiff ? stiff_.get() : explicit_.get()),
-        stepped_(current_) {
-    beta_ = realStabilityBoundary(explicitProbe);
-    if (!std::isfinite(beta_)) {
-      throw std::invalid_argument("auto: '" + options.explicitMethod +
-                                  "' is stable at every step, so it is not explicit");
-    }
-    if (std::isfinite(realStabilityBoundary(stiffProbe))) {
-      throw std::invalid_argument("auto: '" + options.stiffMethod +
-                                  "' is not stable on the whole negative real axis, so it "
-                                  "cannot be the stiff method");
-    }
-  }
+        current_(options.startStiff ? stiff_ : explicit_.get()),
+        stepped_(current_),
+        beta_(beta) {}
 
   std::string_view name() const override { return "auto"; }
   int order() const override { return current_->order(); }
@@ -120,7 +116,7 @@ class AutoSwitching final : public ErrorControlledStepper,
     current_->accept(system);
     stepped_ = current_;
     switchedAtLastAccept_ = false;
-    if (current_ == stiff_.get()) {
+    if (current_ == stiff_) {
       ++counts_.stiffSteps;
       counts_.stiffTime += std::abs(lastH_);
     }
@@ -137,7 +133,13 @@ class AutoSwitching final : public ErrorControlledStepper,
     if (accepted && switchedAtLastAccept_) return std::nullopt;
     return current_->proposeStep(h, err, accepted);
   }
+  /// A run's tolerances (given before its first attempt) pick its stiff method.
   void setTolerances(double rtol, double atol, std::span<const double> atolPerComponent) override {
+    ErrorControlledStepper* const chosen =
+        tight_ && rtol < tightRtol_ ? tight_.get() : loose_.get();
+    if (current_ == stiff_) current_ = chosen;
+    if (stepped_ == stiff_) stepped_ = chosen;
+    stiff_ = chosen;
     explicit_->setTolerances(rtol, atol, atolPerComponent);
     stiff_->setTolerances(rtol, atol, atolPerComponent);
   }
@@ -163,7 +165,7 @@ class AutoSwitching final : public ErrorControlledStepper,
     current_->step(system, t, h);
     lastStepEnd_ = t + h;
     stepped_ = current_;
-    if (current_ == stiff_.get()) {
+    if (current_ == stiff_) {
       ++counts_.stiffSteps;
       counts_.stiffTime += std::abs(h);
     }
@@ -176,16 +178,17 @@ class AutoSwitching final : public ErrorControlledStepper,
 
   void reset() override {
     explicit_->reset();
-    stiff_->reset();
+    loose_->reset();
+    if (tight_) tight_->reset();
     sinceCheck_ = 0;
   }
 
   const SolverCounters& solverCounters() const override {
-    const auto* counting = dynamic_cast<const CountsSolverWork*>(stiff_.get());
+    const auto* counting = dynamic_cast<const CountsSolverWork*>(stiff_);
     return counting ? counting->solverCounters() : none_;
   }
   const MethodSwitching& switching() const override { return counts_; }
-  bool stiff() const override { return current_ == stiff_.get(); }
+  bool stiff() const override { return current_ == stiff_; }
 
  private:
   /// Estimates rho at (x, t) and switches when the last few checks agree.
@@ -208,7 +211,7 @@ class AutoSwitching final : public ErrorControlledStepper,
     const bool unstable = fixedStep && explicitNow && hRho > beta_;
     if (votes_ < 3 && !unstable) return;
     votes_ = 0;
-    current_ = explicitNow ? stiff_.get() : explicit_.get();
+    current_ = explicitNow ? stiff_ : explicit_.get();
     current_->reset();
     ++counts_.switches;
     switchedAtLastAccept_ = true;
@@ -260,9 +263,14 @@ class AutoSwitching final : public ErrorControlledStepper,
       v->resize(n);
   }
 
-  void syncEvaluations() { evaluations_ = own_ + explicit_->evaluations() + stiff_->evaluations(); }
+  void syncEvaluations() {
+    evaluations_ = own_ + explicit_->evaluations() + loose_->evaluations() +
+                   (tight_ ? tight_->evaluations() : 0);
+  }
 
-  std::unique_ptr<ErrorControlledStepper> explicit_, stiff_;
+  std::unique_ptr<ErrorControlledStepper> explicit_, loose_, tight_;  // tight_ may be null
+  ErrorControlledStepper* stiff_;  // the run's stiff method: loose_, or tight_ at a tight rtol
+  double tightRtol_;
   int interval_;
   ErrorControlledStepper* current_;
   ErrorControlledStepper* stepped_;  // took the last accepted step: its interpolant is valid
@@ -279,6 +287,24 @@ class AutoSwitching final : public ErrorControlledStepper,
   MethodSwitching counts_;
   SolverCounters none_;
 };
+
+/// The real stability boundary of a method with its default options, measured once per process
+/// and method: measuring costs 60-130 us (radau5's probes throw StepFailure), more than a whole
+/// small stiff run, and the number is a property of the method alone.
+template <class Make>
+double cachedStabilityBoundary(const std::string& name, const Make& make) {
+  static std::mutex mutex;
+  static std::map<std::string, double, std::less<>> boundaries;
+  {
+    const std::lock_guard lock(mutex);
+    if (const auto it = boundaries.find(name); it != boundaries.end()) return it->second;
+  }
+  const auto probe = make(name, MethodOptions{});
+  const double beta = realStabilityBoundary(*probe);
+  const std::lock_guard lock(mutex);
+  boundaries.emplace(name, beta);
+  return beta;
+}
 
 }  // namespace
 
@@ -297,11 +323,24 @@ std::unique_ptr<ErrorControlledStepper> makeAutoStepper(const AutoOptions& optio
     return std::unique_ptr<ErrorControlledStepper>(
         static_cast<ErrorControlledStepper*>(stepper.release()));
   };
-  const auto explicitProbe = adaptive(options.explicitMethod, {});
-  const auto stiffProbe = adaptive(options.stiffMethod, {});
-  return std::make_unique<AutoSwitching>(adaptive(options.explicitMethod, {}),
-                                         adaptive(options.stiffMethod, stiffOptions),
-                                         *explicitProbe, *stiffProbe, options);
+  if (!(options.tightRtol > 0)) throw std::invalid_argument("auto: tight_below must be > 0");
+  const double beta = cachedStabilityBoundary(options.explicitMethod, adaptive);
+  if (!std::isfinite(beta)) {
+    throw std::invalid_argument("auto: '" + options.explicitMethod +
+                                "' is stable at every step, so it is not explicit");
+  }
+  const bool tight = !options.tightStiffMethod.empty();
+  for (const std::string* stiff : {&options.stiffMethod, &options.tightStiffMethod}) {
+    if (stiff->empty()) continue;
+    if (std::isfinite(cachedStabilityBoundary(*stiff, adaptive))) {
+      throw std::invalid_argument("auto: '" + *stiff +
+                                  "' is not stable on the whole negative real axis, so it "
+                                  "cannot be the stiff method");
+    }
+  }
+  return std::make_unique<AutoSwitching>(
+      adaptive(options.explicitMethod, {}), adaptive(options.stiffMethod, stiffOptions),
+      tight ? adaptive(options.tightStiffMethod, stiffOptions) : nullptr, beta, options);
 }
 
 }  // namespace phase
@@ -313,6 +352,10 @@ void addAutoSteppers(std::vector<StepperEntry>& registry) {
   std::vector<MethodOptionSpec> specs = {
       {"explicit", defaults.explicitMethod, "the explicit pair used while not stiff"},
       {"stiff", defaults.stiffMethod, "the stiff method used while stiff"},
+      {"stiff_tight", defaults.tightStiffMethod,
+       "the stiff method when rtol < tight_below ('none': stiff at every rtol; the default "
+       "when stiff is given)"},
+      {"tight_below", formatNumber(defaults.tightRtol), "the rtol below which stiff_tight is used"},
       {"check_interval", std::to_string(defaults.checkInterval),
        "accepted steps between stiffness checks, >= 1"},
       {"start_stiff", defaults.startStiff ? "true" : "false", "start with the stiff method"}};
@@ -320,8 +363,8 @@ void addAutoSteppers(std::vector<StepperEntry>& registry) {
   specs = joined(std::move(specs), linearAlgebraOptionSpecs(linear.jacobian, linear.linear));
   registry.push_back(
       {{"auto", 5,
-        "switches between an explicit pair (dopri5) and a stiff method (rodas4) as the "
-        "problem's stiffness, estimated from f, changes",
+        "switches between an explicit pair (dopri5) and a stiff method (rodas5p, radau5 "
+        "below rtol 1e-8) as the problem's stiffness, estimated from f, changes",
         true, "", specs},
        [](const MethodOptions& given) {
          AutoOptions o;
@@ -329,10 +372,14 @@ void addAutoSteppers(std::vector<StepperEntry>& registry) {
            if (const auto it = given.values.find(key); it != given.values.end()) out = it->second;
          };
          text("explicit", o.explicitMethod);
+         if (given.values.count("stiff") != 0) o.tightStiffMethod.clear();  // the user's choice
          text("stiff", o.stiffMethod);
+         text("stiff_tight", o.tightStiffMethod);
+         if (o.tightStiffMethod == "none") o.tightStiffMethod.clear();
          const OptionReader r("auto", given);
          o.checkInterval = r.whole("check_interval", o.checkInterval, 1);
          o.startStiff = r.boolean("start_stiff", o.startStiff);
+         o.tightRtol = r.number("tight_below", o.tightRtol, 0.0, false);
          const RosenbrockOptions linear;
          const MethodOptions stiffOptions =
              given.only(linearAlgebraOptionSpecs(linear.jacobian, linear.linear));

@@ -121,6 +121,38 @@ TEST(AutoSwitching, EveryStiffMethodCanBeTheStiffOne) {
   }
 }
 
+TEST(AutoSwitching, TheRtolPicksTheStiffMethod) {
+  // By default auto takes rodas5p down to rtol 1e-8 and radau5 below it: step for step the same
+  // run as auto told to use that one method. A stiff method given by name holds at every rtol.
+  const auto run = [](double rtol, const MethodOptions& given) {
+    auto system = test::robertsonWithoutJacobian();
+    IntegrateOptions options;
+    options.rtol = rtol;
+    options.atolPerComponent = {1e-2 * rtol, 1e-8 * rtol, 1e-2 * rtol};
+    options.maxSteps = 100'000;
+    auto stepper = makeStepper("auto", given);
+    const IntegrateResult r = integrate(system, *stepper, 0.0, 1e11, options);
+    EXPECT_TRUE(r.ok()) << r.message;
+    return std::pair{r.stats, std::vector<double>(system.state().begin(), system.state().end())};
+  };
+  const auto same = [](const auto& a, const auto& b) {
+    return a.first.steps == b.first.steps && a.first.evaluations == b.first.evaluations &&
+           a.first.jacobians == b.first.jacobians && a.second == b.second;
+  };
+  const MethodOptions automatic;
+  const auto rodas5p = MethodOptions{}.set("stiff", "rodas5p");
+  const auto radau5 = MethodOptions{}.set("stiff", "radau5");
+  EXPECT_TRUE(same(run(1e-6, automatic), run(1e-6, rodas5p)));
+  EXPECT_FALSE(same(run(1e-6, automatic), run(1e-6, radau5)));
+  EXPECT_TRUE(same(run(1e-10, automatic), run(1e-10, radau5)));
+  EXPECT_FALSE(same(run(1e-10, automatic), run(1e-10, rodas5p)));
+  // The threshold and the tight method are options too.
+  EXPECT_TRUE(same(run(1e-6, MethodOptions{}.set("tight_below", "1e-5")), run(1e-6, radau5)));
+  EXPECT_TRUE(same(run(1e-10, MethodOptions{}.set("stiff_tight", "bdf")),
+                   run(1e-10, MethodOptions{}.set("stiff", "bdf"))));
+  EXPECT_TRUE(same(run(1e-10, MethodOptions{}.set("stiff_tight", "none")), run(1e-10, rodas5p)));
+}
+
 TEST(AutoSwitching, VanDerPolSwitchesBackAndForthAcrossItsFastTransition) {
   // epsilon = 1e-6 on [0, 2]: stiff on the slow branches, not stiff (h tiny) in the jump near
   // t = 0.8, where the stiff method's steps are small enough for dopri5.
@@ -185,6 +217,11 @@ TEST(AutoSwitching, BadChoicesAreRefused) {
                std::invalid_argument);
   EXPECT_THROW(makeStepper("auto", MethodOptions{}.set("explicit", "rk4")), std::invalid_argument);
   EXPECT_THROW(makeStepper("auto", MethodOptions{}.set("check_interval", "0")),
+               std::invalid_argument);
+  EXPECT_THROW(makeStepper("auto", MethodOptions{}.set("stiff_tight", "dop853")),
+               std::invalid_argument);
+  EXPECT_THROW(makeStepper("auto", MethodOptions{}.set("tight_below", "0")), std::invalid_argument);
+  EXPECT_THROW(makeStepper("auto", MethodOptions{}.set("tight_below", "-1e-8")),
                std::invalid_argument);
   for (const char* stiff : {"rosenbrock23", "rodas4", "rodas5p", "radau5", "bdf"})
     EXPECT_NO_THROW(makeStepper("auto", MethodOptions{}.set("stiff", stiff))) << stiff;

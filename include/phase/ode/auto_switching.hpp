@@ -10,6 +10,10 @@
 /// method; three in a row with h rho < 0.5 beta under the stiff method switch back (the
 /// explicit method is stable at that step, and cheaper per step). The step-size controller is
 /// restarted with the new method's settings at each switch.
+///
+/// The stiff method depends on the run's rtol: rodas5p down to 1e-8, radau5 below, where its
+/// steps grow slowest (measured with phase_bench_stiff against every stiff method on Robertson,
+/// HIRES, the Oregonator and Van der Pol; docs/benchmarks.md).
 
 #include <cstdint>
 #include <memory>
@@ -40,7 +44,11 @@ class SwitchesMethods {
 struct AutoOptions {
   /// The methods, by name: an adaptive explicit pair and an adaptive stiff method.
   std::string explicitMethod = "dopri5";
-  std::string stiffMethod = "rodas4";
+  std::string stiffMethod = "rodas5p";
+  /// The stiff method of runs whose rtol is below tightRtol (integrate() gives the rtol
+  /// through setTolerances; fixed steps use stiffMethod). Empty: stiffMethod at every rtol.
+  std::string tightStiffMethod = "radau5";
+  double tightRtol = 1e-8;
   /// Accepted steps between two stiffness checks (>= 1).
   int checkInterval = 5;
   /// Start with the stiff method (a problem known to be stiff from t0).

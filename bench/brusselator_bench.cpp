@@ -13,12 +13,14 @@
 // here only) beside them; its "factorisations" column is its preconditioner set-ups.
 // Usage: phase_bench_brusselator [rtol ...]   (default 1e-4 1e-6 1e-8). At N = 128 the direct
 // solvers run at the first rtol only (Eigen's SparseLU takes about 5 s per factorisation there);
-// PHASE_BENCH_QUICK=1 leaves radau5 and rodas5p out at N = 128.
+// PHASE_BENCH_QUICK=1 leaves radau5 and rodas5p out at N = 128; PHASE_BENCH_N=32 (or 128) runs
+// one size. CVODE runs only at rtol >= 1e-10; phase at every rtol given.
 // PHASE_BENCH_DATA=FILE also writes every row to FILE (bench/stiff_rows.hpp) for
 // phase_stiff_verdict, as problem brusselator32 / brusselator128 in three columns: neither (no
 // Jacobian, no preconditioner; coloured differences use only the pattern), preconditioned (the
-// system's preconditioners, given to both codes) and analytic (phase only: CVODE has no sparse
-// direct solver here, Debian's SUNDIALS is built without KLU).
+// system's preconditioners, given to both codes) and analytic (the system offers J as well:
+// CVODE's SPGMR gets the analytic J v, since Debian's SUNDIALS is built without KLU, its sparse
+// direct solver; every phase row counts there, those that leave J unused included).
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sunlinsol/sunlinsol_spgmr.h>
@@ -90,26 +92,45 @@ Result run(int N, const Config& c, double rtol) {
   return r;
 }
 
-// SUNDIALS CVODE (BDF) with its SPGMR, matrix-free (its own difference quotients J v), without
-// a preconditioner or with the Brusselator's (left: CVODE's SPGMR supports it either side).
+// SUNDIALS CVODE (BDF) with its SPGMR: matrix-free (its own difference quotients J v), or with
+// the analytic J v (CVodeSetJacTimes: J evaluated at each Jacobian-times-vector set-up, the
+// product of the system's own sparse J); without a preconditioner or with the Brusselator's
+// (left: CVODE's SPGMR supports it either side).
+struct CvodeData {
+  const phase::test::Brusselator2D* system;
+  Eigen::SparseMatrix<double> J;  // at the last J v set-up (analytic J v only)
+};
+const phase::test::Brusselator2D& systemOf(void* data) {
+  return *static_cast<const CvodeData*>(data)->system;
+}
 int cvodeRhs(sunrealtype t, N_Vector y, N_Vector ydot, void* data) {
-  const auto& system = *static_cast<const phase::test::Brusselator2D*>(data);
   const auto n = static_cast<std::size_t>(N_VGetLength(y));
-  system.evaluateDerivatives({N_VGetArrayPointer(y), n}, t, {N_VGetArrayPointer(ydot), n});
+  systemOf(data).evaluateDerivatives({N_VGetArrayPointer(y), n}, t, {N_VGetArrayPointer(ydot), n});
   return 0;
 }
 int cvodePrecSetup(sunrealtype t, N_Vector y, N_Vector, sunbooleantype, sunbooleantype* jcur,
                    sunrealtype gamma, void* data) {
-  const auto& system = *static_cast<const phase::test::Brusselator2D*>(data);
   const auto n = static_cast<std::size_t>(N_VGetLength(y));
   *jcur = SUNTRUE;
-  return system.setupPreconditioner({N_VGetArrayPointer(y), n}, t, gamma) ? 0 : 1;
+  return systemOf(data).setupPreconditioner({N_VGetArrayPointer(y), n}, t, gamma) ? 0 : 1;
 }
 int cvodePrecSolve(sunrealtype, N_Vector, N_Vector, N_Vector r, N_Vector z, sunrealtype,
                    sunrealtype, int, void* data) {
-  const auto& system = *static_cast<const phase::test::Brusselator2D*>(data);
   const auto n = static_cast<std::size_t>(N_VGetLength(r));
-  system.applyPreconditioner({N_VGetArrayPointer(r), n}, {N_VGetArrayPointer(z), n});
+  systemOf(data).applyPreconditioner({N_VGetArrayPointer(r), n}, {N_VGetArrayPointer(z), n});
+  return 0;
+}
+int cvodeJacTimesSetup(sunrealtype t, N_Vector y, N_Vector, void* data) {
+  auto& d = *static_cast<CvodeData*>(data);
+  const auto n = static_cast<std::size_t>(N_VGetLength(y));
+  d.system->jacobian({N_VGetArrayPointer(y), n}, t, d.J);
+  return 0;
+}
+int cvodeJacTimes(N_Vector v, N_Vector Jv, sunrealtype, N_Vector, N_Vector, void* data, N_Vector) {
+  const auto& d = *static_cast<const CvodeData*>(data);
+  const auto n = static_cast<Eigen::Index>(N_VGetLength(v));
+  Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(Jv), n) =
+      d.J * Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(v), n);
   return 0;
 }
 
@@ -121,8 +142,9 @@ struct CvodeRow {
 };
 
 CvodeRow runCvode(int N, double rtol, bool preconditioned,
-                  phase::test::BrusselatorPreconditioner kind) {
-  phase::test::Brusselator2D system(N, false, gAlpha, kind);
+                  phase::test::BrusselatorPreconditioner kind, bool analyticJv = false) {
+  phase::test::Brusselator2D system(N, analyticJv, gAlpha, kind);
+  CvodeData data{&system, system.jacobianPattern()};
   const auto n = static_cast<sunindextype>(system.dimension());
   SUNContext ctx;
   SUNContext_Create(nullptr, &ctx);
@@ -132,12 +154,13 @@ CvodeRow runCvode(int N, double rtol, bool preconditioned,
   const auto start = std::chrono::steady_clock::now();
   void* mem = CVodeCreate(CV_BDF, ctx);
   CVodeInit(mem, cvodeRhs, 0.0, y);
-  CVodeSetUserData(mem, &system);
+  CVodeSetUserData(mem, &data);
   CVodeSStolerances(mem, rtol, rtol);
   SUNLinearSolver solver =
       SUNLinSol_SPGMR(y, preconditioned ? SUN_PREC_LEFT : SUN_PREC_NONE, 20, ctx);
   CVodeSetLinearSolver(mem, solver, nullptr);
   if (preconditioned) CVodeSetPreconditioner(mem, cvodePrecSetup, cvodePrecSolve);
+  if (analyticJv) CVodeSetJacTimes(mem, cvodeJacTimesSetup, cvodeJacTimes);
   CVodeSetMaxNumSteps(mem, 1'000'000);
   sunrealtype t = 0;
   row.ok = CVode(mem, kEnd, y, &t, CV_NORMAL) >= 0;
@@ -213,7 +236,10 @@ int main(int argc, char** argv) {
       {"rodas5p_lu", "analytic", "rodas5p, sparse LU, analytic J", "rodas5p", true, sparse},
       {"radau5_lu", "analytic", "radau5, sparse LU, analytic J", "radau5", true, sparse},
   };
+  // PHASE_BENCH_N=32 or 128: that size only.
+  const int onlyN = std::getenv("PHASE_BENCH_N") ? std::atoi(std::getenv("PHASE_BENCH_N")) : 0;
   for (const int N : {32, 128}) {
+    if (onlyN != 0 && N != onlyN) continue;
     std::vector<double> reference;
     const char* referenceName = "SciPy Radau 1e-12";
     if (N == 32 && gAlpha == 0.002) {
@@ -237,21 +263,39 @@ int main(int argc, char** argv) {
         "factorisations | linear iterations | error |\n|---|---:|---:|---:|---:|---:|---:|---:|"
         "---:|---:|\n");
     for (const double rtol : rtols) {
-      const std::pair<const char*, int> cvodeConfigs[] = {
-          {"CVODE BDF, SPGMR, no preconditioner", 0},
-          {"CVODE BDF, SPGMR, block-diagonal preconditioner", 1},
-          {"CVODE BDF, SPGMR, symmetric block Gauss-Seidel preconditioner", 2}};
-      const char* cvodeIds[] = {"cvode_spgmr", "cvode_spgmr_bd", "cvode_spgmr_gs"};
-      for (const auto& [label, which] : cvodeConfigs) {
-        const CvodeRow r =
-            runCvode(N, rtol, which > 0,
-                     which == 2 ? phase::test::BrusselatorPreconditioner::symmetricGaussSeidel
-                                : phase::test::BrusselatorPreconditioner::blockDiagonal);
-        std::printf("| %s | %.0e | %.3f | %ld | %ld | %ld | 0 | %ld | %ld | %.2e%s |\n", label,
+      struct CvodeConfig {
+        const char* label;
+        const char* id;
+        const char* column;
+        bool preconditioned, analyticJv;
+        phase::test::BrusselatorPreconditioner kind;
+      };
+      using Kind = phase::test::BrusselatorPreconditioner;
+      const CvodeConfig cvodeConfigs[] = {
+          {"CVODE BDF, SPGMR, no preconditioner", "cvode_spgmr", "neither", false, false,
+           Kind::blockDiagonal},
+          {"CVODE BDF, SPGMR, block-diagonal preconditioner", "cvode_spgmr_bd", "preconditioned",
+           true, false, Kind::blockDiagonal},
+          {"CVODE BDF, SPGMR, symmetric block Gauss-Seidel preconditioner", "cvode_spgmr_gs",
+           "preconditioned", true, false, Kind::symmetricGaussSeidel},
+          {"CVODE BDF, SPGMR, analytic J v, no preconditioner", "cvode_spgmr_jv", "analytic", false,
+           true, Kind::blockDiagonal},
+          {"CVODE BDF, SPGMR, analytic J v, block-diagonal preconditioner", "cvode_spgmr_jv_bd",
+           "analytic", true, true, Kind::blockDiagonal},
+          {"CVODE BDF, SPGMR, analytic J v, symmetric block Gauss-Seidel preconditioner",
+           "cvode_spgmr_jv_gs", "analytic", true, true, Kind::symmetricGaussSeidel}};
+      for (const CvodeConfig& c : cvodeConfigs) {
+        if (krylovOnly && c.analyticJv) continue;
+        // The peer runs at the rtols (down to 1e-10); phase may be run tighter as well,
+        // so that its curve reaches the error CVODE reaches at 1e-10 (bdf ends about 2 times
+        // above CVODE's error at equal rtol here).
+        if (rtol < 0.999e-10) continue;  // the analytic column is the direct solvers'
+        const CvodeRow r = runCvode(N, rtol, c.preconditioned, c.kind, c.analyticJv);
+        std::printf("| %s | %.0e | %.3f | %ld | %ld | %ld | 0 | %ld | %ld | %.2e%s |\n", c.label,
                     rtol, r.wall, r.steps, r.rejected, r.f, r.setups, r.iterations,
                     maxDifference(r.X, reference), r.ok ? "" : " (failed)");
-        write(N, which == 0 ? "neither" : "preconditioned", cvodeIds[which], rtol, r.steps,
-              r.rejected, r.f, 0, r.setups, r.wall, maxDifference(r.X, reference), r.ok);
+        write(N, c.column, c.id, rtol, r.steps, r.rejected, r.f, 0, r.setups, r.wall,
+              maxDifference(r.X, reference), r.ok);
         std::fflush(stdout);
       }
     }
@@ -274,10 +318,16 @@ int main(int argc, char** argv) {
                       static_cast<unsigned long long>(s.factorizations),
                       static_cast<unsigned long long>(s.linearIterations),
                       maxDifference(r.X, reference), r.result.ok() ? "" : " (failed)");
-          write(N, c.column, c.id, rtol, static_cast<long>(s.steps), static_cast<long>(s.rejected),
-                static_cast<long>(s.evaluations), static_cast<long>(s.jacobians),
-                static_cast<long>(s.factorizations), r.wall, maxDifference(r.X, reference),
-                r.result.ok());
+          // The analytic column is the system that offers everything (J, pattern and
+          // preconditioner): every phase row counts there too, those that leave J unused
+          // included, as CVODE's rows with the analytic J v may use the preconditioner.
+          const bool alsoAnalytic = std::string(c.column) != "analytic";
+          for (int copy = 0; copy < (alsoAnalytic ? 2 : 1); ++copy) {
+            write(N, copy == 0 ? c.column : "analytic", c.id, rtol, static_cast<long>(s.steps),
+                  static_cast<long>(s.rejected), static_cast<long>(s.evaluations),
+                  static_cast<long>(s.jacobians), static_cast<long>(s.factorizations), r.wall,
+                  maxDifference(r.X, reference), r.result.ok());
+          }
           std::fflush(stdout);
         }
       }

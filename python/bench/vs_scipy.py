@@ -1,6 +1,7 @@
 """phase.solve_ivp against scipy.integrate.solve_ivp, same Python right-hand side (issue 14's
-benchmark): Arenstorf and Pleiades (RK45, DOP853 against phase's dopri5, dop853), Robertson and
-the Oregonator (Radau, BDF, LSODA against phase's radau5, bdf, auto), rtol 1e-4 ... 1e-10.
+benchmark): Arenstorf and Pleiades (SciPy's RK45, DOP853 against phase's dopri5, tsit5, dop853,
+vern7, vern9), Robertson and the Oregonator (Radau, BDF, LSODA against phase's radau5, bdf, auto,
+rodas5p), rtol 1e-4 ... 1e-10.
 
 For each run: wall time (best of a few repeats), f evaluations, the achieved error at the end
 against a tight reference, wall / (nfev x cost of one Python call of f) (the floor is 1), phase's time over
@@ -78,10 +79,23 @@ PROBLEMS = {
     "robertson": (robertson, (0.0, 1e5), np.array([1.0, 0.0, 0.0]), 1e-6, "rel", "stiff"),
     "oregonator": (oregonator, (0.0, 360.0), np.array([1.0, 2.0, 3.0]), 1.0, "rel", "stiff"),
 }
+# Each side's methods for a kind of problem: SciPy's own, and phase's (the ones SciPy's names
+# map to, and phase's other methods of that kind: the goal compares each side's best).
 METHODS = {
-    "explicit": [("RK45", "dopri5"), ("DOP853", "dop853")],
-    "stiff": [("Radau", "radau5"), ("BDF", "bdf"), ("LSODA", "auto")],
+    "explicit": {"scipy": ["RK45", "DOP853"],
+                 "phase": ["dopri5", "tsit5", "dop853", "vern7", "vern9"]},
+    "stiff": {"scipy": ["Radau", "BDF", "LSODA"], "phase": ["radau5", "bdf", "auto", "rodas5p"]},
 }
+
+
+def interleaved(kind):
+    """(who, method) pairs, phase's and SciPy's alternating, so that load changes hit both."""
+    phase_side = [("phase", m) for m in METHODS[kind]["phase"]]
+    scipy_side = [("scipy", m) for m in METHODS[kind]["scipy"]]
+    pairs = []
+    for k in range(max(len(phase_side), len(scipy_side))):
+        pairs += phase_side[k:k + 1] + scipy_side[k:k + 1]
+    return pairs
 
 
 def error(y, ref, measure):
@@ -178,29 +192,27 @@ def run_problem(name, rtols, budget):
     for rtol in rtols:
         cost = min(cost, f_cost(f, y0))  # the least disturbed measurement of the whole problem
         atol = rtol * atol_scale
-        for scipy_name, phase_name in METHODS[kind]:
-            # Interleaved: phase and SciPy measured side by side, so load changes hit both.
-            for who, solve, method in (("phase", phase.solve_ivp, phase_name),
-                                       ("scipy", scipy.integrate.solve_ivp, scipy_name)):
-                run = lambda: solve(f, t_span, y0, method=method, rtol=rtol, atol=atol)
-                if who == "phase":
-                    wall, cpu, r, f_wall, f_cpu = timed_with_f_alone(run, f, y0, budget)
-                else:
-                    wall, cpu, r = timed(run, budget)
-                row = dict(problem=name, who=who, method=method, rtol=rtol, wall=wall, cpu=cpu,
-                           nfev=int(r.nfev), ok=bool(r.success),
-                           err=error(r.y[:, -1], ref, measure))
-                if who == "phase":
-                    row["f_wall"], row["f_cpu"] = f_wall, f_cpu
-                rows.append(row)
+        for who, method in interleaved(kind):
+            solve = phase.solve_ivp if who == "phase" else scipy.integrate.solve_ivp
+            run = lambda: solve(f, t_span, y0, method=method, rtol=rtol, atol=atol)
+            if who == "phase":
+                wall, cpu, r, f_wall, f_cpu = timed_with_f_alone(run, f, y0, budget)
+            else:
+                wall, cpu, r = timed(run, budget)
+            row = dict(problem=name, who=who, method=method, rtol=rtol, wall=wall, cpu=cpu,
+                       nfev=int(r.nfev), ok=bool(r.success),
+                       err=error(r.y[:, -1], ref, measure))
+            if who == "phase":
+                row["f_wall"], row["f_cpu"] = f_wall, f_cpu
+            rows.append(row)
     for row in rows:
         row["floor"] = row["wall"] / (row["nfev"] * cost)
         if row["who"] == "phase":
             row["floor_wall"] = row["wall"] / row["f_wall"]
             row["floor_cpu"] = row["cpu"] / row["f_cpu"]
     # Equal achieved error: each side's best method at each decade both sides reach.
-    phase_methods = [p for _, p in METHODS[kind]]
-    scipy_methods = [s for s, _ in METHODS[kind]]
+    phase_methods = METHODS[kind]["phase"]
+    scipy_methods = METHODS[kind]["scipy"]
     equal = []
     errs = [r["err"] for r in rows if r["ok"] and r["err"] > 0]
     for k in range(int(np.floor(np.log10(min(errs)))), int(np.ceil(np.log10(max(errs)))) + 1):

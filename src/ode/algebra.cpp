@@ -130,17 +130,30 @@ void copyVector(std::span<const double> from, std::span<double> to) {
   });
 }
 
-// The three reductions below are global over processes when a split system's run installed
-// its Reduction (reduction.hpp); otherwise globalSum/globalAll are the identity.
-double weightedSquareSum(std::span<const double> error, std::span<const double> scale) {
-  return globalSum(parallelSum(error.size(), kGrain, [&](std::size_t begin, std::size_t end) {
+namespace {
+double localWeightedSquareSum(std::span<const double> error, std::span<const double> scale) {
+  return parallelSum(error.size(), kGrain, [&](std::size_t begin, std::size_t end) {
     double sum = 0;
     for (std::size_t i = begin; i < end; ++i) {
       const double r = error[i] / scale[i];
       sum += r * r;
     }
     return sum;
-  }));
+  });
+}
+}  // namespace
+
+// The reductions below are global over processes when a split system's run installed its
+// Reduction (reduction.hpp); otherwise globalSum/globalSums/globalAll are the identity.
+double weightedSquareSum(std::span<const double> error, std::span<const double> scale) {
+  return globalSum(localWeightedSquareSum(error, scale));
+}
+
+double weightedRmsNorm(std::span<const double> error, std::span<const double> scale) {
+  // The sum and the dimension in one reduction: one message per step's error test, not two.
+  double sumAndCount[2] = {localWeightedSquareSum(error, scale), static_cast<double>(error.size())};
+  globalSums(sumAndCount);
+  return sumAndCount[1] == 0 ? 0.0 : std::sqrt(sumAndCount[0] / sumAndCount[1]);
 }
 
 double dotProduct(std::span<const double> x, std::span<const double> y) {

@@ -204,7 +204,7 @@ class AutoSwitching final : public ErrorControlledStepper,
              std::span<const double> start, std::span<const double> weights, double h,
              bool fixedStep = false) {
     ++counts_.stiffnessChecks;
-    const double hRho = std::abs(h) * spectralRadius(system, t, x, start, weights);
+    const double hRho = std::abs(h) * spectralRadius(system, t, x, start, weights, fixedStep);
     const bool explicitNow = current_ == explicit_.get();
     const bool vote = explicitNow ? hRho > 0.9 * beta_ : hRho < 0.5 * beta_;
     votes_ = vote ? votes_ + 1 : 0;
@@ -218,8 +218,18 @@ class AutoSwitching final : public ErrorControlledStepper,
   }
 
   /// Two steps of a power iteration on J v ~ (f(x + d v) - f(x)) / d in the weighted norm.
+  /// Between adaptive steps, started from the error estimate (which the stiff components
+  /// dominate), rho ~ |J w| / |w| of the last step, w = J v. Before fixed steps there is no
+  /// error estimate and the start is f, so rho ~ sqrt(|J^2 v| / |v|) (`twoStepGrowth`): the last
+  /// ratio is a norm of the weighted J, which exceeds the spectral radius by the ratio of the
+  /// weights when J is far from normal. On the circle (J a rotation) at a point where y ~ 0 the
+  /// weights of x and y differ a thousandfold and that ratio read rho ~ 1000, so that fixed steps
+  /// of 0.05 went stiff; J^2 = -I there in any weighting. (Between adaptive steps the
+  /// two-step growth was tried and missed stiffness: HIRES at rtol 1e-10 stayed explicit for
+  /// 18,786 steps, where the last ratio switches after a few hundred.)
   double spectralRadius(const OdeSystem& system, double t, std::span<const double> x,
-                        std::span<const double> start, std::span<const double> weights) {
+                        std::span<const double> start, std::span<const double> weights,
+                        bool twoStepGrowth) {
     const std::size_t n = x.size();
     const bool weighted = weights.size() == n;
     const auto norm = [&](const std::vector<double>& v) {
@@ -240,6 +250,7 @@ class AutoSwitching final : public ErrorControlledStepper,
     std::copy(x.begin(), x.end(), y_.begin());
     const double size = std::max(norm(y_), 1.0);
     double rho = 0;
+    double growth = 1;  // |J^k v| / |v| so far
     for (int k = 0; k < 2; ++k) {
       const double nv = norm(v_);
       if (!(nv > 0) || !std::isfinite(nv)) break;
@@ -250,7 +261,9 @@ class AutoSwitching final : public ErrorControlledStepper,
       ++own_;
       for (std::size_t i = 0; i < n; ++i)
         v_[i] = (f1_[i] - f0_[i]) / d;
-      rho = norm(v_) / nv;
+      const double ratio = norm(v_) / nv;
+      growth *= ratio;
+      rho = twoStepGrowth ? std::pow(growth, 1.0 / (k + 1)) : ratio;
     }
     return std::isfinite(rho) ? rho : 0.0;
   }

@@ -211,6 +211,26 @@ TEST(AutoSwitching, AReusedStepperChecksBeforeTheFirstFixedStepOfEachRun) {
   EXPECT_EQ(second.stats.stiffSteps, second.stats.steps);
 }
 
+TEST(AutoSwitching, AtFixedStepsARotationStaysExplicit) {
+  // x' = -y, y' = x from (1, 0): rho = 1, h = 0.05. Where y ~ 0 the error weights of x and y
+  // differ a thousandfold, and the weighted J's norm (which the check used to read as rho) is
+  // ~1000: auto went stiff for 15 of 40 steps. Its spectral radius is 1 in any weighting.
+  auto rotation = makeOdeSystem(
+      [](std::span<const double> y, double, std::span<double> f) {
+        f[0] = -y[1];
+        f[1] = y[0];
+      },
+      {1.0, 0.0});
+  IntegrateOptions options;
+  options.method = "auto";
+  options.adaptive = false;
+  options.dt = 0.05;
+  const IntegrateResult r = integrate(rotation, 0.0, 2.0, options);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(r.stats.switches, 0u);
+  EXPECT_EQ(r.stats.stiffSteps, 0u);
+}
+
 TEST(AutoSwitching, BadChoicesAreRefused) {
   EXPECT_THROW(makeStepper("auto", MethodOptions{}.set("stiff", "dopri5")), std::invalid_argument);
   EXPECT_THROW(makeStepper("auto", MethodOptions{}.set("explicit", "rodas4")),

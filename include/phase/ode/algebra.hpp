@@ -26,6 +26,10 @@ void copyVector(std::span<const double> from, std::span<double> to);
 /// sum_i (error_i / scale_i)^2, in fixed chunks (threads.hpp): the same for every thread count.
 double weightedSquareSum(std::span<const double> error, std::span<const double> scale);
 
+/// sqrt(mean_i (error_i / scale_i)^2), the mean over the global dimension when the state is
+/// split among processes (reduction.hpp: one reduction for the sum and the count); 0 for n = 0.
+double weightedRmsNorm(std::span<const double> error, std::span<const double> scale);
+
 /// sum_i x_i y_i, in fixed chunks (threads.hpp): the same for every thread count.
 double dotProduct(std::span<const double> x, std::span<const double> y);
 

@@ -62,9 +62,7 @@ class ErrorControlledStepper : public Stepper {
   /// A method with a combined estimate (dop853) overrides it. The mean is over the global
   /// dimension when the state is split among processes (reduction.hpp).
   virtual double errorNorm(std::span<const double> error, std::span<const double> scale) const {
-    const double sum = weightedSquareSum(error, scale);
-    const double n = globalCount(error.size());
-    return n == 0 ? 0.0 : std::sqrt(sum / n);
+    return weightedRmsNorm(error, scale);
   }
 
   /// The last attempt is accepted: keep what the next step may reuse (an FSAL stage) and what

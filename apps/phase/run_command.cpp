@@ -163,6 +163,13 @@ int runCommand(const SimulationSettings& settings, std::ostream& out,
                static_cast<double>(result.scene.strainSweeps) / static_cast<double>(steps),
                result.scene.strainUnconverged);
   }
+  if (scene.particles != nullptr && !scene.particles->selfCollision().empty()) {
+    fmt::print(out,
+               "  self-collision: {} impulses, {} steps with impact zones, {} rounds of strain "
+               "limit after it, {} steps left past the limit by it\n",
+               result.scene.selfCollisionImpulses, result.scene.impactZoneSteps,
+               result.scene.strainCollisionRounds, result.scene.stepsPastStrainLimit);
+  }
   fmt::print(out, "  energy {:.9g} J at the start, {:.9g} J at the end (change {:.3g} J)\n",
              first.total(), last.total(), last.total() - first.total());
   fmt::print(out, "  wrote {} and {}\n", (folder / "states.csv").string(),

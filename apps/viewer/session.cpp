@@ -97,6 +97,15 @@ int Session::advance(double simulated, int maxSteps) {
   int taken = 0;
   try {
     taken = errorControlled() ? integrateInterval(maxSteps) : stepByStep(maxSteps);
+  } catch (const SceneDiverged& e) {
+    // A cloth ran away under a method past its stability limit, its state kept finite by the
+    // strain limit (run_scene.hpp): as after a non-finite step, the window shows the last
+    // frame's state and says why until a reset.
+    divergence = settings_.integrator + ": " + divergenceMessage(e.t, steps + hookSteps_ + 1) +
+                 "; " + e.what();
+    steps += hookSteps_;
+    target_ = t;
+    stepper_->reset();
   } catch (const std::invalid_argument& e) {
     // A method that cannot run on this system (baraff_witkin or a symplectic one on a
     // first-order system) refuses before its first step: the state is as
@@ -120,8 +129,11 @@ int Session::stepByStep(int maxSteps) {
   IntegrateOptions options;
   options.adaptive = false;
   options.dt = h;
+  hookSteps_ = 0;
   options.betweenSteps = [this](double t0, double t1) {
-    return actBetweenSteps(scene_, t0, t1).acted();
+    const bool acted = actBetweenSteps(scene_, t0, t1).acted();
+    ++hookSteps_;
+    return acted;
   };
   const double end = t + static_cast<double>(count) * h;
   const std::uint64_t before = stepper_->evaluations();
@@ -159,7 +171,10 @@ int Session::finish(const IntegrateResult& r, double h, std::uint64_t stepperBef
       stepper_->reset();
       break;
     default:
-      divergence = settings_.integrator + ": " + r.message;
+      // A stepper's own message may name the method already ("backward_euler: Newton's ...").
+      divergence = r.message.starts_with(settings_.integrator + ":")
+                       ? r.message
+                       : settings_.integrator + ": " + r.message;
       stepper_->reset();
       break;
   }

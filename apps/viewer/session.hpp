@@ -93,6 +93,7 @@ class Session {
   bool refused_ = false;  // `divergence` says a method refused this system; the state is good //
                           // the simulated time the frames so far ask for
   std::uint64_t evaluations_ = 0;  // not counted by the current stepper
+  std::uint64_t hookSteps_ = 0;    // steps of the stepByStep call in progress (SceneDiverged)
   std::vector<double> X_;
   std::vector<Aerodynamics*> aerodynamics_;
   Wind* wind_ = nullptr;

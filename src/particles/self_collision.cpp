@@ -423,6 +423,20 @@ void SelfCollision::rigidify(std::span<const std::uint32_t> members) {
 SelfCollisionStats SelfCollision::apply(std::span<double> state, std::span<const double> mass,
                                         std::span<const double> inverseMass,
                                         std::span<const std::uint8_t> pinned, double h) {
+  return resolve(state, mass, inverseMass, pinned, h, true);
+}
+
+SelfCollisionStats SelfCollision::applyCorrection(std::span<double> state,
+                                                  std::span<const double> mass,
+                                                  std::span<const double> inverseMass,
+                                                  std::span<const std::uint8_t> pinned, double h) {
+  return resolve(state, mass, inverseMass, pinned, h, false);
+}
+
+SelfCollisionStats SelfCollision::resolve(std::span<double> state, std::span<const double> mass,
+                                          std::span<const double> inverseMass,
+                                          std::span<const std::uint8_t> pinned, double h,
+                                          bool proximity) {
   SelfCollisionStats stats;
   if (triangles_.empty()) return stats;
   if (!(h > 0) || !std::isfinite(h)) {
@@ -452,7 +466,8 @@ SelfCollisionStats SelfCollision::apply(std::span<double> state, std::span<const
     ++stats.collisionPasses;
     const std::uint64_t repulsed = stats.proximityImpulses;
     const std::size_t found =
-        detect(h, pass == 0 ? Pass::proximityAndRespond : Pass::respond, stats.proximityImpulses);
+        detect(h, pass == 0 && proximity ? Pass::proximityAndRespond : Pass::respond,
+               stats.proximityImpulses);
     stats.collisionImpulses += found;
     settled = found == 0 && stats.proximityImpulses == repulsed;
   }

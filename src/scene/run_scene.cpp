@@ -1,6 +1,7 @@
 #include "phase/scene/run_scene.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "phase/ode/algebra.hpp"
@@ -9,22 +10,96 @@
 
 namespace phase {
 
+namespace {
+
+// Rounds of strain limit and self-collision of its correction after a step's self-collision.
+// On cloth-fold one round nearly always ends it (see docs/cloth.md); the bound keeps a state
+// where the two keep undoing each other from costing more than a few limiter calls.
+constexpr int kStrainCollisionRounds = 4;
+
+// Whether no limited link is longer than its limit by more than the limiter's tolerance (the
+// limiter's own convergence test, without correcting anything).
+bool withinStrainLimit(const ParticleSystem& particles) {
+  const StrainLimiter& limiter = particles.strainLimiter();
+  const std::span<const double> X = particles.state();
+  const double tolerance = limiter.tolerance();
+  for (const StrainLimiter::Link& link : limiter.links()) {
+    const double* xi = X.data() + kParticleStride * link.i;
+    const double* xj = X.data() + kParticleStride * link.j;
+    const double dx = xi[0] - xj[0], dy = xi[1] - xj[1], dz = xi[2] - xj[2];
+    const double allowed = link.maxLength + tolerance * link.restLength;
+    if (dx * dx + dy * dy + dz * dz > allowed * allowed) return false;
+  }
+  return true;
+}
+
+// Throws SceneDiverged when a strain-limited link's ends move relative to each other by more
+// than kRunawayLinkLengths rest lengths in a step of length h (see run_scene.hpp).
+void checkNotRunaway(const ParticleSystem& particles, double h, double t) {
+  const std::span<const double> X = particles.state();
+  for (const StrainLimiter::Link& link : particles.strainLimiter().links()) {
+    const double* vi = X.data() + kParticleStride * link.i + 3;
+    const double* vj = X.data() + kParticleStride * link.j + 3;
+    const double dx = vi[0] - vj[0], dy = vi[1] - vj[1], dz = vi[2] - vj[2];
+    const double reach = kRunawayLinkLengths * link.restLength / h;
+    // Written so that a NaN speed fails too.
+    if (!(dx * dx + dy * dy + dz * dz <= reach * reach)) {
+      char reason[200];
+      std::snprintf(reason, sizeof reason,
+                    "particles %u and %u of a cloth moved %.3g rest lengths relative to each "
+                    "other in one step (more than %g: the method is unstable at this step)",
+                    link.i, link.j, std::sqrt(dx * dx + dy * dy + dz * dz) * h / link.restLength,
+                    kRunawayLinkLengths);
+      throw SceneDiverged(t, reason);
+    }
+  }
+}
+
+void addStrain(SceneRunStats& acted, const StrainLimitStats& limited) {
+  acted.strainCorrections += limited.corrections;
+  acted.strainSweeps += limited.sweeps;
+  acted.strainUnconverged += limited.unconverged;
+}
+
+void addSelfCollision(SceneRunStats& acted, const SelfCollisionStats& self) {
+  acted.selfCollisionImpulses += self.proximityImpulses + self.collisionImpulses;
+  acted.impactZoneSteps += self.impactZoneSteps;
+}
+
+// Self-collision, then the strain limit again wherever its impulses stretched a link past the
+// limit, each limiter correction itself checked by self-collision (continuous detection of the
+// correction's motion): no crossing is the guarantee that cannot be repaired later (a crossed
+// cloth stays tangled), a stretch is gone by the next step, so self-collision always acts last.
+// Ends when the limit holds, or when self-collision found nothing to change in the limiter's
+// correction (so the limiter's result stands), or after kStrainCollisionRounds.
+void resolveSelfCollisionsWithinStrainLimit(ParticleSystem& particles, double h,
+                                            SceneRunStats& acted) {
+  addSelfCollision(acted, particles.resolveSelfCollisions(h));
+  if (particles.strainLimiter().empty()) return;
+  for (int round = 0; round < kStrainCollisionRounds; ++round) {
+    if (withinStrainLimit(particles)) return;
+    ++acted.strainCollisionRounds;
+    addStrain(acted, particles.limitStrain());
+    addSelfCollision(acted, particles.resolveSelfCollisionsOfCorrection(h));
+  }
+  if (!withinStrainLimit(particles)) ++acted.stepsPastStrainLimit;
+}
+
+}  // namespace
+
 SceneRunStats actBetweenSteps(Scene& scene, double t0, double t1) {
   SceneRunStats acted;
   ParticleSystem* particles = scene.particles;
   if (particles == nullptr) return acted;  // a system without particles: nothing can act
-  // Collisions, the strain limit, self-collisions, then births and deaths.
+  // Collisions, the strain limit, self-collisions (with the strain limit again), then births
+  // and deaths.
   const std::uint64_t projectedBefore = particles->contactStats().failSafeProjections;
   acted.contacts = scene.colliders.resolve(*particles, t1);
   acted.failSafeProjections = particles->contactStats().failSafeProjections - projectedBefore;
-  const StrainLimitStats limited = particles->limitStrain();
-  acted.strainCorrections = limited.corrections;
-  acted.strainSweeps = limited.sweeps;
-  acted.strainUnconverged = limited.unconverged;
+  addStrain(acted, particles->limitStrain());
+  checkNotRunaway(*particles, t1 - t0, t1);
   if (!particles->selfCollision().empty()) {  // last: what moved before it is checked too
-    const SelfCollisionStats self = particles->resolveSelfCollisions(t1 - t0);
-    acted.selfCollisionImpulses = self.proximityImpulses + self.collisionImpulses;
-    acted.impactZoneSteps = self.impactZoneSteps;
+    resolveSelfCollisionsWithinStrainLimit(*particles, t1 - t0, acted);
   }
   for (Emitter& emitter : scene.emitters)
     acted.born += emitter.emit(*particles, t0, t1);
@@ -82,6 +157,8 @@ SceneRunResult runScene(Scene& scene, const FrameObserver& frame, const StepObse
   options.outputTimes = frameTimes(scene.settings.duration, scene.settings.fps);
   options.observer = frame;
   SceneRunResult result;
+  std::uint64_t stepsActed = 0;  // for a run that SceneDiverged ends
+  double lastGood = 0;
   attachContactColliders(scene);
   if (scene.actsBetweenSteps()) {
     // Colliders and emitters act after every step, at the scene's step (an adaptive method
@@ -91,6 +168,8 @@ SceneRunResult runScene(Scene& scene, const FrameObserver& frame, const StepObse
     options.stepsEndOnOutputTimes = true;
     options.betweenSteps = [&](double t0, double t1) {
       const SceneRunStats acted = actBetweenSteps(scene, t0, t1);
+      ++stepsActed;
+      lastGood = t1;
       result.scene += acted;
       if (afterStep) afterStep(t1);
       return acted.acted();
@@ -106,8 +185,17 @@ SceneRunResult runScene(Scene& scene, const FrameObserver& frame, const StepObse
       };
     }
   }
-  static_cast<IntegrateResult&>(result) =
-      integrate(*scene.system, *stepper, 0.0, scene.settings.duration, options);
+  try {
+    static_cast<IntegrateResult&>(result) =
+        integrate(*scene.system, *stepper, 0.0, scene.settings.duration, options);
+  } catch (const SceneDiverged& e) {
+    // As a non-finite step ends a run, but the system holds the runaway step's state.
+    result.t = lastGood;
+    result.status = IntegrateStatus::failed;
+    result.failure = IntegrateFailure::diverged;
+    result.stats.steps = stepsActed;
+    result.message = divergenceMessage(e.t, stepsActed + 1) + "; " + e.what();
+  }
   return result;
 }
 

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 
 namespace {
@@ -156,6 +157,26 @@ TEST_F(Cli, RunsASceneFileWithCommandLineOverrides) {
             std::count(firstRow.begin(), firstRow.end(), ','));
   EXPECT_EQ(firstRow.substr(0, 2), "0,");
   EXPECT_NE(o.out.find("particles born"), std::string::npos);
+}
+
+// A scene whose cloth collides with itself says what self-collision did; one without says
+// nothing of it.
+TEST_F(Cli, RunPrintsSelfCollisionFiguresForASelfCollidingCloth) {
+  const Outcome fold =
+      run(std::string("run ") + PHASE_SOURCE_DIR +
+          "/scenes/cloth-fold.toml --duration 1 --fps 10 -q --out " + (dir_ / "fold").string());
+  ASSERT_EQ(fold.code, 0) << fold.err;
+  std::smatch m;
+  const std::regex line(
+      "\n  self-collision: ([0-9]+) impulses, ([0-9]+) steps with impact zones, ([0-9]+) rounds "
+      "of strain limit after it, ([0-9]+) steps left past the limit by it\n");
+  ASSERT_TRUE(std::regex_search(fold.out, m, line)) << fold.out;
+  EXPECT_GT(std::stoull(m[1]), 0u) << fold.out;  // the cloth reaches itself within 1 s
+  const Outcome flat = run(std::string("run ") + PHASE_SOURCE_DIR +
+                           "/scenes/cloth-on-sphere.toml --duration 0.1 --fps 10 -q --out " +
+                           (dir_ / "flat").string());
+  ASSERT_EQ(flat.code, 0) << flat.err;
+  EXPECT_EQ(flat.out.find("self-collision"), std::string::npos) << flat.out;
 }
 
 TEST_F(Cli, ASceneErrorExitsTwoWithItsLocation) {

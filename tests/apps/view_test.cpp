@@ -104,6 +104,36 @@ TEST_F(View, SwitchingToBaraffWitkinAtAFrameStepKeepsTheClothScenesRunning) {
   }
 }
 
+// Issue 13: on cloth-fold (stiff springs on 2 g particles, 1/120 s) the explicit methods are
+// past their stability limit and run away within a few steps while the strain limit keeps the
+// state finite; the viewer says so in the panel and runs on (exit 0, the last good frame kept)
+// instead of crawling through self-collision's wild motion; a reset and baraff_witkin go on.
+TEST_F(View, ExplicitMethodsRunningAwayOnClothFoldAreReportedAndTheViewerRunsOn) {
+  const std::string view = "LIBGL_ALWAYS_SOFTWARE=1 xvfb-run -a -s '-screen 0 1024x768x24' " +
+                           std::string(PHASE_CLI) + " view " + PHASE_SOURCE_DIR +
+                           "/scenes/cloth-fold.toml --width 320 --height 200 ";
+  for (const char* method : {"rk4", "verlet"}) {
+    SCOPED_TRACE(method);
+    const Outcome o = shell(view + "--frames 20 --script integrator=" + method + "@2");
+    ASSERT_EQ(o.code, 0) << o.out << o.err;
+    EXPECT_NE(o.out.find("phase view: 20 frames, t = "), std::string::npos) << o.out;
+    EXPECT_NE(
+        o.out.find(std::string("integrator ") + method + "; " + method + ": diverged at t = "),
+        std::string::npos)
+        << o.out;
+    EXPECT_NE(o.out.find("rest lengths relative to each other in one step"), std::string::npos)
+        << o.out;
+  }
+  const Outcome again =
+      shell(view + "--frames 40 --script integrator=rk4@2,reset@20,integrator=baraff_witkin@20");
+  ASSERT_EQ(again.code, 0) << again.out << again.err;
+  // 20 frames of two steps of 1/120 s after the reset, and no divergence left.
+  EXPECT_NE(again.out.find("phase view: 40 frames, t = 0.3333 s, 40 steps, integrator "
+                           "baraff_witkin\n"),
+            std::string::npos)
+      << again.out;
+}
+
 // An adaptive method on a scene where nothing acts between steps runs error-controlled at the
 // tolerances; on a scene with colliders it takes fixed steps of dt, as `phase run` does.
 TEST_F(View, AdaptiveMethodsAreErrorControlledUnlessSomethingActsBetweenSteps) {

@@ -3,6 +3,8 @@
 // by more than 0.5 % of it, after any step, with each of a representative set of integrators.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -99,13 +101,14 @@ TEST_P(ShippedClothScenes, NoSpringIsEverPastTheStretchLimit) {
     // docs/cloth.md).
     const bool large = particles > 2000;
     if (large) continue;
-    // Self-collision acts after the strain limit and has the last word: its impulses may leave
-    // a spring past the limit for a step (cloth-fold under baraff_witkin at 1/60 s: 9.8 % of
-    // rest). Its own test is self_collision_scenes_test.cpp.
-    if (!scene.particles->selfCollision().empty()) continue;
+    // cloth-fold's 2 g particles on 300 N/m springs are past the explicit methods' stability at
+    // its 1/120 s (they run away within 5 steps: ExplicitMethodsRunningAwayOnClothFold...
+    // below); they run it at 1/480 s.
+    const bool fold = file.filename() == "cloth-fold.toml";
     SettingsOverrides overrides;
     overrides.integrator = method.name;
     if (method.dt > 0) overrides.dt = method.dt;
+    if (fold && method.name != "baraff_witkin") overrides.dt = 1.0 / 480;
     // The first second or so: the drop onto the ball, the ball's swing into the curtain, the
     // flag's first gusts. The test runs under the sanitizers too, ~5 times slower.
     overrides.duration = std::min(scene.settings.duration, large ? 0.5 : method.duration);
@@ -125,6 +128,35 @@ TEST_P(ShippedClothScenes, NoSpringIsEverPastTheStretchLimit) {
     EXPECT_GT(steps, 0u);
     EXPECT_GT(r.scene.strainCorrections, 0u);  // it had work to do
     EXPECT_LE(worst, 0.005) << "a spring was " << 100 * worst << " % of rest past the limit";
+    if (fold) {
+      EXPECT_GT(r.scene.selfCollisionImpulses, 0u);  // it folds onto itself
+      EXPECT_EQ(r.scene.stepsPastStrainLimit, 0u);
+    }
+  }
+}
+
+// An explicit method past its stability limit keeps a finite state under the strain limit (the
+// limiter holds every link's length), so the driver's non-finite test never fires; the
+// relative speed of a link's ends does (run_scene.hpp, SceneDiverged): the run fails as
+// diverged, within a few steps, instead of crawling on through self-collision's wild motion.
+TEST(ClothRunaway, ExplicitMethodsRunningAwayOnClothFoldAtItsStepAreReportedDiverged) {
+  for (const std::string method : {"rk4", "dopri5", "verlet"}) {
+    SCOPED_TRACE(method);
+    Scene scene = loadScene(std::filesystem::path(PHASE_SCENES_DIR) / "cloth-fold.toml");
+    SettingsOverrides overrides;
+    overrides.integrator = method;
+    overrides.duration = 1.0;
+    applyOverrides(scene.settings, overrides);
+    const SceneRunResult r = runScene(scene, [](double, std::span<const double>) {});
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.failure, IntegrateFailure::diverged);
+    EXPECT_EQ(r.message.rfind("diverged at t = ", 0), 0u) << r.message;
+    EXPECT_NE(r.message.find("rest lengths relative to each other in one step"), std::string::npos)
+        << r.message;
+    EXPECT_LT(r.t, 0.1);  // 12 steps of 1/120 s
+    EXPECT_EQ(r.stats.steps, static_cast<std::uint64_t>(std::lround(r.t * 120)));
+    const auto state = scene.particles->state();  // finite: the non-finite test could not see it
+    EXPECT_TRUE(std::all_of(state.begin(), state.end(), [](double x) { return std::isfinite(x); }));
   }
 }
 

@@ -146,6 +146,11 @@ class ParticleSystem : public PhysicalSystem,
   SelfCollisionStats resolveSelfCollisions(double h) {
     return selfCollision_.apply(state_, mass_, inverseMass_, pinned_, h);
   }
+  /// Resolves the self-collisions of what changed the state since the last of these calls
+  /// (SelfCollision::applyCorrection: a strain-limit correction after the step's resolution).
+  SelfCollisionStats resolveSelfCollisionsOfCorrection(double h) {
+    return selfCollision_.applyCorrection(state_, mass_, inverseMass_, pinned_, h);
+  }
 
   /// The colliders whose contacts implicit steps that honour block constraints (baraff_witkin)
   /// put inside their solve (Baraff & Witkin 1998, section 5; see blockConstraints()); null:

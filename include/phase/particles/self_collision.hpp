@@ -85,6 +85,15 @@ class SelfCollision {
                            std::span<const double> inverseMass,
                            std::span<const std::uint8_t> pinned, double h);
 
+  /// Resolves a correction made to the state after apply() (by the strain limiter, say): the
+  /// motion from where the last call left the particles to `state`, taken as lasting h, by the
+  /// continuous passes and impact zones of apply() but without its proximity repulsion (that
+  /// acted on the step already; repeated per correction it would push twice). A correction
+  /// that makes no pair collide leaves `state` as it is, up to rounding.
+  SelfCollisionStats applyCorrection(std::span<double> state, std::span<const double> mass,
+                                     std::span<const double> inverseMass,
+                                     std::span<const std::uint8_t> pinned, double h);
+
   /// Renumbers after particles were removed (Force::particlesRemoved's map); the triangles and
   /// edges with a removed particle are dropped and the hierarchies rebuilt.
   void particlesRemoved(std::span<const std::size_t> newIndex);
@@ -113,6 +122,10 @@ class SelfCollision {
   };
 
   void rebuild();
+  // apply() and applyCorrection(): with or without the proximity repulsion.
+  SelfCollisionStats resolve(std::span<double> state, std::span<const double> mass,
+                             std::span<const double> inverseMass,
+                             std::span<const std::uint8_t> pinned, double h, bool proximity);
   // Per vertex, triangle and edge: the box of x0 (swept false) or of the motion
   // x0 -> x0 + h vbar, padded by `padding` times the vertices' thickness.
   void sweptBoxes(bool swept, double padding);

@@ -12,6 +12,8 @@
 
 #include <functional>
 #include <span>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "phase/ode/integrate.hpp"
@@ -45,6 +47,11 @@ struct SceneRunStats {
   /// steps, and steps that needed rigid impact zones.
   std::uint64_t selfCollisionImpulses = 0;
   std::uint64_t impactZoneSteps = 0;
+  /// Rounds of strain limit and self-collision of the limiter's correction run after a step's
+  /// self-collision while a link was past its limit (actBetweenSteps), and steps that ran out
+  /// of rounds with a link still past it (self-collision has the last word there).
+  std::uint64_t strainCollisionRounds = 0;
+  std::uint64_t stepsPastStrainLimit = 0;
   /// Anything acted (the state changed from outside the method).
   bool acted() const {
     return contacts + born + expired + strainCorrections + selfCollisionImpulses + impactZoneSteps >
@@ -60,6 +67,8 @@ struct SceneRunStats {
     strainUnconverged += o.strainUnconverged;
     selfCollisionImpulses += o.selfCollisionImpulses;
     impactZoneSteps += o.impactZoneSteps;
+    strainCollisionRounds += o.strainCollisionRounds;
+    stepsPastStrainLimit += o.stepsPastStrainLimit;
     return *this;
   }
 };
@@ -76,16 +85,31 @@ struct SceneStep {
   SceneRunStats scene;  ///< what acted after the step
 };
 
+/// Thrown by actBetweenSteps when a step ended where a cloth can no longer be: the ends of a
+/// strain-limited link (after the limit) moving apart or around each other by more than
+/// kRunawayLinkLengths of its rest length per step. No cloth motion a method resolves does that
+/// (the shipped cloth scenes stay below 0.6 under every method that runs them); an explicit
+/// method past its stability limit does within a few steps, while the limiter keeps its state
+/// finite, so the driver's non-finite test would never see it and self-collision would spend
+/// ever longer on the wild motion. The state is the step's, after colliders and the limit.
+class SceneDiverged : public std::runtime_error {
+ public:
+  SceneDiverged(double t, const std::string& reason) : std::runtime_error(reason), t(t) {}
+  double t;  ///< the end of the step that ran away
+};
+inline constexpr double kRunawayLinkLengths = 10;
+
 /// What acts on a scene between the steps t0 -> t1 and the next: the colliders push particles
 /// back out at t1, the cloth strain limiter shortens overstretched springs, cloth that collides
 /// with itself is kept from passing through itself (SelfCollision), the emitters add
 /// those born in (t0, t1], and particles that expired by t1 are removed. runScene and the viewer
-/// pass it to integrate() as the between-steps hook.
+/// pass it to integrate() as the between-steps hook. Throws SceneDiverged (above).
 SceneRunStats actBetweenSteps(Scene& scene, double t0, double t1);
 
 /// One step by hand: `stepper` advances `scene.system` from t0 to t1, then, if the state is
 /// finite, actBetweenSteps; anything that acted resets the stepper (it invalidates a multistep
-/// history). Throws what the stepper throws (StepFailure: the state is unchanged).
+/// history). Throws what the stepper throws (StepFailure: the state is unchanged) and
+/// SceneDiverged.
 SceneStep stepScene(Scene& scene, Stepper& stepper, double t0, double t1);
 
 /// 0, 1/fps, 2/fps, ... up to the duration, the duration itself always the last.
@@ -93,7 +117,8 @@ std::vector<double> frameTimes(double duration, double fps);
 
 /// Runs `scene` with its settings. Throws std::invalid_argument for bad settings (an unknown
 /// integrator, dt <= 0, ...). A run that diverges returns status failed with the message
-/// "diverged at t = ..., step ...: try a smaller step or another integrator".
+/// "diverged at t = ..., step ...: try a smaller step or another integrator" (followed by the
+/// reason when a cloth ran away: SceneDiverged).
 /// `afterStep`, when given, is called after every accepted step (and after what acts then).
 SceneRunResult runScene(Scene& scene, const FrameObserver& frame,
                         const StepObserver& afterStep = {});

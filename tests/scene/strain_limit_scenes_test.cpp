@@ -112,6 +112,10 @@ TEST_P(ShippedClothScenes, NoSpringIsEverPastTheStretchLimit) {
     // The first second or so: the drop onto the ball, the ball's swing into the curtain, the
     // flag's first gusts. The test runs under the sanitizers too, ~5 times slower.
     overrides.duration = std::min(scene.settings.duration, large ? 0.5 : method.duration);
+#ifdef PHASE_SANITIZED
+    // Some 20 times slower there: cloth-fold at 1/480 s to its first folds (from 0.6-0.8 s).
+    if (fold && method.name != "baraff_witkin") overrides.duration = 1.0;
+#endif
     applyOverrides(scene.settings, overrides);
     const double maxStretch = scene.particles->strainLimiter().links().front().maxLength /
                                   scene.particles->strainLimiter().links().front().restLength -

@@ -4,11 +4,16 @@
 
 namespace phase {
 
-void Gravity::accumulate(const ParticleState& state, double, ForceAccumulator& forces) const {
+void Gravity::accumulate(const ParticleState& state, double t, ForceAccumulator& forces) const {
   parallelFor(state.size(), kParticleGrain, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i < end; ++i)
-      forces.add(i, state.mass(i) * g_);
+    accumulateRange(state, t, forces, begin, end);
   });
+}
+
+void Gravity::accumulateRange(const ParticleState& state, double, ForceAccumulator& forces,
+                              std::size_t begin, std::size_t end) const {
+  for (std::size_t i = begin; i < end; ++i)
+    forces.add(i, state.mass(i) * g_);
 }
 
 void Gravity::addJacobian(const ParticleState&, double, ForceJacobian&) const {}

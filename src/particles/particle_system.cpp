@@ -203,8 +203,34 @@ void ParticleSystem::evaluateDerivatives(std::span<const double> X, double t,
   requireSize(X.size(), state_.size(), "ParticleSystem::evaluateDerivatives (X)");
   requireSize(dXdt.size(), state_.size(), "ParticleSystem::evaluateDerivatives (dXdt)");
   const std::size_t n = particleCount();
-  // Stage 1: dx/dt = v, and clear the force accumulators (the acceleration slots).
-  parallelFor(n, kParticleGrain, [&](std::size_t begin, std::size_t end) {
+  const ParticleState state(X, mass_);
+  ForceAccumulator accumulator(dXdt);
+  // Each particle's force is 0 + F_1 + F_2 + ... in the order of forces_, then dv/dt = F / m.
+  // A per-particle force (Force::perParticle) adds to its own particle alone, so the runs of
+  // such forces at the start and at the end of forces_ are fused with the passes that clear
+  // the accumulators and that divide by the mass: each chunk of particles is read once while
+  // it is in cache, and every particle still adds the same terms in the same order, so the
+  // result is bit-identical to one pass per force, on any number of threads.
+  const std::size_t count = forces_.size();
+  std::size_t lead = 0;  // forces_[0, lead) are per particle
+  while (lead < count && forces_[lead]->perParticle())
+    ++lead;
+  std::size_t tail = count;  // and so are forces_[tail, count)
+  while (tail > lead && forces_[tail - 1]->perParticle())
+    --tail;
+  const auto grainOf = [&](std::size_t first, std::size_t last) {
+    std::size_t grain = kParticleGrain;
+    for (std::size_t k = first; k < last; ++k)
+      grain = std::min(grain, forces_[k]->rangeGrain());
+    return grain;
+  };
+  const auto addRange = [&](std::size_t first, std::size_t last, std::size_t begin,
+                            std::size_t end) {
+    for (std::size_t k = first; k < last; ++k)
+      forces_[k]->accumulateRange(state, t, accumulator, begin, end);
+  };
+  // dx/dt = v, and F = 0 plus the leading per-particle forces.
+  const auto start = [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
       const double* x = X.data() + kParticleStride * i;
       double* d = dXdt.data() + kParticleStride * i;
@@ -213,14 +239,12 @@ void ParticleSystem::evaluateDerivatives(std::span<const double> X, double t,
       d[2] = x[5];
       d[3] = d[4] = d[5] = 0;
     }
-  });
-  // Stage 2: every force adds its share for this X (each shares its own loops, threads.hpp).
-  const ParticleState state(X, mass_);
-  ForceAccumulator accumulator(dXdt);
-  for (const auto& force : forces_)
-    force->accumulate(state, t, accumulator);
-  // Stage 3: dv/dt = F / m; a pinned particle neither moves nor accelerates.
-  parallelFor(n, kParticleGrain, [&](std::size_t begin, std::size_t end) {
+    addRange(0, lead, begin, end);
+  };
+  // The trailing per-particle forces, then dv/dt = F / m; a pinned particle neither moves nor
+  // accelerates.
+  const auto finish = [&](std::size_t begin, std::size_t end) {
+    addRange(tail, count, begin, end);
     for (std::size_t i = begin; i < end; ++i) {
       double* d = dXdt.data() + kParticleStride * i;
       const double scale = pinned_[i] ? 0.0 : inverseMass_[i];
@@ -229,7 +253,31 @@ void ParticleSystem::evaluateDerivatives(std::span<const double> X, double t,
       d[4] *= scale;
       d[5] *= scale;
     }
-  });
+  };
+  if (lead == count) {  // every force is per particle: one pass
+    parallelFor(n, grainOf(0, count), [&](std::size_t begin, std::size_t end) {
+      start(begin, end);
+      finish(begin, end);
+    });
+    return;
+  }
+  parallelFor(n, grainOf(0, lead), start);
+  // The forces in between, each sharing its own loops (threads.hpp); a run of per-particle
+  // forces among them shares one pass.
+  for (std::size_t k = lead; k < tail;) {
+    if (!forces_[k]->perParticle()) {
+      forces_[k]->accumulate(state, t, accumulator);
+      ++k;
+      continue;
+    }
+    std::size_t last = k + 1;
+    while (last < tail && forces_[last]->perParticle())
+      ++last;
+    parallelFor(n, grainOf(k, last),
+                [&](std::size_t begin, std::size_t end) { addRange(k, last, begin, end); });
+    k = last;
+  }
+  parallelFor(n, grainOf(tail, count), finish);
 }
 
 Energy ParticleSystem::energy(std::span<const double> X) const {

@@ -14,7 +14,7 @@ void Springs::add(const Spring& spring) {
   }
   detail::checkSpringConstants(spring.stiffness, spring.damping, spring.restLength, "spring");
   springs_.push_back(spring);
-  incidenceValid_ = false;
+  chunksValid_ = false;
 }
 
 namespace {
@@ -30,25 +30,57 @@ Vec3 forceOf(const Spring& s, const ParticleState& state) {
 
 }  // namespace
 
-void Springs::buildIncidence(std::size_t particleCount) const {
-  // A counting sort of the spring ends by particle, stable in the spring index.
-  incidenceStart_.assign(particleCount + 1, 0);
-  for (const Spring& s : springs_) {
-    ++incidenceStart_[s.i + 1];
-    ++incidenceStart_[s.j + 1];
+void Springs::buildChunks(std::size_t particleCount) const {
+  const std::size_t n = springs_.size();
+  chunks_ = chunkCount(n, kGrain);
+  // The chunk that holds all of a particle's springs, or kShared.
+  constexpr std::uint32_t kNone = ~std::uint32_t{0}, kShared = kNone - 1;
+  std::vector<std::uint32_t> owner(particleCount, kNone);
+  for (std::size_t c = 0; c < chunks_; ++c) {
+    const auto [begin, end] = chunkRange(n, chunks_, c);
+    const auto chunk = static_cast<std::uint32_t>(c);
+    for (std::size_t k = begin; k < end; ++k) {
+      for (const std::uint32_t p : {springs_[k].i, springs_[k].j})
+        owner[p] = owner[p] == kNone || owner[p] == chunk ? chunk : kShared;
+    }
   }
-  for (std::size_t p = 0; p < particleCount; ++p)
-    incidenceStart_[p + 1] += incidenceStart_[p];
-  incidence_.resize(2 * springs_.size());
-  std::vector<std::uint32_t> next(incidenceStart_.begin(), incidenceStart_.end() - 1);
-  for (std::size_t k = 0; k < springs_.size(); ++k) {
-    const auto end = static_cast<std::uint32_t>(2 * k);
-    incidence_[next[springs_[k].i]++] = end;
-    incidence_[next[springs_[k].j]++] = end + 1;
+  // The ends at boundary particles, in spring order (so chunk by chunk).
+  deferredTip_.clear();
+  chunkDeferred_.assign(chunks_ + 1, 0);
+  for (std::size_t c = 0; c < chunks_; ++c) {
+    chunkDeferred_[c] = static_cast<std::uint32_t>(deferredTip_.size());
+    const auto [begin, end] = chunkRange(n, chunks_, c);
+    for (std::size_t k = begin; k < end; ++k) {
+      const auto tip = static_cast<std::uint32_t>(2 * k);
+      if (owner[springs_[k].i] == kShared) deferredTip_.push_back(tip);
+      if (owner[springs_[k].j] == kShared) deferredTip_.push_back(tip + 1);
+    }
   }
-  springForce_.resize(3 * springs_.size());
-  incidenceParticles_ = particleCount;
-  incidenceValid_ = true;
+  chunkDeferred_[chunks_] = static_cast<std::uint32_t>(deferredTip_.size());
+  deferredForce_.assign(3 * deferredTip_.size(), 0.0);
+  // Per boundary particle, its deferred ends in spring order: a counting sort, stable.
+  boundary_.clear();
+  for (std::size_t p = 0; p < particleCount; ++p) {
+    if (owner[p] == kShared) {
+      owner[p] = static_cast<std::uint32_t>(boundary_.size());  // now its boundary index
+      boundary_.push_back(static_cast<std::uint32_t>(p));
+    }
+  }
+  const auto particleOf = [&](std::uint32_t tip) {
+    const Spring& s = springs_[tip >> 1];
+    return tip & 1 ? s.j : s.i;
+  };
+  boundaryStart_.assign(boundary_.size() + 1, 0);
+  for (const std::uint32_t tip : deferredTip_)
+    ++boundaryStart_[owner[particleOf(tip)] + 1];
+  for (std::size_t b = 0; b < boundary_.size(); ++b)
+    boundaryStart_[b + 1] += boundaryStart_[b];
+  boundaryEnd_.resize(deferredTip_.size());
+  std::vector<std::uint32_t> next(boundaryStart_.begin(), boundaryStart_.end() - 1);
+  for (std::size_t q = 0; q < deferredTip_.size(); ++q)
+    boundaryEnd_[next[owner[particleOf(deferredTip_[q])]]++] = static_cast<std::uint32_t>(q);
+  chunkParticles_ = particleCount;
+  chunksValid_ = true;
 }
 
 void Springs::accumulate(const ParticleState& state, double, ForceAccumulator& forces) const {
@@ -61,25 +93,43 @@ void Springs::accumulate(const ParticleState& state, double, ForceAccumulator& f
     }
     return;
   }
-  // Race-free on several threads and bit-identical to the loop above: each particle adds the
-  // forces of its springs in the order of the springs, as the loop above does.
-  if (!incidenceValid_ || incidenceParticles_ != state.size()) buildIncidence(state.size());
-  double* force = springForce_.data();
-  parallelFor(springs_.size(), kGrain, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t k = begin; k < end; ++k)
-      Eigen::Map<Vec3>(force + 3 * k) = forceOf(springs_[k], state);
-  });
-  parallelFor(state.size(), kGrain, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t p = begin; p < end; ++p) {
-      for (std::uint32_t e = incidenceStart_[p]; e < incidenceStart_[p + 1]; ++e) {
-        const std::uint32_t tip = incidence_[e];
-        const Eigen::Map<const Vec3> f(force + 3 * (tip >> 1));
-        if (tip & 1) {
-          forces.add(p, -f);
+  // Race-free on several threads and bit-identical to the loop above: a particle owned by a
+  // chunk gets its springs' forces from that chunk alone, in spring order; a boundary particle
+  // gets all of its ends from the buffer, in spring order, after the chunks. Each particle
+  // therefore adds the same terms in the same order as the loop above.
+  if (!chunksValid_ || chunkParticles_ != state.size()) buildChunks(state.size());
+  double* buffer = deferredForce_.data();
+  parallelFor(chunks_, 1, [&](std::size_t firstChunk, std::size_t lastChunk) {
+    for (std::size_t c = firstChunk; c < lastChunk; ++c) {
+      const auto [begin, end] = chunkRange(springs_.size(), chunks_, c);
+      const std::uint32_t* tip = deferredTip_.data() + chunkDeferred_[c];
+      const std::uint32_t* tipEnd = deferredTip_.data() + chunkDeferred_[c + 1];
+      double* out = buffer + 3 * std::size_t{chunkDeferred_[c]};
+      for (std::size_t k = begin; k < end; ++k) {
+        const Spring& s = springs_[k];
+        const Vec3 f = forceOf(s, state);
+        const auto first = static_cast<std::uint32_t>(2 * k);
+        if (tip != tipEnd && *tip == first) {
+          Eigen::Map<Vec3>{out} = f;
+          out += 3;
+          ++tip;
         } else {
-          forces.add(p, f);
+          forces.add(s.i, f);
+        }
+        if (tip != tipEnd && *tip == first + 1) {
+          Eigen::Map<Vec3>{out} = -f;
+          out += 3;
+          ++tip;
+        } else {
+          forces.add(s.j, -f);
         }
       }
+    }
+  });
+  parallelFor(boundary_.size(), kGrain, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t b = begin; b < end; ++b) {
+      for (std::uint32_t e = boundaryStart_[b]; e < boundaryStart_[b + 1]; ++e)
+        forces.add(boundary_[b], Eigen::Map<const Vec3>(buffer + 3 * std::size_t{boundaryEnd_[e]}));
     }
   });
 }
@@ -129,7 +179,7 @@ void Springs::particlesRemoved(std::span<const std::size_t> newIndex) {
     s.i = static_cast<std::uint32_t>(newIndex[s.i]);
     s.j = static_cast<std::uint32_t>(newIndex[s.j]);
   }
-  incidenceValid_ = false;
+  chunksValid_ = false;
 }
 
 }  // namespace phase

@@ -12,11 +12,15 @@ Turbulence::Turbulence(CurlNoise field, double coefficient)
 }
 
 void Turbulence::accumulate(const ParticleState& state, double t, ForceAccumulator& forces) const {
-  // Curl noise costs far more per particle than the other forces: a smaller grain.
-  parallelFor(state.size(), kParticleGrain / 8, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i < end; ++i)
-      forces.add(i, c_ * field_.velocity(state.position(i), t));
+  parallelFor(state.size(), rangeGrain(), [&](std::size_t begin, std::size_t end) {
+    accumulateRange(state, t, forces, begin, end);
   });
+}
+
+void Turbulence::accumulateRange(const ParticleState& state, double t, ForceAccumulator& forces,
+                                 std::size_t begin, std::size_t end) const {
+  for (std::size_t i = begin; i < end; ++i)
+    forces.add(i, c_ * field_.velocity(state.position(i), t));
 }
 
 void Turbulence::addJacobian(const ParticleState& state, double t, ForceJacobian& jacobian) const {

@@ -15,11 +15,16 @@ ViscousDrag::ViscousDrag(double coefficient) : kd_(coefficient) {
   }
 }
 
-void ViscousDrag::accumulate(const ParticleState& state, double, ForceAccumulator& forces) const {
+void ViscousDrag::accumulate(const ParticleState& state, double t, ForceAccumulator& forces) const {
   parallelFor(state.size(), kParticleGrain, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i < end; ++i)
-      forces.add(i, -kd_ * state.velocity(i));
+    accumulateRange(state, t, forces, begin, end);
   });
+}
+
+void ViscousDrag::accumulateRange(const ParticleState& state, double, ForceAccumulator& forces,
+                                  std::size_t begin, std::size_t end) const {
+  for (std::size_t i = begin; i < end; ++i)
+    forces.add(i, -kd_ * state.velocity(i));
 }
 
 void ViscousDrag::addJacobian(const ParticleState& state, double, ForceJacobian& jacobian) const {

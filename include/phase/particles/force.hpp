@@ -23,6 +23,29 @@ class Force {
   /// Adds this force's contribution for state X (any state, not only the current one).
   virtual void accumulate(const ParticleState& state, double t, ForceAccumulator& forces) const = 0;
 
+  /// True when the force is per particle: its share on particle i depends on particle i's
+  /// own position, velocity and mass (and t) alone, and it adds to particle i alone. The
+  /// system then calls accumulateRange on chunks of particles inside its own per-particle
+  /// passes, while the chunk is in cache, instead of accumulate: one pass over memory for all
+  /// such forces instead of one each. The sum on each particle keeps the order of forces_.
+  virtual bool perParticle() const { return false; }
+
+  /// For a per-particle force: adds its share to particles [begin, end) only, on the calling
+  /// thread (the system shares the chunks). Never called unless perParticle() is true. Must
+  /// not throw.
+  virtual void accumulateRange(const ParticleState& state, double t, ForceAccumulator& forces,
+                               std::size_t begin, std::size_t end) const {
+    (void)state;
+    (void)t;
+    (void)forces;
+    (void)begin;
+    (void)end;
+  }
+
+  /// For a per-particle force: the fewest particles per chunk worth a thread of their own
+  /// (smaller for a costly force). The system's fused pass uses the smallest of its forces'.
+  virtual std::size_t rangeGrain() const { return kParticleGrain; }
+
   /// Potential energy stored in this force at state X, in joules; 0 for dissipative forces.
   virtual double potentialEnergy(const ParticleState& state) const {
     (void)state;

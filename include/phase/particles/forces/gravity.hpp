@@ -10,6 +10,10 @@ class Gravity final : public Force {
   explicit Gravity(const Vec3& g = Vec3(0, -9.81, 0), std::string_view label = "gravity")
       : g_(g), label_(label) {}
   void accumulate(const ParticleState& state, double t, ForceAccumulator& forces) const override;
+  /// Adds to each particle from its own state alone.
+  bool perParticle() const override { return true; }
+  void accumulateRange(const ParticleState& state, double t, ForceAccumulator& forces,
+                       std::size_t begin, std::size_t end) const override;
   /// -m g . x, zero at the origin.
   double potentialEnergy(const ParticleState& state) const override;
   std::string_view name() const override { return label_; }

@@ -36,17 +36,23 @@ class Springs final : public Force {
   const std::vector<Spring>& springs() const { return springs_; }
 
  private:
-  void buildIncidence(std::size_t particleCount) const;
+  void buildChunks(std::size_t particleCount) const;
 
   std::vector<Spring> springs_;
-  // For several threads (springs.cpp): each spring's force, then each particle gathers those of
-  // its springs in spring order, which is the serial loop's order of additions. Rebuilt when
-  // the springs or the particle count change; scratch, so evaluation stays const.
-  mutable std::vector<double> springForce_;            // 3 per spring
-  mutable std::vector<std::uint32_t> incidenceStart_;  // per particle, and one past the last
-  mutable std::vector<std::uint32_t> incidence_;       // 2 s + (1 if the particle is s's j end)
-  mutable std::size_t incidenceParticles_ = 0;
-  mutable bool incidenceValid_ = false;
+  // For several threads (springs.cpp): the springs are cut into fixed chunks. A chunk adds its
+  // springs' forces straight to the particles whose springs all lie in it (in spring order, as
+  // the serial loop does); the ends at the other particles, the boundary, go to a buffer that
+  // is added afterwards per boundary particle in spring order. Rebuilt when the springs or the
+  // particle count change; scratch, so evaluation stays const.
+  mutable std::size_t chunks_ = 0;                    // chunkCount(springs, grain)
+  mutable std::vector<std::uint32_t> deferredTip_;    // 2 s + (1 for s's j end), increasing
+  mutable std::vector<std::uint32_t> chunkDeferred_;  // chunk c's are [c], [c + 1]) of those
+  mutable std::vector<double> deferredForce_;         // 3 per deferred end, in that order
+  mutable std::vector<std::uint32_t> boundary_;       // the boundary particles, increasing
+  mutable std::vector<std::uint32_t> boundaryStart_;  // per boundary particle, and one past
+  mutable std::vector<std::uint32_t> boundaryEnd_;    // its deferred ends, in spring order
+  mutable std::size_t chunkParticles_ = 0;
+  mutable bool chunksValid_ = false;
 };
 
 }  // namespace phase

@@ -11,6 +11,12 @@ class Turbulence final : public Force {
  public:
   Turbulence(CurlNoise field, double coefficient);
   void accumulate(const ParticleState& state, double t, ForceAccumulator& forces) const override;
+  /// Adds to each particle from its own state alone.
+  bool perParticle() const override { return true; }
+  void accumulateRange(const ParticleState& state, double t, ForceAccumulator& forces,
+                       std::size_t begin, std::size_t end) const override;
+  /// Curl noise costs far more per particle than the other forces: a smaller grain.
+  std::size_t rangeGrain() const override { return kParticleGrain / 8; }
   std::string_view name() const override { return "turbulence"; }
   /// In exact mode dF_i/dx_i = c du/dx; in definite mode nothing (du/dx is neither symmetric
   /// nor definite: its trace is zero), so baraff_witkin treats the swirl explicitly.

@@ -8,6 +8,10 @@ class ViscousDrag final : public Force {
  public:
   explicit ViscousDrag(double coefficient);
   void accumulate(const ParticleState& state, double t, ForceAccumulator& forces) const override;
+  /// Adds to each particle from its own state alone.
+  bool perParticle() const override { return true; }
+  void accumulateRange(const ParticleState& state, double t, ForceAccumulator& forces,
+                       std::size_t begin, std::size_t end) const override;
   std::string_view name() const override { return "drag"; }
   /// dF_i/dv_i = -k_d I.
   bool hasJacobian() const override { return true; }

@@ -12,8 +12,9 @@ void Gravity::accumulate(const ParticleState& state, double t, ForceAccumulator&
 
 void Gravity::accumulateRange(const ParticleState& state, double, ForceAccumulator& forces,
                               std::size_t begin, std::size_t end) const {
+  const Vec3 g = g_;  // a local: the stores into forces cannot change it, so it stays in registers
   for (std::size_t i = begin; i < end; ++i)
-    forces.add(i, state.mass(i) * g_);
+    forces.add(i, state.mass(i) * g);
 }
 
 void Gravity::addJacobian(const ParticleState&, double, ForceJacobian&) const {}

@@ -22,7 +22,9 @@ namespace {
 // Springs (and particles) per chunk: below twice this the serial loop runs.
 constexpr std::size_t kGrain = 2048;
 
-Vec3 forceOf(const Spring& s, const ParticleState& state) {
+// Inlined into both loops below (GCC kept it out of line: a call and a Vec3 through memory
+// for every spring).
+[[gnu::always_inline]] inline Vec3 forceOf(const Spring& s, const ParticleState& state) {
   return detail::springForce(state.position(s.i) - state.position(s.j),
                              state.velocity(s.i) - state.velocity(s.j), s.stiffness, s.damping,
                              s.restLength);

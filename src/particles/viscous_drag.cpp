@@ -23,8 +23,9 @@ void ViscousDrag::accumulate(const ParticleState& state, double t, ForceAccumula
 
 void ViscousDrag::accumulateRange(const ParticleState& state, double, ForceAccumulator& forces,
                                   std::size_t begin, std::size_t end) const {
+  const double kd = kd_;  // a local: the stores into forces cannot change it
   for (std::size_t i = begin; i < end; ++i)
-    forces.add(i, -kd_ * state.velocity(i));
+    forces.add(i, -kd * state.velocity(i));
 }
 
 void ViscousDrag::addJacobian(const ParticleState& state, double, ForceJacobian& jacobian) const {

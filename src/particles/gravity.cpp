@@ -4,11 +4,17 @@
 
 namespace phase {
 
-void Gravity::accumulate(const ParticleState& state, double, ForceAccumulator& forces) const {
+void Gravity::accumulate(const ParticleState& state, double t, ForceAccumulator& forces) const {
   parallelFor(state.size(), kParticleGrain, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i < end; ++i)
-      forces.add(i, state.mass(i) * g_);
+    accumulateRange(state, t, forces, begin, end);
   });
+}
+
+void Gravity::accumulateRange(const ParticleState& state, double, ForceAccumulator& forces,
+                              std::size_t begin, std::size_t end) const {
+  const Vec3 g = g_;  // a local: the stores into forces cannot change it, so it stays in registers
+  for (std::size_t i = begin; i < end; ++i)
+    forces.add(i, state.mass(i) * g);
 }
 
 void Gravity::addJacobian(const ParticleState&, double, ForceJacobian&) const {}

@@ -12,21 +12,12 @@
 #include "phase/ode/algebra.hpp"
 #include "phase/ode/block_sparse_matrix.hpp"
 #include "phase/ode/threads.hpp"
+#include "support/thread_count.hpp"
 
 namespace phase {
 namespace {
 
-/// Sets the thread count for one scope and puts the old one back.
-class ThreadCount {
- public:
-  explicit ThreadCount(int n) : saved_(threads()) { setThreads(n); }
-  ~ThreadCount() { setThreads(saved_); }
-  ThreadCount(const ThreadCount&) = delete;
-  ThreadCount& operator=(const ThreadCount&) = delete;
-
- private:
-  int saved_;
-};
+using test::ThreadCount;
 
 // Values whose sums depend on the order of addition (many magnitudes).
 std::vector<double> awkwardValues(std::size_t n, double seed) {

@@ -18,20 +18,12 @@
 #include "phase/particles/forces/turbulence.hpp"
 #include "phase/particles/forces/viscous_drag.hpp"
 #include "phase/particles/particle_system.hpp"
+#include "support/thread_count.hpp"
 
 namespace phase {
 namespace {
 
-class ThreadCount {
- public:
-  explicit ThreadCount(int n) : saved_(threads()) { setThreads(n); }
-  ~ThreadCount() { setThreads(saved_); }
-  ThreadCount(const ThreadCount&) = delete;
-  ThreadCount& operator=(const ThreadCount&) = delete;
-
- private:
-  int saved_;
-};
+using test::ThreadCount;
 
 constexpr std::size_t kParticles = 9000;  // several chunks of every per-particle loop
 

@@ -13,20 +13,12 @@
 
 #include "phase/ode/threads.hpp"
 #include "phase/particles/forces/springs.hpp"
+#include "support/thread_count.hpp"
 
 namespace phase {
 namespace {
 
-class ThreadCount {
- public:
-  explicit ThreadCount(int n) : saved_(threads()) { setThreads(n); }
-  ~ThreadCount() { setThreads(saved_); }
-  ThreadCount(const ThreadCount&) = delete;
-  ThreadCount& operator=(const ThreadCount&) = delete;
-
- private:
-  int saved_;
-};
+using test::ThreadCount;
 
 // A state of n particles with uneven positions and velocities, so that every spring is
 // stretched or squeezed and moving, and the sums round differently in different orders.

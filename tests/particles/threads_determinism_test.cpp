@@ -14,20 +14,12 @@
 #include "phase/particles/forces/viscous_drag.hpp"
 #include "phase/particles/particle_system.hpp"
 #include "phase/particles/systems/cloth.hpp"
+#include "support/thread_count.hpp"
 
 namespace phase {
 namespace {
 
-class ThreadCount {
- public:
-  explicit ThreadCount(int n) : saved_(threads()) { setThreads(n); }
-  ~ThreadCount() { setThreads(saved_); }
-  ThreadCount(const ThreadCount&) = delete;
-  ThreadCount& operator=(const ThreadCount&) = delete;
-
- private:
-  int saved_;
-};
+using test::ThreadCount;
 
 // 76 x 76: 5776 particles, about 23000 springs and 17328 degrees of freedom: several chunks
 // of the particle loops, the springs, the CG products and (just) the vector operations.

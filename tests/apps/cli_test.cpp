@@ -2,10 +2,10 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 
 namespace {
@@ -166,12 +166,19 @@ TEST_F(Cli, RunPrintsSelfCollisionFiguresForASelfCollidingCloth) {
       run(std::string("run ") + PHASE_SOURCE_DIR +
           "/scenes/cloth-fold.toml --duration 1 --fps 10 -q --out " + (dir_ / "fold").string());
   ASSERT_EQ(fold.code, 0) << fold.err;
-  std::smatch m;
-  const std::regex line(
-      "\n  self-collision: ([0-9]+) impulses, ([0-9]+) steps with impact zones, ([0-9]+) rounds "
-      "of strain limit after it, ([0-9]+) steps left past the limit by it\n");
-  ASSERT_TRUE(std::regex_search(fold.out, m, line)) << fold.out;
-  EXPECT_GT(std::stoull(m[1]), 0u) << fold.out;  // the cloth reaches itself within 1 s
+  // Parsed with sscanf: GCC 12's <regex> trips -Wmaybe-uninitialized under AddressSanitizer.
+  const std::size_t at = fold.out.find("\n  self-collision: ");
+  ASSERT_NE(at, std::string::npos) << fold.out;
+  unsigned long long impulses = 0, zones = 0, rounds = 0, past = 0;
+  int consumed = 0;
+  ASSERT_EQ(std::sscanf(fold.out.c_str() + at,
+                        "\n  self-collision: %llu impulses, %llu steps with impact zones, %llu "
+                        "rounds of strain limit after it, %llu steps left past the limit by it%n",
+                        &impulses, &zones, &rounds, &past, &consumed),
+            4)
+      << fold.out;
+  EXPECT_EQ(fold.out[at + static_cast<std::size_t>(consumed)], '\n') << fold.out;
+  EXPECT_GT(impulses, 0u) << fold.out;  // the cloth reaches itself within 1 s
   const Outcome flat = run(std::string("run ") + PHASE_SOURCE_DIR +
                            "/scenes/cloth-on-sphere.toml --duration 0.1 --fps 10 -q --out " +
                            (dir_ / "flat").string());

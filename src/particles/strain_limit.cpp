@@ -79,6 +79,17 @@ void StrainLimiter::setTolerance(double relative) {
   tolerance_ = relative;
 }
 
+bool StrainLimiter::withinLimit(std::span<const double> state) const {
+  for (const Link& link : links_) {
+    const double* xi = state.data() + kParticleStride * link.i;
+    const double* xj = state.data() + kParticleStride * link.j;
+    const double dx = xi[0] - xj[0], dy = xi[1] - xj[1], dz = xi[2] - xj[2];
+    const double allowed = link.maxLength + tolerance_ * link.restLength;
+    if (dx * dx + dy * dy + dz * dz > allowed * allowed) return false;
+  }
+  return true;
+}
+
 StrainLimitStats StrainLimiter::apply(std::span<double> state, std::span<const double> mass,
                                       std::span<const double> inverseMass,
                                       std::span<const std::uint8_t> pinned) {

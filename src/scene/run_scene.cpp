@@ -17,22 +17,6 @@ namespace {
 // where the two keep undoing each other from costing more than a few limiter calls.
 constexpr int kStrainCollisionRounds = 4;
 
-// Whether no limited link is longer than its limit by more than the limiter's tolerance (the
-// limiter's own convergence test, without correcting anything).
-bool withinStrainLimit(const ParticleSystem& particles) {
-  const StrainLimiter& limiter = particles.strainLimiter();
-  const std::span<const double> X = particles.state();
-  const double tolerance = limiter.tolerance();
-  for (const StrainLimiter::Link& link : limiter.links()) {
-    const double* xi = X.data() + kParticleStride * link.i;
-    const double* xj = X.data() + kParticleStride * link.j;
-    const double dx = xi[0] - xj[0], dy = xi[1] - xj[1], dz = xi[2] - xj[2];
-    const double allowed = link.maxLength + tolerance * link.restLength;
-    if (dx * dx + dy * dy + dz * dz > allowed * allowed) return false;
-  }
-  return true;
-}
-
 // Throws SceneDiverged when a strain-limited link's ends move relative to each other by more
 // than kRunawayLinkLengths rest lengths in a step of length h (see run_scene.hpp).
 void checkNotRunaway(const ParticleSystem& particles, double h, double t) {
@@ -77,12 +61,12 @@ void resolveSelfCollisionsWithinStrainLimit(ParticleSystem& particles, double h,
   addSelfCollision(acted, particles.resolveSelfCollisions(h));
   if (particles.strainLimiter().empty()) return;
   for (int round = 0; round < kStrainCollisionRounds; ++round) {
-    if (withinStrainLimit(particles)) return;
+    if (particles.strainLimiter().withinLimit(particles.state())) return;
     ++acted.strainCollisionRounds;
     addStrain(acted, particles.limitStrain());
     addSelfCollision(acted, particles.resolveSelfCollisionsOfCorrection(h));
   }
-  if (!withinStrainLimit(particles)) ++acted.stepsPastStrainLimit;
+  if (!particles.strainLimiter().withinLimit(particles.state())) ++acted.stepsPastStrainLimit;
 }
 
 }  // namespace

@@ -69,7 +69,10 @@ class StrainLimiter {
   /// Converged when no link is longer than its limit by more than this fraction of its rest
   /// length (> 0); 1e-3 unless set.
   void setTolerance(double relative);
-  double tolerance() const { return tolerance_; }
+
+  /// Whether `state` (6 doubles per particle) already meets apply()'s convergence test: no link
+  /// longer than its limit by more than the tolerance. Corrects nothing.
+  bool withinLimit(std::span<const double> state) const;
 
   /// Corrects `state` (6 doubles per particle) in place. `mass` and `inverseMass` are m and 1/m
   /// per particle, `pinned` non-zero for particles that never move (they count as infinite

@@ -47,6 +47,7 @@
 #include "phase/particles/forces/springs.hpp"
 #include "phase/particles/forces/turbulence.hpp"
 #include "phase/particles/forces/viscous_drag.hpp"
+#include "phase/particles/pair_jacobian.hpp"
 #include "phase/particles/particle_state.hpp"
 #include "phase/particles/particle_system.hpp"
 #include "phase/particles/physical_system.hpp"

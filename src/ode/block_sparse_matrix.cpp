@@ -1,6 +1,7 @@
 #include "phase/ode/block_sparse_matrix.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <stdexcept>
 
 #include "double2.hpp"
@@ -17,6 +18,8 @@ void BlockSparseMatrix::build(const Eigen::SparseMatrix<double>& pattern, std::s
     throw std::logic_error("BlockSparseMatrix: upper storage needs blocks of width <= 16");
   if (n / w > std::numeric_limits<std::uint32_t>::max())
     throw std::logic_error("BlockSparseMatrix: too many blocks");
+  static std::atomic<std::uint64_t> lastStructure{0};
+  structureId_ = ++lastStructure;
   w_ = w;
   storage_ = storage;
   const bool upper = storage == BlockStorage::upper;

@@ -57,9 +57,12 @@ ExplicitRungeKutta::ExplicitRungeKutta(const ButcherTableau& tableau) : tableau_
 void ExplicitRungeKutta::resize(std::size_t n) {
   if (n == n_) return;
   n_ = n;
+  // resize, not assign: a smoke plume changes the dimension at every step, and zeroing every
+  // work vector each time was a serial pass over the state. The vectors are scratch, written
+  // before they are read (the flags below say so), except zero_, whose new entries are zero.
   for (auto* v : {&x_, &y_, &zero_, &x0_, &fsal_, &xEnd_})
-    v->assign(n, 0.0);
-  if (!tableau_.bEmbedded2.empty()) error2_.assign(n, 0.0);
+    v->resize(n);
+  if (!tableau_.bEmbedded2.empty()) error2_.resize(n);
   k_.resize(n * static_cast<std::size_t>(tableau_.totalStages()));
   reset();
 }

@@ -15,6 +15,7 @@ void Springs::add(const Spring& spring) {
   detail::checkSpringConstants(spring.stiffness, spring.damping, spring.restLength, "spring");
   springs_.push_back(spring);
   chunksValid_ = false;
+  scatter_.reset();
 }
 
 namespace {
@@ -138,6 +139,31 @@ void Springs::accumulate(const ParticleState& state, double, ForceAccumulator& f
 
 void Springs::addJacobian(const ParticleState& state, double, ForceJacobian& jacobian) const {
   const bool definite = jacobian.mode() == ForceJacobianMode::definite;
+  if (const BlockSparseMatrix* structure = jacobian.blockStructure(); structure != nullptr) {
+    if (!scatter_.matches(*structure, springs_.size())) {
+      std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+      addJacobianCouplings(pairs);
+      scatter_.build(pairs, *structure);
+    }
+    parallelFor(springs_.size(), kGrain, [&](std::size_t begin, std::size_t end) {
+      Mat3 dFdl, dFdw;
+      for (std::size_t k = begin; k < end; ++k) {
+        const Spring& s = springs_[scatter_.pairOfSlot(k)];
+        detail::springJacobian(state.position(s.i) - state.position(s.j),
+                               state.velocity(s.i) - state.velocity(s.j), s.stiffness, s.damping,
+                               s.restLength, definite, dFdl, dFdw);
+        double* out = scatter_.slot(k);  // row-major (Mat3 is column-major)
+        for (Eigen::Index r = 0; r < 3; ++r) {
+          for (Eigen::Index c = 0; c < 3; ++c) {
+            out[3 * r + c] = dFdl(r, c);
+            out[9 + 3 * r + c] = dFdw(r, c);
+          }
+        }
+      }
+    });
+    jacobian.addPairs(scatter_);
+    return;
+  }
   Mat3 dFdl, dFdw;
   for (const Spring& s : springs_) {
     detail::springJacobian(state.position(s.i) - state.position(s.j),
@@ -182,6 +208,7 @@ void Springs::particlesRemoved(std::span<const std::size_t> newIndex) {
     s.j = static_cast<std::uint32_t>(newIndex[s.j]);
   }
   chunksValid_ = false;
+  scatter_.reset();
 }
 
 }  // namespace phase

@@ -42,6 +42,10 @@ class BlockSparseMatrix {
   std::size_t storedBlocks() const { return column_.size(); }
   /// Same block structure (and width) as `other`.
   bool sameStructure(const BlockSparseMatrix& other) const;
+  /// Names this structure: a fresh number at each build() (0 before the first), kept by
+  /// copies. Code that caches where things go in the matrix checks it instead of comparing
+  /// every index.
+  std::uint64_t structureId() const { return structureId_; }
 
   /// The index of stored block (i, j) (block row i, block column j), or npos (always npos
   /// below the diagonal of an upper matrix).
@@ -92,6 +96,7 @@ class BlockSparseMatrix {
   std::vector<std::size_t> transposeBlock_;
   std::vector<std::uint32_t> transposeRow_;
   Eigen::Index patternNonZeros_ = 0;
+  std::uint64_t structureId_ = 0;
   std::vector<double> values_;
 };
 

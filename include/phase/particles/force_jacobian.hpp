@@ -13,6 +13,7 @@
 
 #include "phase/ode/block_sparse_matrix.hpp"
 #include "phase/ode/second_order_system.hpp"
+#include "phase/particles/pair_jacobian.hpp"
 
 namespace phase {
 
@@ -44,6 +45,13 @@ class ForceJacobian {
   /// both to blocks (i, i) and (j, j) and subtracts them from (i, j) and (j, i): the four
   /// add() calls in one, with one structure search.
   void addPair(std::size_t i, std::size_t j, const Mat3& position, const Mat3& velocity);
+
+  /// For a force of many pairs: the block matrices' structure, or null when the matrices are
+  /// compressed ones (addPair is the way then).
+  const BlockSparseMatrix* blockStructure() const { return blockDFdx_; }
+  /// Adds the pairs' blocks that `scatter` holds (built for blockStructure()), as addPair
+  /// would pair by pair, bit for bit; shared among threads (pair_jacobian.hpp).
+  void addPairs(const PairJacobianScatter& scatter) { scatter.addTo(*blockDFdx_, *blockDFdv_); }
 
  private:
   void add(std::size_t i, std::size_t j, const Mat3* position, const Mat3* velocity);

@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "phase/particles/force.hpp"
+#include "phase/particles/pair_jacobian.hpp"
 
 namespace phase {
 
@@ -53,6 +54,8 @@ class Springs final : public Force {
   mutable std::vector<std::uint32_t> boundaryEnd_;    // its deferred ends, in spring order
   mutable std::size_t chunkParticles_ = 0;
   mutable bool chunksValid_ = false;
+  // Into block matrices (the Baraff–Witkin step) the Jacobian is gathered, not scattered.
+  mutable PairJacobianScatter scatter_;
 };
 
 }  // namespace phase

@@ -72,6 +72,9 @@ phase_public_headers(phase umbrella phase.hpp)
 include(CMakePackageConfigHelpers)
 install(TARGETS phase_ode phase_particles phase_scene phase EXPORT phaseTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+if(PHASE_HAVE_MPI)  # phase::mpi too, and phaseConfig.cmake then finds MPI for it
+  install(TARGETS phase_mpi EXPORT phaseTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+endif()
 install(DIRECTORY include/phase DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT phaseTargets NAMESPACE phase:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/phase)
 configure_package_config_file(cmake/phaseConfig.cmake.in

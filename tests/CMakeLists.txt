@@ -66,18 +66,13 @@ add_test(NAME ode_cannot_include_particles
 set_tests_properties(ode_cannot_include_particles PROPERTIES
   PASS_REGULAR_EXPRESSION "phase/particles/particle_system.hpp: No such file")
 
-# Installs the library into a scratch prefix and builds an outside project against it with
-# find_package(phase CONFIG REQUIRED).
-# A sanitized library needs the sanitizer runtime in the consumer too.
+# The install consumer (below, after the MPI settings): a sanitized library needs the
+# sanitizer runtime in the consumer too.
 set(CONSUMER_FLAGS "")
 if(PHASE_SANITIZE)
   set(CONSUMER_FLAGS "-fsanitize=address,undefined")
 endif()
-add_test(NAME install_consumer
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check.sh ${PROJECT_BINARY_DIR}
-                 ${CMAKE_CURRENT_SOURCE_DIR}/consumer ${CMAKE_CURRENT_BINARY_DIR}/consumer-work
-                 "${CONSUMER_FLAGS}")
-set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
+
 
 # `phase run --format obj --format vtk` read back with the tools a user has: VTK's own reader
 # and meshio (Debian: python3-vtk9, python3-meshio, python3-numpy), by readback/check_export.py.
@@ -169,6 +164,20 @@ if(PHASE_HAVE_MPI)
   add_test(NAME mpi_library COMMAND ${PHASE_MPIRUN} $<TARGET_FILE:phase_mpi_tests>)
   set_tests_properties(mpi_library PROPERTIES TIMEOUT 120 ENVIRONMENT "${PHASE_MPI_ENV}")
 endif()
+# Installs the library into a scratch prefix and builds an outside project against it with
+# find_package(phase CONFIG REQUIRED); where MPI was found, phase::mpi's consumer runs under
+# mpirun.
+set(consumer_mpirun "")
+set(consumer_env "")
+if(PHASE_HAVE_MPI)
+  set(consumer_mpirun ${PHASE_MPIRUN})
+  set(consumer_env "${PHASE_MPI_ENV}")
+endif()
+add_test(NAME install_consumer
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check.sh ${PROJECT_BINARY_DIR}
+                 ${CMAKE_CURRENT_SOURCE_DIR}/consumer ${CMAKE_CURRENT_BINARY_DIR}/consumer-work
+                 "${CONSUMER_FLAGS}" ${consumer_mpirun})
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 300 ENVIRONMENT "${consumer_env}")
 if(PHASE_HAVE_MPI AND PHASE_BUILD_APPS AND readback_python)
   add_test(NAME mpi_phase_run
            COMMAND ${readback_python} ${CMAKE_CURRENT_SOURCE_DIR}/mpi/check_distributed_run.py

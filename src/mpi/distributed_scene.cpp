@@ -87,7 +87,7 @@ DistributedScene::DistributedScene(Scene& scene, std::unique_ptr<Scene> mirror)
       size_(worldSize()) {
   slabs_ = SlabPartition::of(scene, size_);
   actsBetweenSteps_ = scene.actsBetweenSteps();
-  strainLimited_ = !local_.strainLimiter().empty();
+  clothActs_ = !local_.strainLimiter().empty() || !local_.selfCollision().empty();
   initialCount_ = local_.particleCount();
   nextId_ = initialCount_;
 
@@ -273,24 +273,34 @@ void DistributedScene::gather(std::span<const double> owned, std::vector<double>
                 out.begin() + static_cast<std::ptrdiff_t>(6 * k));
 }
 
-void DistributedScene::strainLimit(SceneRunStats& stats) {
+void DistributedScene::actOnWholeCloth(SceneRunStats& stats, double t0, double t1) {
   std::vector<double> mine(dimension());
   getState(mine);
   gather(mine, globalState_);
+  std::string runaway;  // rank 0's reason when the cloth ran away
   if (rank_ == 0) {
     ParticleSystem& whole = *mirror_->particles;
     if (whole.dimension() != globalState_.size())
-      throw std::logic_error("strain limit: the mirror of the scene lost count of particles");
+      throw std::logic_error("cloth: the mirror of the scene lost count of particles");
     whole.setState(globalState_);
-    const StrainLimitStats limited = whole.limitStrain();
-    stats.strainCorrections = limited.corrections;
-    stats.strainSweeps = limited.sweeps;
-    stats.strainUnconverged = limited.unconverged;
+    try {  // as on one process, on the whole cloth
+      actOnCloth(whole, t0, t1, stats);
+    } catch (const SceneDiverged& e) {
+      runaway = e.what();
+    }
     // Back in the order gathered, for the scatter.
     const auto s = whole.state();
     for (std::size_t k = 0; k < order_.size(); ++k)
       std::copy_n(s.begin() + static_cast<std::ptrdiff_t>(6 * k), 6,
                   gathered_.begin() + static_cast<std::ptrdiff_t>(6 * order_[k]));
+  }
+  // Every rank ends the run alike (SceneDiverged) when the cloth ran away.
+  int reasonLength = static_cast<int>(runaway.size());
+  MPI_Bcast(&reasonLength, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  if (reasonLength > 0) {
+    runaway.resize(static_cast<std::size_t>(reasonLength));
+    MPI_Bcast(runaway.data(), reasonLength, MPI_CHAR, 0, MPI_COMM_WORLD);
+    throw SceneDiverged(t1, runaway);
   }
   std::vector<int> counts6(size_), displacements6(size_);
   for (int r = 0; r < size_; ++r) {
@@ -364,7 +374,7 @@ SceneRunStats DistributedScene::actBetweenSteps(double t0, double t1, bool& chan
   // Colliders act on each particle alone: each rank on its own (and its ghosts, which the
   // next exchange overwrites).
   const std::size_t contacts = scene_.colliders.resolve(local_, t1);
-  if (strainLimited_) strainLimit(acted);
+  if (clothActs_) actOnWholeCloth(acted, t0, t1);
   const std::size_t firstBorn = local_.particleCount();
   for (Emitter& emitter : scene_.emitters)
     acted.born += emitter.emit(local_, t0, t1);
@@ -379,12 +389,18 @@ SceneRunStats DistributedScene::actBetweenSteps(double t0, double t1, bool& chan
       emitter.emit(*mirror_->particles, t0, t1);
     mirror_->particles->removeExpired(t1);
   }
-  double sums[6] = {static_cast<double>(contacts),
-                    static_cast<double>(acted.strainCorrections),
-                    static_cast<double>(acted.strainSweeps),
-                    static_cast<double>(acted.strainUnconverged),
-                    static_cast<double>(expired),
-                    static_cast<double>(moved)};
+  // Rank 0 acted on the cloth (the others' counts are zero there); the sums are alike on every
+  // rank, so every rank resets its method alike.
+  double sums[10] = {static_cast<double>(contacts),
+                     static_cast<double>(acted.strainCorrections),
+                     static_cast<double>(acted.strainSweeps),
+                     static_cast<double>(acted.strainUnconverged),
+                     static_cast<double>(expired),
+                     static_cast<double>(moved),
+                     static_cast<double>(acted.selfCollisionImpulses),
+                     static_cast<double>(acted.impactZoneSteps),
+                     static_cast<double>(acted.strainCollisionRounds),
+                     static_cast<double>(acted.stepsPastStrainLimit)};
   sumOverProcesses(sums);
   acted.contacts = static_cast<std::uint64_t>(sums[0]);
   acted.strainCorrections = static_cast<std::uint64_t>(sums[1]);
@@ -392,6 +408,10 @@ SceneRunStats DistributedScene::actBetweenSteps(double t0, double t1, bool& chan
   acted.strainUnconverged = static_cast<std::uint64_t>(sums[3]);
   acted.expired = static_cast<std::uint64_t>(sums[4]);
   migrated_ += static_cast<std::uint64_t>(sums[5]);
+  acted.selfCollisionImpulses = static_cast<std::uint64_t>(sums[6]);
+  acted.impactZoneSteps = static_cast<std::uint64_t>(sums[7]);
+  acted.strainCollisionRounds = static_cast<std::uint64_t>(sums[8]);
+  acted.stepsPastStrainLimit = static_cast<std::uint64_t>(sums[9]);
   changed = acted.acted() || sums[5] > 0;
   return acted;
 }
@@ -425,6 +445,8 @@ SceneRunResult DistributedScene::run(const DistributedFrameObserver& frame,
     frame({t, global, X, ownedIds_});
   };
   SceneRunResult result;
+  std::uint64_t stepsActed = 0;  // for a run that SceneDiverged ends
+  double lastGood = 0;
   if (actsBetweenSteps_) {
     options.adaptive = false;
     options.dt = s.dt;
@@ -432,6 +454,8 @@ SceneRunResult DistributedScene::run(const DistributedFrameObserver& frame,
     options.betweenSteps = [&](double t0, double t1) {
       bool changed = false;
       result.scene += actBetweenSteps(t0, t1, changed);
+      ++stepsActed;
+      lastGood = t1;
       if (afterStep) afterStep(t1);
       return changed;
     };
@@ -444,7 +468,15 @@ SceneRunResult DistributedScene::run(const DistributedFrameObserver& frame,
       };
     }
   }
-  static_cast<IntegrateResult&>(result) = integrate(*this, *stepper, 0.0, s.duration, options);
+  try {
+    static_cast<IntegrateResult&>(result) = integrate(*this, *stepper, 0.0, s.duration, options);
+  } catch (const SceneDiverged& e) {  // thrown on every rank alike (actOnWholeCloth)
+    result.t = lastGood;
+    result.status = IntegrateStatus::failed;
+    result.failure = IntegrateFailure::diverged;
+    result.stats.steps = stepsActed;
+    result.message = divergenceMessage(e.t, stepsActed + 1) + "; " + e.what();
+  }
   return result;
 }
 

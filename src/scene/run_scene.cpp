@@ -17,28 +17,6 @@ namespace {
 // where the two keep undoing each other from costing more than a few limiter calls.
 constexpr int kStrainCollisionRounds = 4;
 
-// Throws SceneDiverged when a strain-limited link's ends move relative to each other by more
-// than kRunawayLinkLengths rest lengths in a step of length h (see run_scene.hpp).
-void checkNotRunaway(const ParticleSystem& particles, double h, double t) {
-  const std::span<const double> X = particles.state();
-  for (const StrainLimiter::Link& link : particles.strainLimiter().links()) {
-    const double* vi = X.data() + kParticleStride * link.i + 3;
-    const double* vj = X.data() + kParticleStride * link.j + 3;
-    const double dx = vi[0] - vj[0], dy = vi[1] - vj[1], dz = vi[2] - vj[2];
-    const double reach = kRunawayLinkLengths * link.restLength / h;
-    // Written so that a NaN speed fails too.
-    if (!(dx * dx + dy * dy + dz * dz <= reach * reach)) {
-      char reason[200];
-      std::snprintf(reason, sizeof reason,
-                    "particles %u and %u of a cloth moved %.3g rest lengths relative to each "
-                    "other in one step (more than %g: the method is unstable at this step)",
-                    link.i, link.j, std::sqrt(dx * dx + dy * dy + dz * dz) * h / link.restLength,
-                    kRunawayLinkLengths);
-      throw SceneDiverged(t, reason);
-    }
-  }
-}
-
 void addStrain(SceneRunStats& acted, const StrainLimitStats& limited) {
   acted.strainCorrections += limited.corrections;
   acted.strainSweeps += limited.sweeps;
@@ -69,7 +47,37 @@ void resolveSelfCollisionsWithinStrainLimit(ParticleSystem& particles, double h,
   if (!particles.strainLimiter().withinLimit(particles.state())) ++acted.stepsPastStrainLimit;
 }
 
+// Throws SceneDiverged when a strain-limited link's ends move relative to each other by more
+// than kRunawayLinkLengths rest lengths in a step of length h (see run_scene.hpp).
+void checkNotRunaway(const ParticleSystem& particles, double h, double t) {
+  const std::span<const double> X = particles.state();
+  for (const StrainLimiter::Link& link : particles.strainLimiter().links()) {
+    const double* vi = X.data() + kParticleStride * link.i + 3;
+    const double* vj = X.data() + kParticleStride * link.j + 3;
+    const double dx = vi[0] - vj[0], dy = vi[1] - vj[1], dz = vi[2] - vj[2];
+    const double reach = kRunawayLinkLengths * link.restLength / h;
+    // Written so that a NaN speed fails too.
+    if (!(dx * dx + dy * dy + dz * dz <= reach * reach)) {
+      char reason[200];
+      std::snprintf(reason, sizeof reason,
+                    "particles %u and %u of a cloth moved %.3g rest lengths relative to each "
+                    "other in one step (more than %g: the method is unstable at this step)",
+                    link.i, link.j, std::sqrt(dx * dx + dy * dy + dz * dz) * h / link.restLength,
+                    kRunawayLinkLengths);
+      throw SceneDiverged(t, reason);
+    }
+  }
+}
+
 }  // namespace
+
+void actOnCloth(ParticleSystem& particles, double t0, double t1, SceneRunStats& acted) {
+  addStrain(acted, particles.limitStrain());
+  checkNotRunaway(particles, t1 - t0, t1);
+  if (!particles.selfCollision().empty()) {  // last: what moved before it is checked too
+    resolveSelfCollisionsWithinStrainLimit(particles, t1 - t0, acted);
+  }
+}
 
 SceneRunStats actBetweenSteps(Scene& scene, double t0, double t1) {
   SceneRunStats acted;
@@ -80,11 +88,7 @@ SceneRunStats actBetweenSteps(Scene& scene, double t0, double t1) {
   const std::uint64_t projectedBefore = particles->contactStats().failSafeProjections;
   acted.contacts = scene.colliders.resolve(*particles, t1);
   acted.failSafeProjections = particles->contactStats().failSafeProjections - projectedBefore;
-  addStrain(acted, particles->limitStrain());
-  checkNotRunaway(*particles, t1 - t0, t1);
-  if (!particles->selfCollision().empty()) {  // last: what moved before it is checked too
-    resolveSelfCollisionsWithinStrainLimit(*particles, t1 - t0, acted);
-  }
+  actOnCloth(*particles, t0, t1, acted);
   for (Emitter& emitter : scene.emitters)
     acted.born += emitter.emit(*particles, t0, t1);
   acted.expired = particles->removeExpired(t1);

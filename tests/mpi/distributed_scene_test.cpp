@@ -17,28 +17,31 @@ struct Frames {
   std::vector<std::vector<double>> states;
 };
 
-phase::Scene load(const std::string& file, double duration, const std::string& integrator) {
+// dt 0: the file's step.
+phase::Scene load(const std::string& file, double duration, const std::string& integrator,
+                  double dt = 0) {
   phase::Scene scene = phase::loadScene(std::filesystem::path(PHASE_SCENES_DIR) / file);
   scene.settings.duration = duration;
   scene.settings.integrator = integrator;
   scene.settings.threads = 1;
+  if (dt > 0) scene.settings.dt = dt;
   return scene;
 }
 
 void compare(const std::string& file, double duration, const std::string& integrator,
-             bool expectGhosts, bool expectMigration) {
+             bool expectGhosts, bool expectMigration, double dt = 0) {
   Frames alone, split;
-  phase::Scene whole = load(file, duration, integrator);
+  phase::Scene whole = load(file, duration, integrator, dt);
   const auto serial = phase::runScene(whole, [&](double t, std::span<const double> X) {
     alone.times.push_back(t);
     alone.states.emplace_back(X.begin(), X.end());
   });
   ASSERT_TRUE(serial.ok()) << serial.message;
 
-  phase::Scene mine = load(file, duration, integrator);
+  phase::Scene mine = load(file, duration, integrator, dt);
   std::unique_ptr<phase::Scene> mirror;
   if (phase::mpi::worldRank() == 0)
-    mirror = std::make_unique<phase::Scene>(load(file, duration, integrator));
+    mirror = std::make_unique<phase::Scene>(load(file, duration, integrator, dt));
   phase::mpi::DistributedScene run(mine, std::move(mirror));
   const auto result = run.run([&](const phase::mpi::DistributedFrame& f) {
     split.times.push_back(f.t);
@@ -49,6 +52,8 @@ void compare(const std::string& file, double duration, const std::string& integr
   EXPECT_EQ(result.scene.born, serial.scene.born);
   EXPECT_EQ(result.scene.expired, serial.scene.expired);
   EXPECT_EQ(result.scene.strainCorrections, serial.scene.strainCorrections);
+  EXPECT_EQ(result.scene.selfCollisionImpulses, serial.scene.selfCollisionImpulses);
+  EXPECT_EQ(result.scene.strainCollisionRounds, serial.scene.strainCollisionRounds);
   if (expectGhosts) {
     EXPECT_GT(run.ghostCount(), 0u);
     EXPECT_GT(run.ghostDoublesSent(), 0u);
@@ -75,6 +80,34 @@ TEST(DistributedScene, SmokeMatchesTheOneRankRunBitForBit) {
 TEST(DistributedScene, ClothMatchesTheOneRankRunBitForBit) {
   // Springs across the cut (ghosts), colliders, the strain limit on rank 0.
   compare("cloth-on-sphere.toml", 0.2, "dopri5", true, false);
+}
+
+TEST(DistributedScene, SelfCollidingClothMatchesTheOneRankRunBitForBit) {
+  // cloth-fold: self-collision (and the strain limit after it) on rank 0's whole cloth. rk4
+  // runs it at 1/480 s; by t = 1 s its halves have met (hundreds of impulses).
+  compare("cloth-fold.toml", 1.0, "rk4", true, false, 1.0 / 480);
+}
+
+TEST(DistributedScene, RunawayClothEndsTheRunOnEveryRankAsOnOne) {
+  // rk4 at cloth-fold's own step (1/120 s) is unstable: the strain limiter keeps the state
+  // finite, and the runaway check ends the run as diverged, at the same step as on one rank.
+  phase::Scene whole = load("cloth-fold.toml", 1.0, "rk4");
+  const auto serial = phase::runScene(whole, [](double, std::span<const double>) {});
+  ASSERT_FALSE(serial.ok());
+  phase::Scene mine = load("cloth-fold.toml", 1.0, "rk4");
+  std::unique_ptr<phase::Scene> mirror;
+  if (phase::mpi::worldRank() == 0)
+    mirror = std::make_unique<phase::Scene>(load("cloth-fold.toml", 1.0, "rk4"));
+  phase::mpi::DistributedScene run(mine, std::move(mirror));
+  const auto result = run.run([](const phase::mpi::DistributedFrame&) {});
+  ASSERT_FALSE(result.ok());
+  EXPECT_EQ(result.failure, phase::IntegrateFailure::diverged);
+  EXPECT_EQ(result.message, serial.message);
+  EXPECT_NE(result.message.find("rest lengths relative to each other in one step"),
+            std::string::npos)
+      << result.message;
+  EXPECT_EQ(result.t, serial.t);
+  EXPECT_EQ(result.stats.steps, serial.stats.steps);
 }
 
 TEST(DistributedScene, SlabsCutAtTheQuantilesOfX) {

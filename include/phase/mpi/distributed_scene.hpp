@@ -95,7 +95,9 @@ class DistributedScene final : public OdeSystem, public WorldReduction {
   /// What acts between steps, distributed: colliders on each rank, the strain limit on rank
   /// 0, births kept where they are born, migration, expiry. Collective.
   SceneRunStats actBetweenSteps(double t0, double t1, bool& changed);
-  void strainLimit(SceneRunStats& stats);
+  /// The strain limit and self-collision (actOnCloth) on rank 0's mirror of the whole cloth; throws SceneDiverged on every
+  /// rank when the cloth ran away in the step t0 -> t1.
+  void actOnWholeCloth(SceneRunStats& stats, double t0, double t1);
   void migrate(std::size_t firstBorn, double t1, std::uint64_t& expired, std::uint64_t& moved);
   /// Owned particles' states to rank 0, in global-id order there (`out`, rank 0 only), with
   /// the counts and order each rank sent (for scattering back).
@@ -116,7 +118,7 @@ class DistributedScene final : public OdeSystem, public WorldReduction {
   std::vector<std::uint64_t> ownedIds_;
   std::size_t ghostCount_ = 0;
   bool actsBetweenSteps_ = false;
-  bool strainLimited_ = false;
+  bool clothActs_ = false;  // a strain limit or self-collision (rank 0, on the mirror)
   std::uint64_t migrated_ = 0;
   // Ghost exchange with each peer: local indices of the particles sent (owned here) and of
   // the ghosts received, in increasing global id on both sides.

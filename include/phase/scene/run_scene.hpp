@@ -99,6 +99,13 @@ class SceneDiverged : public std::runtime_error {
 };
 inline constexpr double kRunawayLinkLengths = 10;
 
+/// What acts on cloth after the step t0 -> t1 (part of actBetweenSteps, after the colliders):
+/// the strain limit, the runaway check (SceneDiverged when a limited link's ends moved apart
+/// by more than kRunawayLinkLengths rest lengths), then self-collision with the strain limit
+/// again. Adds what acted to `acted`. A scene split among MPI ranks runs it on rank 0's copy of
+/// the whole cloth.
+void actOnCloth(ParticleSystem& particles, double t0, double t1, SceneRunStats& acted);
+
 /// What acts on a scene between the steps t0 -> t1 and the next: the colliders push particles
 /// back out at t1, the cloth strain limiter shortens overstretched springs, cloth that collides
 /// with itself is kept from passing through itself (SelfCollision), the emitters add

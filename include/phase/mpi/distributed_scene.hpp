@@ -95,8 +95,8 @@ class DistributedScene final : public OdeSystem, public WorldReduction {
   /// What acts between steps, distributed: colliders on each rank, the strain limit on rank
   /// 0, births kept where they are born, migration, expiry. Collective.
   SceneRunStats actBetweenSteps(double t0, double t1, bool& changed);
-  /// The strain limit and self-collision (actOnCloth) on rank 0's mirror of the whole cloth; throws SceneDiverged on every
-  /// rank when the cloth ran away in the step t0 -> t1.
+  /// The strain limit and self-collision (actOnCloth) on rank 0's mirror of the whole cloth;
+  /// throws SceneDiverged on every rank when the cloth ran away in the step t0 -> t1.
   void actOnWholeCloth(SceneRunStats& stats, double t0, double t1);
   void migrate(std::size_t firstBorn, double t1, std::uint64_t& expired, std::uint64_t& moved);
   /// Owned particles' states to rank 0, in global-id order there (`out`, rank 0 only), with

@@ -217,8 +217,16 @@ class ImplicitStepper final : public Stepper, public CountsSolverWork {
                                            "the corrections grew three times in a row"));
       }
       // Simplified Newton contracts linearly; when an iteration shrinks the correction by less
-      // than a factor 4, or needed a shorter step, J is re-evaluated at the new iterate.
-      if (options_.refreshJacobian && (lambda < 1 || maxAbs(dz_) > 0.25 * full)) {
+      // than a factor 4, or needed a shorter step, J is re-evaluated at the new iterate. So it
+      // is when, at the rate of this iteration, the corrections would not reach the tolerance
+      // within the iterations left: after a long damped phase (a cloth whipping round) a
+      // rate of 0.16 needs ten more iterations from 1e-2, a fresh J two or three.
+      const double next = maxAbs(dz_);
+      const double rate = next / full;
+      const bool tooSlow =
+          lambda == 1 && rate > 0 && rate < 1 && next > tolerance &&
+          k + std::log(tolerance / next) / std::log(rate) > options_.maxNewtonIterations;
+      if (options_.refreshJacobian && (lambda < 1 || next > 0.25 * full || tooSlow)) {
         matrix_.evaluateJacobian(system, z_, tau, fz_);  // fz_ = f(z_) from the last trial
         if (!matrix_.factorize(1.0, gammaH)) {
           throw StepFailure(failureMessage(info_.name, t, h, k, NAN, options_.newtonTolerance,
@@ -228,6 +236,16 @@ class ImplicitStepper final : public Stepper, public CountsSolverWork {
         solveOrFail(r_, dz_, t, h, k);
       }
       previousCorrection = correction;
+      // The last iteration allowed: its next correction, already solved for (without a refresh
+      // of J it is the one the monotonicity test computed), within the tolerance means the
+      // iterate plus it has converged. Take it rather than report a failure one correction
+      // short (cloth-fold under backward_euler: 3.13e-8 taken, 1.2e-9 left, tolerance 3.8e-9).
+      if (k == options_.maxNewtonIterations && lambda == 1 &&
+          maxAbs(dz_) <= options_.newtonTolerance * std::max(1.0, maxAbs(z_))) {
+        for (std::size_t i = 0; i < n; ++i)
+          z_[i] += dz_[i];
+        return;
+      }
     }
     throw NewtonFailure(failureMessage(info_.name, t, h, options_.maxNewtonIterations,
                                        previousCorrection, options_.newtonTolerance,

@@ -75,10 +75,11 @@ int runCli(int argc, const char* const* argv, std::ostream& out, std::ostream& e
     out << app.help();
     return 0;
   } catch (const UsageError& e) {
-    err << "phase: error: " << e.what() << '\n';
+    if (*e.what() != '\0') err << "phase: error: " << e.what() << '\n';  // as RunFailure
     return kExitUsage;
   } catch (const RunFailure& e) {
-    err << "phase: error: " << e.what() << '\n';
+    // Empty: already reported (by rank 0 of an MPI run that failed alike on every rank).
+    if (*e.what() != '\0') err << "phase: error: " << e.what() << '\n';
     return kExitFailure;
   } catch (const std::invalid_argument& e) {
     err << "phase: error: " << e.what() << '\n';

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <stdexcept>
 
 #include "commands.hpp"
 #include "csv_writer.hpp"
@@ -111,7 +112,11 @@ int runDistributedCommand(const SimulationSettings& settings, std::ostream& out,
       throw UsageError("--format " + f + " is not written under mpirun (csv and vtk are)");
     }
   }
-  mpi::DistributedScene::checkMethod(scene.settings);
+  try {
+    mpi::DistributedScene::checkMethod(scene.settings);
+  } catch (const std::invalid_argument& e) {  // alike on every rank: said once, by rank 0
+    throw UsageError(rank == 0 ? e.what() : "");
+  }
   std::unique_ptr<Scene> mirror;
   if (rank == 0) mirror = std::make_unique<Scene>(loadSimulation(settings));
   mpi::DistributedScene run(scene, std::move(mirror));
@@ -164,7 +169,9 @@ int runDistributedCommand(const SimulationSettings& settings, std::ostream& out,
   }
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!result.ok()) throw RunFailure(result.message);  // alike on every rank
+  // Alike on every rank: rank 0 says it, the others only exit non-zero (cli.cpp prints nothing
+  // for an empty message), so the user reads it once.
+  if (!result.ok()) throw RunFailure(rank == 0 ? result.message : std::string());
   fs::path vtkFolder;
   if (pieces) vtkFolder = pieces->commit();
   // Ghosts and messages per rank, for the summary.
@@ -213,6 +220,13 @@ int runDistributedCommand(const SimulationSettings& settings, std::ostream& out,
                result.scene.strainCorrections,
                static_cast<double>(result.scene.strainSweeps) / static_cast<double>(steps),
                result.scene.strainUnconverged);
+  }
+  if (scene.particles != nullptr && !scene.particles->selfCollision().empty()) {
+    fmt::print(out,
+               "  self-collision (on rank 0): {} impulses, {} steps with impact zones, {} rounds "
+               "of strain limit after it, {} steps left past the limit by it\n",
+               result.scene.selfCollisionImpulses, result.scene.impactZoneSteps,
+               result.scene.strainCollisionRounds, result.scene.stepsPastStrainLimit);
   }
   fmt::print(out, "  energy {:.9g} J at the start, {:.9g} J at the end (change {:.3g} J)\n",
              first.total(), last.total(), last.total() - first.total());

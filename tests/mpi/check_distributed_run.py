@@ -114,6 +114,9 @@ def main():
         # (which scenes with colliders run at their fixed step)
         ("cloth", [str(scenes / "cloth-on-sphere.toml"), "--duration", "0.3",
                    "--integrator", "dopri5"], True),
+        # self-collision (on rank 0's whole cloth), rk4 at a quarter of the scene's step
+        ("fold", [str(scenes / "cloth-fold.toml"), "--duration", "1.1", "--integrator", "rk4",
+                  "--dt", str(1 / 480)], False),
         # truly adaptive: step sizes from the error norms summed over the ranks
         ("chain", [str(scenes / "pendulum-chain.toml"), "--duration", "0.5",
                    "--integrator", "dopri5"], False),
@@ -133,6 +136,10 @@ def main():
         if name == "cloth":
             check("ghost particles" in summary and " 0 ghost" not in summary,
                   f"cloth: no ghosts: {summary}")
+        if name == "fold":
+            line = [l for l in summary.splitlines() if "self-collision (on rank 0):" in l]
+            check(line and int(line[0].split(":")[1].split()[0]) > 0,
+                  f"fold: no self-collision impulses: {line}")
         compare_csv(one / "states.csv", two / "states.csv", f"{name} states.csv")
         compare_csv(one / "energy.csv", two / "energy.csv", f"{name} energy.csv")
         if vtk and have_vtk():
@@ -141,9 +148,22 @@ def main():
     refused = subprocess.run([*mpirun, phase, "run", str(scenes / "cloth-on-sphere.toml"),
                               "--integrator", "bdf", "--out", str(work / "refused")],
                              capture_output=True, text=True, timeout=120)
-    check(refused.returncode != 0 and "does not run on a state split among ranks" in
-          refused.stderr + refused.stdout, f"bdf under mpirun: {refused.returncode} {refused.stderr}")
+    check(refused.returncode != 0 and (refused.stderr + refused.stdout).count(
+          "does not run on a state split among ranks") == 1,
+          f"bdf under mpirun: {refused.returncode} {refused.stderr}")
     check(not (work / "refused" / "states.csv").exists(), "bdf under mpirun wrote states.csv")
+    # The same failure on every rank is said once (by rank 0), and nothing is written: rk4 at
+    # cloth-fold's own step runs away.
+    diverged = subprocess.run([*mpirun, phase, "run", str(scenes / "cloth-fold.toml"),
+                               "--integrator", "rk4", "--out", str(work / "diverged")],
+                              capture_output=True, text=True, timeout=120)
+    said = (diverged.stderr + diverged.stdout).count("phase: error: diverged at t = ")
+    check(diverged.returncode != 0 and said == 1,
+          f"rk4 on cloth-fold under mpirun: exit {diverged.returncode}, said {said} times: "
+          f"{diverged.stderr}")
+    check("rest lengths relative to each other" in diverged.stderr,
+          f"rk4 on cloth-fold under mpirun: {diverged.stderr}")
+    check(not (work / "diverged" / "states.csv").exists(), "a diverged run wrote states.csv")
     for f in failures:
         print("FAILED:", f)
     return 1 if failures else 0

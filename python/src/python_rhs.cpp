@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <optional>
 #include <string>
 
 namespace py = pybind11;
@@ -161,7 +162,9 @@ void PythonRhsSystem::evaluateDerivatives(std::span<const double> X, double s,
                                           std::span<double> dXdt) const {
   requireSize(X.size(), state_.size(), "evaluateDerivatives (X)");
   requireSize(dXdt.size(), state_.size(), "evaluateDerivatives (dXdt)");
-  py::gil_scoped_acquire gil;
+  // phase.solve_ivp holds the GIL while it integrates; a caller from C++ may not.
+  std::optional<py::gil_scoped_acquire> gil;
+  if (PyGILState_Check() == 0) gil.emplace();
   checkSignals();
   ++nfev_;
   // f(t, y, *args) by vectorcall: no argument tuple, no pybind11 argument collector.

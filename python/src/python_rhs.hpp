@@ -1,7 +1,8 @@
 #pragma once
 // An OdeSystem whose f (and optionally df/dy) is a Python callable: what phase.solve_ivp
-// integrates. The C++ driver runs without the GIL; each call of f takes it, checks for Ctrl-C,
-// calls Python and checks what came back.
+// integrates. solve_ivp runs the C++ driver with the GIL held (each call of f needs it); a call
+// of f takes it only when its thread does not hold it, checks for Ctrl-C, calls Python and
+// checks what came back.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 

@@ -173,7 +173,9 @@ py::dict solveIvpCore(py::object fun, py::tuple args, double s0, double s1, std:
 
   IntegrateResult r;
   {
-    py::gil_scoped_release release;
+    // The GIL stays held: every call of f takes it, and taking it at each call cost about
+    // 0.1 us of a 1 us call (python/bench). Other threads still run: the interpreter hands the
+    // GIL over at its switch interval while f's bytecode runs (test_methods.py).
     r = integrate(system, *stepper, s0, s1, o);
     // A terminal event ends inside a step the hook never saw: sample it up to the event.
     if (dense && adaptive && r.status == IntegrateStatus::event && r.t > lastEnd) {

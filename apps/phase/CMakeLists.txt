@@ -1,8 +1,9 @@
 find_package(CLI11 REQUIRED)
 
 # The command's parts as a library, so the tests can link them too.
-add_library(phase_cli_lib STATIC atomic_file.cpp settings.cpp run_command.cpp compare_command.cpp
-                                 systems_command.cpp cli.cpp simulation_options.cpp)
+add_library(phase_cli_lib STATIC atomic_file.cpp settings.cpp run_command.cpp run_summary.cpp
+                                 compare_command.cpp systems_command.cpp cli.cpp
+                                 simulation_options.cpp)
 # Seeing it: headless rendering (and, below, the viewer, plots and exports) in files of their own.
 target_sources(phase_cli_lib PRIVATE render_command.cpp frame_sink.cpp subprocess.cpp frame_data.cpp
                                      frame_export.cpp export_vtk.cpp export_obj.cpp compare_plots.cpp

@@ -18,6 +18,7 @@
 #include "phase/ode/threads.hpp"
 #include "phase/scene/run_scene.hpp"
 #include "progress.hpp"
+#include "run_summary.hpp"
 #include "states_csv.hpp"
 #ifdef PHASE_HAVE_MPI
 #include "phase/mpi/communicator.hpp"
@@ -154,22 +155,9 @@ int runCommand(const SimulationSettings& settings, std::ostream& out,
                result.scene.contacts, result.scene.contacts - result.scene.failSafeProjections,
                result.scene.failSafeProjections, result.scene.born, result.scene.expired);
   }
-  if (result.scene.strainSweeps > 0) {
-    const auto steps = std::max<std::uint64_t>(result.stats.steps, 1);
-    fmt::print(out,
-               "  strain limit: {} corrections, {:.3g} sweeps per step, {} steps left above "
-               "tolerance\n",
-               result.scene.strainCorrections,
-               static_cast<double>(result.scene.strainSweeps) / static_cast<double>(steps),
-               result.scene.strainUnconverged);
-  }
-  if (scene.particles != nullptr && !scene.particles->selfCollision().empty()) {
-    fmt::print(out,
-               "  self-collision: {} impulses, {} steps with impact zones, {} rounds of strain "
-               "limit after it, {} steps left past the limit by it\n",
-               result.scene.selfCollisionImpulses, result.scene.impactZoneSteps,
-               result.scene.strainCollisionRounds, result.scene.stepsPastStrainLimit);
-  }
+  printStrainLimit(out, result.scene, result.stats.steps, "");
+  if (scene.particles != nullptr && !scene.particles->selfCollision().empty())
+    printSelfCollision(out, result.scene, "");
   fmt::print(out, "  energy {:.9g} J at the start, {:.9g} J at the end (change {:.3g} J)\n",
              first.total(), last.total(), last.total() - first.total());
   fmt::print(out, "  wrote {} and {}\n", (folder / "states.csv").string(),

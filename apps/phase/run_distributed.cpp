@@ -20,6 +20,7 @@
 #include "frame_export.hpp"
 #include "phase/mpi/distributed_scene.hpp"
 #include "phase/ode/threads.hpp"
+#include "run_summary.hpp"
 #include "states_csv.hpp"
 
 namespace phase::cli {
@@ -212,22 +213,9 @@ int runDistributedCommand(const SimulationSettings& settings, std::ostream& out,
     fmt::print(out, "  contacts {}, particles born {}, expired {}, migrated between ranks {}\n",
                result.scene.contacts, result.scene.born, result.scene.expired, run.migrated());
   }
-  if (result.scene.strainSweeps > 0) {
-    const auto steps = std::max<std::uint64_t>(result.stats.steps, 1);
-    fmt::print(out,
-               "  strain limit (on rank 0): {} corrections, {:.3g} sweeps per step, {} steps left "
-               "above tolerance\n",
-               result.scene.strainCorrections,
-               static_cast<double>(result.scene.strainSweeps) / static_cast<double>(steps),
-               result.scene.strainUnconverged);
-  }
-  if (scene.particles != nullptr && !scene.particles->selfCollision().empty()) {
-    fmt::print(out,
-               "  self-collision (on rank 0): {} impulses, {} steps with impact zones, {} rounds "
-               "of strain limit after it, {} steps left past the limit by it\n",
-               result.scene.selfCollisionImpulses, result.scene.impactZoneSteps,
-               result.scene.strainCollisionRounds, result.scene.stepsPastStrainLimit);
-  }
+  printStrainLimit(out, result.scene, result.stats.steps, " (on rank 0)");
+  if (scene.particles != nullptr && !scene.particles->selfCollision().empty())
+    printSelfCollision(out, result.scene, " (on rank 0)");
   fmt::print(out, "  energy {:.9g} J at the start, {:.9g} J at the end (change {:.3g} J)\n",
              first.total(), last.total(), last.total() - first.total());
   fmt::print(out, "  wrote {} and {}\n", (folder / "states.csv").string(),

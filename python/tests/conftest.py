@@ -1,5 +1,8 @@
 """Shared problems: SciPy's rational test problem (test_ivp.py) with its exact solution and
-SciPy's error measure, and the harmonic oscillator."""
+SciPy's error measure, and the harmonic oscillator; a ticking thread for the GIL tests."""
+import threading
+import time
+
 import numpy as np
 import pytest
 
@@ -31,3 +34,32 @@ Y0_RATIONAL = [1 / 3, 2 / 9]
 @pytest.fixture
 def rational():
     return fun_rational, jac_rational, sol_rational
+
+
+def _ticks_while(run):
+    """Runs run() while another Python thread ticks every millisecond or so; returns the wall
+    time of run() and how many ticks fell inside it."""
+    ticks = []
+    stop = threading.Event()
+
+    def count():
+        while not stop.is_set():
+            ticks.append(time.monotonic())
+            time.sleep(0.001)
+
+    thread = threading.Thread(target=count)
+    thread.start()
+    try:
+        time.sleep(0.01)
+        start = time.monotonic()
+        run()
+        end = time.monotonic()
+    finally:
+        stop.set()
+        thread.join()
+    return end - start, len([t for t in ticks if start < t < end])
+
+
+@pytest.fixture
+def ticks_while():
+    return _ticks_while

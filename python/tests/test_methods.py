@@ -1,8 +1,5 @@
 """Every phase method through solve_ivp and through a phase.OdeSystem subclass, on the
 harmonic oscillator x'' = -x (x(0) = 1, v(0) = 0: x = cos t, v = -sin t)."""
-import threading
-import time
-
 import numpy as np
 import pytest
 
@@ -135,32 +132,17 @@ def test_subclass_without_init_or_methods_is_an_error():
         phase.integrate(object(), 0.0, 1.0)
 
 
-def test_other_threads_run_while_solve_ivp_calls_a_python_f():
+def test_other_threads_run_while_solve_ivp_calls_a_python_f(ticks_while):
     # solve_ivp keeps the GIL while it integrates (every call of f needs it, and taking it at
     # each call cost about 0.1 us of a 1 us call); the interpreter still hands it to other
     # threads at its switch interval while f's bytecode runs.
-    ticks = []
-    stop = threading.Event()
+    solution = []
 
-    def count():
-        while not stop.is_set():
-            ticks.append(time.monotonic())
-            time.sleep(0.001)
+    def run():
+        solution.append(phase.solve_ivp(lambda t, y: -y, (0, 20), np.ones(3), method="rk4",
+                                        first_step=1e-4))
 
-    def f(t, y):
-        return -y
-
-    thread = threading.Thread(target=count)
-    thread.start()
-    try:
-        time.sleep(0.01)
-        start = time.monotonic()
-        sol = phase.solve_ivp(f, (0, 20), np.ones(3), method="rk4", first_step=1e-4)
-        end = time.monotonic()
-    finally:
-        stop.set()
-        thread.join()
-    assert sol.success
-    during = [t for t in ticks if start < t < end]
-    assert end - start > 0.05, "the run is too short to tell"
-    assert len(during) >= 0.1 * (end - start) / 0.002
+    wall, ticks = ticks_while(run)
+    assert solution[0].success
+    assert wall > 0.05, "the run is too short to tell"
+    assert ticks >= 0.1 * wall / 0.002

@@ -261,31 +261,13 @@ def big_cloud(count=1500):
     return ps, x0, v0
 
 
-def test_the_gil_is_released_while_a_particle_system_runs():
+def test_the_gil_is_released_while_a_particle_system_runs(ticks_while):
     ps, _, _ = big_cloud()
-    ticks = []
-    stop = threading.Event()
-
-    def count():
-        while not stop.is_set():
-            ticks.append(time.monotonic())
-            time.sleep(0.001)
-
-    thread = threading.Thread(target=count)
-    thread.start()
-    try:
-        time.sleep(0.01)
-        start = time.monotonic()
-        phase.integrate(ps, 0.0, 5.0, method="rk4", dt=1e-3)
-        end = time.monotonic()
-    finally:
-        stop.set()
-        thread.join()
-    during = [t for t in ticks if start < t < end]
+    wall, ticks = ticks_while(lambda: phase.integrate(ps, 0.0, 5.0, method="rk4", dt=1e-3))
     # With the GIL held the thread could not run at all while C++ steps (it has no switch
     # interval inside a C++ call); released, it ticks all along.
-    assert end - start > 0.05, "the run is too short to tell"
-    assert len(during) >= 0.2 * (end - start) / 0.002
+    assert wall > 0.05, "the run is too short to tell"
+    assert ticks >= 0.2 * wall / 0.002
 
 
 def interrupt_main_after(seconds):
@@ -334,32 +316,21 @@ def test_ctrl_c_interrupts_an_adaptive_particle_run():
                                                 rel=1e-6)
 
 
-def test_ctrl_c_interrupts_a_long_scene_run_and_the_gil_is_released():
+def test_ctrl_c_interrupts_a_long_scene_run_and_the_gil_is_released(ticks_while):
     scene = phase.builtin_scene("pendulum")
-    ticks = []
-    stop = threading.Event()
 
-    def count():
-        while not stop.is_set():
-            ticks.append(time.monotonic())
-            time.sleep(0.001)
+    def run():
+        timer = interrupt_main_after(0.5)
+        try:
+            with pytest.raises(KeyboardInterrupt):
+                scene.run(duration=1e7, fps=1e-6, integrator="rk4", dt=1e-3)
+        finally:
+            timer.cancel()
+            timer.join()
 
-    thread = threading.Thread(target=count)
-    thread.start()
-    timer = interrupt_main_after(0.5)
-    start = time.monotonic()
-    try:
-        with pytest.raises(KeyboardInterrupt):
-            scene.run(duration=1e7, fps=1e-6, integrator="rk4", dt=1e-3)
-        end = time.monotonic()
-    finally:
-        timer.cancel()
-        timer.join()
-        stop.set()
-        thread.join()
-    assert end - start < 10
-    during = [t for t in ticks if start < t < end]
-    assert len(during) >= 0.2 * (end - start) / 0.002
+    wall, ticks = ticks_while(run)
+    assert wall < 10
+    assert ticks >= 0.2 * wall / 0.002
     assert np.all(np.isfinite(scene.state()))
 
 

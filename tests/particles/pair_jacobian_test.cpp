@@ -6,15 +6,14 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/SparseCore>
-#include <algorithm>
 #include <cstdint>
-#include <random>
 #include <utility>
 #include <vector>
 
 #include "phase/ode/block_sparse_matrix.hpp"
 #include "phase/particles/force_jacobian.hpp"
 #include "phase/particles/forces/springs.hpp"
+#include "support/spring_fixtures.hpp"
 #include "support/thread_count.hpp"
 
 namespace phase {
@@ -23,16 +22,7 @@ namespace {
 using test::ThreadCount;
 
 std::vector<double> unevenState(std::size_t n) {
-  std::mt19937_64 random(23);
-  std::uniform_real_distribution<double> jitter(-0.3, 0.3);
-  std::vector<double> x(kParticleStride * n);
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t c = 0; c < 3; ++c) {
-      x[kParticleStride * i + c] = static_cast<double>((i * (c + 5)) % 97) * 0.01 + jitter(random);
-      x[kParticleStride * i + 3 + c] = jitter(random);
-    }
-  }
-  return x;
+  return test::unevenState(n, 23);
 }
 
 // The block pattern of the springs over n particles: every diagonal block and both blocks of
@@ -60,7 +50,7 @@ Eigen::SparseMatrix<double> pattern(const Springs& springs, std::size_t n) {
 }
 
 void add(Springs& springs, std::size_t i, std::size_t j, double k) {
-  springs.add({static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j), k, 0.1 * k, 0.07});
+  test::addSpring(springs, i, j, k);
 }
 
 // The block matrices hold exactly (bit for bit) the compressed ones' values, and not only
@@ -115,36 +105,18 @@ TEST(PairJacobian, ClothListedByKindGathersTheSpringBySpringSum) {
   // Springs kind by kind, as the cloth builder lists them: a particle's terms come from far
   // apart in the list, and more than one chunk of target blocks.
   const int columns = 60, rows = 50;
-  const auto at = [&](int r, int c) { return static_cast<std::size_t>(r * columns + c); };
   Springs springs;
-  for (int r = 0; r < rows; ++r)
-    for (int c = 0; c + 1 < columns; ++c)
-      add(springs, at(r, c), at(r, c + 1), 400);
-  for (int r = 0; r + 1 < rows; ++r)
-    for (int c = 0; c < columns; ++c)
-      add(springs, at(r + 1, c), at(r, c), 400);  // the upper end first
-  for (int r = 0; r + 1 < rows; ++r) {
-    for (int c = 0; c + 1 < columns; ++c) {
-      add(springs, at(r, c), at(r + 1, c + 1), 100);
-      add(springs, at(r, c + 1), at(r + 1, c), 100);
-    }
-  }
-  for (int r = 0; r < rows; ++r)
-    for (int c = 0; c + 2 < columns; ++c)
-      add(springs, at(r, c), at(r, c + 2), 20);
-  add(springs, at(0, 0), at(0, 1), 7);  // a second spring on one pair of particles
+  test::addClothSpringsByKind(
+      columns, rows, [&](std::size_t i, std::size_t j, double k) { add(springs, i, j, k); },
+      /*upperEndFirst=*/true);
+  add(springs, 0, 1, 7);  // a second spring on one pair of particles
   expectGatherIsTheSpringBySpringSum(springs, static_cast<std::size_t>(rows * columns));
 }
 
 TEST(PairJacobian, ShuffledChainGathersTheSpringBySpringSum) {
   const std::size_t n = 7000;
-  std::vector<std::size_t> order(n - 1);
-  for (std::size_t k = 0; k < order.size(); ++k)
-    order[k] = k;
-  std::shuffle(order.begin(), order.end(), std::mt19937_64(3));
   Springs springs;
-  for (std::size_t k : order)
-    add(springs, k % 2 == 0 ? k : k + 1, k % 2 == 0 ? k + 1 : k, 50);
+  test::addShuffledChain(springs, n, 3);
   expectGatherIsTheSpringBySpringSum(springs, n);
 }
 
@@ -156,11 +128,7 @@ TEST(PairJacobian, FollowsNewSpringsRemovedParticlesAndNewStructures) {
   expectGatherIsTheSpringBySpringSum(springs, n);
   add(springs, 5, n - 3, 10);  // a spring the old structure has no block for
   expectGatherIsTheSpringBySpringSum(springs, n);
-  std::vector<std::size_t> newIndex(n);
-  std::size_t kept = 0;
-  for (std::size_t i = 0; i < n; ++i)
-    newIndex[i] = i % 10 == 3 ? Force::kRemoved : kept++;
-  springs.particlesRemoved(newIndex);
+  const std::size_t kept = test::removeEveryTenthParticle(springs, n);
   expectGatherIsTheSpringBySpringSum(springs, kept);
 }
 

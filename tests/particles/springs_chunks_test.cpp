@@ -6,13 +6,12 @@
 // chain, and after the springs or the particles change.
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cstdint>
-#include <random>
 #include <vector>
 
 #include "phase/ode/threads.hpp"
 #include "phase/particles/forces/springs.hpp"
+#include "support/spring_fixtures.hpp"
 #include "support/thread_count.hpp"
 
 namespace phase {
@@ -20,19 +19,8 @@ namespace {
 
 using test::ThreadCount;
 
-// A state of n particles with uneven positions and velocities, so that every spring is
-// stretched or squeezed and moving, and the sums round differently in different orders.
 std::vector<double> unevenState(std::size_t n) {
-  std::mt19937_64 random(16);
-  std::uniform_real_distribution<double> jitter(-0.3, 0.3);
-  std::vector<double> x(kParticleStride * n);
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t c = 0; c < 3; ++c) {
-      x[kParticleStride * i + c] = static_cast<double>((i * (c + 3)) % 101) * 0.01 + jitter(random);
-      x[kParticleStride * i + 3 + c] = jitter(random);
-    }
-  }
-  return x;
+  return test::unevenState(n, 16);
 }
 
 // The springs' summed force on every particle (a ForceAccumulator on zeros, as the system
@@ -47,7 +35,7 @@ std::vector<double> forces(const Springs& springs, const std::vector<double>& x,
 }
 
 void add(Springs& springs, std::size_t i, std::size_t j, double k) {
-  springs.add({static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j), k, 0.1 * k, 0.07});
+  test::addSpring(springs, i, j, k);
 }
 
 // 1, 2 and 3 threads give the same bits, and the forces are not all zero.
@@ -74,40 +62,16 @@ TEST(SpringsChunks, ClothListedByKindIsTheSerialSumOnEveryThreadCount) {
   // 80 x 60: all horizontal structural springs first, then vertical, shear, bend: each
   // particle's springs lie in several chunks far apart.
   const int columns = 80, rows = 60;
-  const auto at = [&](int r, int c) { return static_cast<std::size_t>(r * columns + c); };
   Springs springs;
-  for (int r = 0; r < rows; ++r)
-    for (int c = 0; c + 1 < columns; ++c)
-      add(springs, at(r, c), at(r, c + 1), 400);
-  for (int r = 0; r + 1 < rows; ++r)
-    for (int c = 0; c < columns; ++c)
-      add(springs, at(r, c), at(r + 1, c), 400);
-  for (int r = 0; r + 1 < rows; ++r) {
-    for (int c = 0; c + 1 < columns; ++c) {
-      add(springs, at(r, c), at(r + 1, c + 1), 100);
-      add(springs, at(r, c + 1), at(r + 1, c), 100);
-    }
-  }
-  for (int r = 0; r < rows; ++r)
-    for (int c = 0; c + 2 < columns; ++c)
-      add(springs, at(r, c), at(r, c + 2), 20);
+  test::addClothSpringsByKind(
+      columns, rows, [&](std::size_t i, std::size_t j, double k) { add(springs, i, j, k); });
   expectSameOnEveryThreadCount(springs, static_cast<std::size_t>(rows * columns));
 }
 
 TEST(SpringsChunks, ShuffledChainWithBothOrientationsIsTheSerialSum) {
   const std::size_t n = 12000;
-  std::vector<std::size_t> order(n - 1);
-  for (std::size_t k = 0; k < order.size(); ++k)
-    order[k] = k;
-  std::shuffle(order.begin(), order.end(), std::mt19937_64(7));
   Springs springs;
-  for (std::size_t k : order) {
-    if (k % 3 == 0) {
-      add(springs, k + 1, k, 50);  // j before i: the j end is the lower particle
-    } else {
-      add(springs, k, k + 1, 50);
-    }
-  }
+  test::addShuffledChain(springs, n, 7);  // every third spring names its upper end first
   expectSameOnEveryThreadCount(springs, n);
 }
 
@@ -125,11 +89,7 @@ TEST(SpringsChunks, ChunksFollowNewSpringsAndRemovedParticles) {
   EXPECT_EQ(forces(springs, x, mass, 2), withLong);
   EXPECT_NE(withLong[kParticleStride * 5 + 3], 0.0);
   // Remove every tenth particle: springs are dropped and renumbered, the chunks rebuilt.
-  std::vector<std::size_t> newIndex(n);
-  std::size_t kept = 0;
-  for (std::size_t i = 0; i < n; ++i)
-    newIndex[i] = i % 10 == 3 ? Force::kRemoved : kept++;
-  springs.particlesRemoved(newIndex);
+  const std::size_t kept = test::removeEveryTenthParticle(springs, n);
   const auto y = unevenState(kept);
   const std::vector<double> fewer(kept, 1.0);
   EXPECT_EQ(forces(springs, y, fewer, 2), forces(springs, y, fewer, 1));

@@ -34,8 +34,11 @@ void PairJacobianScatter::build(std::span<const Pair> pairs, const BlockSparseMa
     const auto [i, j] = pairs[p];
     return std::pair{std::min(i, j), std::max(i, j)};
   };
-  std::stable_sort(pairOfSlot_.begin(), pairOfSlot_.end(),
-                   [&](std::uint32_t a, std::uint32_t b) { return key(a) < key(b); });
+  // std::sort with the index as the last key (stable_sort's buffer comes from the nothrow
+  // operator new, which tests/allocation's counting operator new does not replace).
+  std::sort(pairOfSlot_.begin(), pairOfSlot_.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return std::pair{key(a), a} < std::pair{key(b), b};
+  });
   std::vector<std::uint32_t> slotOfPair(n);
   for (std::uint32_t s = 0; s < n; ++s)
     slotOfPair[pairOfSlot_[s]] = s;

@@ -158,6 +158,11 @@ class ImplicitStepper final : public Stepper, public CountsSolverWork {
     return m;
   }
 
+  /// Newton's tolerance on max |dZ| at the iterate z (newton_tolerance, relative above 1).
+  double toleranceAt(std::span<const double> z) const {
+    return options_.newtonTolerance * std::max(1.0, maxAbs(z));
+  }
+
   void solveOrFail(std::span<const double> r, std::span<double> dz, double t, double h, int k) {
     if (!matrix_.solve(r, dz)) {
       throw StepFailure(failureMessage(info_.name, t, h, k, NAN, options_.newtonTolerance,
@@ -183,7 +188,7 @@ class ImplicitStepper final : public Stepper, public CountsSolverWork {
     int growing = 0;  // consecutive full steps whose correction grew
     for (int k = 1; k <= options_.maxNewtonIterations; ++k) {
       const double full = maxAbs(dz_);
-      const double tolerance = options_.newtonTolerance * std::max(1.0, maxAbs(z_));
+      const double tolerance = toleranceAt(z_);
       double lambda = 1;
       for (int halvings = 0;; ++halvings) {
         for (std::size_t i = 0; i < n; ++i)
@@ -240,8 +245,7 @@ class ImplicitStepper final : public Stepper, public CountsSolverWork {
       // of J it is the one the monotonicity test computed), within the tolerance means the
       // iterate plus it has converged. Take it rather than report a failure one correction
       // short (cloth-fold under backward_euler: 3.13e-8 taken, 1.2e-9 left, tolerance 3.8e-9).
-      if (k == options_.maxNewtonIterations && lambda == 1 &&
-          maxAbs(dz_) <= options_.newtonTolerance * std::max(1.0, maxAbs(z_))) {
+      if (k == options_.maxNewtonIterations && lambda == 1 && maxAbs(dz_) <= toleranceAt(z_)) {
         for (std::size_t i = 0; i < n; ++i)
           z_[i] += dz_[i];
         return;

@@ -32,6 +32,7 @@ Trajectory simulate(const SimulationSettings& settings, const std::string& metho
                     double atol = 0) {
   Scene scene = loadSimulationFor(settings, method);
   scene.settings.dt = dt;
+  scene.settings.maxStepSplits = 0;  // each method as it does at dt, whole steps or failure
   if (rtol > 0) scene.settings.rtol = rtol;
   if (atol > 0) scene.settings.atol = atol;
   Trajectory trajectory;

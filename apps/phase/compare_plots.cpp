@@ -32,6 +32,7 @@ struct Run {
 Run simulate(const SimulationSettings& settings, const std::string& method, double dt) {
   Scene scene = loadSimulationFor(settings, method);
   scene.settings.dt = dt;
+  scene.settings.maxStepSplits = 0;  // as the table: each method at dt itself
   Run run;
   SceneRunResult result;
   try {

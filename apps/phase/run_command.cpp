@@ -148,6 +148,7 @@ int runCommand(const SimulationSettings& settings, std::ostream& out,
     fmt::print(out, "  Newton iterations {}, convergence failures {}\n",
                result.stats.newtonIterations, result.stats.convergenceFailures);
   }
+  printSplitSteps(out, result.stats, s.dt);
   if (result.scene.contacts + result.scene.born + result.scene.expired > 0) {
     fmt::print(out,
                "  contacts {} ({} held in the solve, {} projected between steps), particles born "

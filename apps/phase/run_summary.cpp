@@ -7,6 +7,14 @@
 
 namespace phase::cli {
 
+void printSplitSteps(std::ostream& out, const IntegrateStats& stats, double dt) {
+  if (stats.splitSteps == 0) return;
+  fmt::print(out,
+             "  steps split where Newton failed: {} of {}, into pieces down to dt/{} = {:.3g} s\n",
+             stats.splitSteps, stats.steps, 1ULL << stats.deepestSplit,
+             dt / static_cast<double>(1ULL << stats.deepestSplit));
+}
+
 void printStrainLimit(std::ostream& out, const SceneRunStats& acted, std::uint64_t steps,
                       const char* where) {
   if (acted.strainSweeps == 0) return;

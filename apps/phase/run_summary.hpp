@@ -8,6 +8,9 @@
 
 namespace phase::cli {
 
+/// "  steps split where Newton failed: ..." (fixed steps taken in halves), when any was.
+void printSplitSteps(std::ostream& out, const IntegrateStats& stats, double dt);
+
 /// "  strain limit: ..." (corrections, sweeps per step, steps left above tolerance), when the
 /// limiter swept at all.
 void printStrainLimit(std::ostream& out, const SceneRunStats& acted, std::uint64_t steps,

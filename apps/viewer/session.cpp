@@ -129,6 +129,7 @@ int Session::stepByStep(int maxSteps) {
   IntegrateOptions options;
   options.adaptive = false;
   options.dt = h;
+  options.maxStepSplits = settings_.maxStepSplits;
   hookSteps_ = 0;
   options.betweenSteps = [this](double t0, double t1) {
     const bool acted = actBetweenSteps(scene_, t0, t1).acted();

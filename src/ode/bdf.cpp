@@ -20,7 +20,10 @@ namespace phase {
 namespace {
 
 constexpr int kMaxOrder = detail::BackwardDifferences::kMaxOrder;
-constexpr int kNewtonIterations = 4;          // SciPy's NEWTON_MAXITER
+constexpr int kNewtonIterations = 4;  // SciPy's NEWTON_MAXITER
+// A fixed step cannot be retried smaller: Newton goes on while it contracts (the first step of
+// cloth-fold, from rest, contracts by 0.1 per iteration and needs 8).
+constexpr int kFixedStepNewtonIterations = 20;
 constexpr double kNewtonCoefficient = 0.003;  // see newtonTolerance()
 constexpr double kRefactorChange = 0.3;       // CVODE's DGMAX: |c / c_factorised - 1| above this
 constexpr int kStepsPerFactorization = 20;    // CVODE's MSBP
@@ -293,7 +296,8 @@ bool Bdf::newton(const OdeSystem& system, double tNew, double c) {
   std::copy(predicted_.begin(), predicted_.end(), y_.begin());
   std::fill(d_.begin(), d_.end(), 0.0);
   double previous = 0;
-  for (int k = 0; k < kNewtonIterations; ++k) {
+  const int iterations = fixedStep_ ? kFixedStepNewtonIterations : kNewtonIterations;
+  for (int k = 0; k < iterations; ++k) {
     const std::span<const double> f = k == 0 ? std::span<const double>(fPredicted_) : f_;
     if (k > 0) evaluate(system, y_, tNew, f_);
     if (!allFinite(f)) return false;
@@ -316,7 +320,7 @@ bool Bdf::newton(const OdeSystem& system, double tNew, double c) {
       rate = norm / previous;
       rate_ = std::max(0.3 * rate_, rate);
       // Diverging, or not converging within the iterations left.
-      if (!(rate < 1) || std::pow(rate, kNewtonIterations - k) / (1 - rate) * norm > tolerance) {
+      if (!(rate < 1) || std::pow(rate, iterations - k) / (1 - rate) * norm > tolerance) {
         return false;
       }
     }

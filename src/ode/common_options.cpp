@@ -44,6 +44,9 @@ std::vector<MethodOptionSpec> linearAlgebraOptionSpecs(JacobianSource jacobian,
        "cg linear solvers: relative residual at which CG stops, > 0"},
       {"cg_iterations", std::to_string(linear.cgMaxIterations),
        "cg linear solvers: iteration cap (0: the dimension, at least 10)"},
+      {"reduce_second_order", linear.reduceSecondOrder ? "true" : "false",
+       "direct solvers on a second-order system (particles): solve for the velocities alone, "
+       "half the unknowns; true or false"},
   };
   if (krylov) {
     specs.push_back({"krylov_dimension", std::to_string(linear.krylovDimension),
@@ -75,6 +78,7 @@ void readLinearAlgebra(const OptionReader& r, JacobianSource& jacobian, LinearSo
       static_cast<std::size_t>(r.whole("dense_limit", static_cast<int>(linear.denseLimit), 0));
   linear.cgTolerance = r.number("cg_tolerance", linear.cgTolerance, 0, false);
   linear.cgMaxIterations = r.whole("cg_iterations", linear.cgMaxIterations, 0);
+  linear.reduceSecondOrder = r.boolean("reduce_second_order", linear.reduceSecondOrder);
 }
 
 std::vector<MethodOptionSpec> joined(std::vector<MethodOptionSpec> a,

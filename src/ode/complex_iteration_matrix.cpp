@@ -7,9 +7,7 @@
 
 namespace phase::detail {
 
-bool ComplexIterationMatrix::factorize(const Eigen::SparseMatrix<double>& J,
-                                       std::complex<double> shift) {
-  const Eigen::Index n = J.rows();
+void ComplexIterationMatrix::choose(Eigen::Index n) {
   LinearSolverKind kind = linear_.kind;
   if (kind == LinearSolverKind::automatic) {
     kind = static_cast<std::size_t>(n) <= linear_.denseLimit ? LinearSolverKind::denseLU
@@ -20,6 +18,60 @@ bool ComplexIterationMatrix::factorize(const Eigen::SparseMatrix<double>& J,
     rhs_.resize(n);
     x_.resize(n);
   }
+}
+
+bool ComplexIterationMatrix::denseFactorized() {
+  denseLU_.compute(matrix_);
+  const auto diagonal = denseLU_.matrixLU().diagonal();
+  for (Eigen::Index i = 0; i < diagonal.size(); ++i) {
+    if (diagonal(i) == 0.0 || !std::isfinite(std::abs(diagonal(i)))) return false;
+  }
+  return true;
+}
+
+bool ComplexIterationMatrix::sameStructure(const int* outer, const int* inner, Eigen::Index n,
+                                           std::size_t nnz) const {
+  return outer_.size() == static_cast<std::size_t>(n) + 1 && inner_.size() == nnz &&
+         std::equal(outer_.begin(), outer_.end(), outer) &&
+         std::equal(inner_.begin(), inner_.end(), inner);
+}
+
+bool ComplexIterationMatrix::factorizeReduced(const Sparse& S) {
+  const Eigen::Index n = S.rows();
+  choose(n);
+  if (dense_) {
+    matrix_ = S;
+    return denseFactorized();
+  }
+  const auto nnz = static_cast<std::size_t>(S.nonZeros());
+  if (!sameStructure(S.outerIndexPtr(), S.innerIndexPtr(), n, nnz)) {
+    sparse_ = S;
+    outer_.assign(S.outerIndexPtr(), S.outerIndexPtr() + n + 1);
+    inner_.assign(S.innerIndexPtr(), S.innerIndexPtr() + nnz);
+    sparseLU_.analyzePattern(sparse_);
+  } else {
+    std::copy(S.valuePtr(), S.valuePtr() + nnz, sparse_.valuePtr());
+  }
+  sparseLU_.factorize(sparse_);
+  return sparseLU_.info() == Eigen::Success;
+}
+
+bool ComplexIterationMatrix::factorize(const Eigen::SparseMatrix<double>& J,
+                                       std::complex<double> shift, std::size_t secondOrderWidth) {
+  J_ = &J;
+  reduced_ = false;
+  if (secondOrderWidth > 0) {
+    if (!reduction_.sameStructure(J)) reduction_.analyse(J, secondOrderWidth);
+    if (reduction_.applies(J)) {
+      reduced_ = true;
+      reduction_.assemble(J, shift, 1.0);
+      b_.resize(static_cast<std::size_t>(J.rows()));
+      full_.resize(b_.size());
+      return factorizeReduced(reduction_.reduced());
+    }
+  }
+  const Eigen::Index n = J.rows();
+  choose(n);
   if (dense_) {
     if (matrix_.rows() != n) matrix_.resize(n, n);
     matrix_.setZero();
@@ -29,19 +81,10 @@ bool ComplexIterationMatrix::factorize(const Eigen::SparseMatrix<double>& J,
     }
     for (Eigen::Index i = 0; i < n; ++i)
       matrix_(i, i) += shift;
-    denseLU_.compute(matrix_);
-    const auto diagonal = denseLU_.matrixLU().diagonal();
-    for (Eigen::Index i = 0; i < n; ++i) {
-      if (diagonal(i) == 0.0 || !std::isfinite(std::abs(diagonal(i)))) return false;
-    }
-    return true;
+    return denseFactorized();
   }
   const auto nnz = static_cast<std::size_t>(J.nonZeros());
-  const bool sameStructure = outer_.size() == static_cast<std::size_t>(n) + 1 &&
-                             inner_.size() == nnz &&
-                             std::equal(outer_.begin(), outer_.end(), J.outerIndexPtr()) &&
-                             std::equal(inner_.begin(), inner_.end(), J.innerIndexPtr());
-  if (!sameStructure) {
+  if (!sameStructure(J.outerIndexPtr(), J.innerIndexPtr(), n, nnz)) {
     sparse_ = J.cast<std::complex<double>>();
     sparse_.makeCompressed();
     outer_.assign(J.outerIndexPtr(), J.outerIndexPtr() + n + 1);
@@ -63,10 +106,16 @@ bool ComplexIterationMatrix::factorize(const Eigen::SparseMatrix<double>& J,
 
 bool ComplexIterationMatrix::solve(std::span<const double> bRe, std::span<const double> bIm,
                                    std::span<double> xRe, std::span<double> xIm) {
-  const auto n = static_cast<Eigen::Index>(bRe.size());
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    rhs_(i) = {bRe[k], bIm[k]};
+  if (reduced_) {
+    for (std::size_t i = 0; i < b_.size(); ++i)
+      b_[i] = {bRe[i], bIm[i]};
+    const auto rhs = reduction_.reduceRhs(*J_, b_);
+    std::copy(rhs.begin(), rhs.end(), rhs_.data());
+  } else {
+    for (Eigen::Index i = 0; i < rhs_.size(); ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      rhs_(i) = {bRe[k], bIm[k]};
+    }
   }
   bool ok = true;
   if (dense_) {
@@ -75,10 +124,14 @@ bool ComplexIterationMatrix::solve(std::span<const double> bRe, std::span<const 
     x_ = sparseLU_.solve(rhs_);
     ok = sparseLU_.info() == Eigen::Success;
   }
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    xRe[k] = x_(i).real();
-    xIm[k] = x_(i).imag();
+  std::span<const std::complex<double>> x(x_.data(), static_cast<std::size_t>(x_.size()));
+  if (reduced_) {
+    reduction_.expand(*J_, b_, x, full_);
+    x = full_;
+  }
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    xRe[i] = x[i].real();
+    xIm[i] = x[i].imag();
   }
   return ok;
 }

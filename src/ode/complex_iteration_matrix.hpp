@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "phase/ode/linear_solver.hpp"
+#include "second_order_reduction.hpp"
 
 namespace phase::detail {
 
@@ -20,15 +21,25 @@ class ComplexIterationMatrix {
   /// kinds are refused by the caller.
   explicit ComplexIterationMatrix(const LinearSolverOptions& linear) : linear_(linear) {}
 
-  /// Builds and factorises shift I - J. False when singular (or not finite).
-  bool factorize(const Eigen::SparseMatrix<double>& J, std::complex<double> shift);
+  /// Builds and factorises shift I - J. False when singular (or not finite). With
+  /// secondOrderWidth w > 0 (IterationMatrix::secondOrderWidth), through the velocity half
+  /// where J allows it (second_order_reduction.hpp).
+  bool factorize(const Eigen::SparseMatrix<double>& J, std::complex<double> shift,
+                 std::size_t secondOrderWidth = 0);
 
   /// (xRe + i xIm) = (shift I - J)^-1 (bRe + i bIm). False when the sparse solve failed.
+  /// True when the last factorize() went through the velocity half.
+  bool reduced() const { return reduced_; }
+
   bool solve(std::span<const double> bRe, std::span<const double> bIm, std::span<double> xRe,
              std::span<double> xIm);
 
  private:
   using Sparse = Eigen::SparseMatrix<std::complex<double>>;
+  void choose(Eigen::Index n);  // dense or sparse for n unknowns; sizes rhs_ and x_
+  bool denseFactorized();       // LU of matrix_; false when singular
+  bool sameStructure(const int* outer, const int* inner, Eigen::Index n, std::size_t nnz) const;
+  bool factorizeReduced(const Sparse& S);
   LinearSolverOptions linear_;
   bool dense_ = true;
   Eigen::MatrixXcd matrix_;
@@ -38,6 +49,10 @@ class ComplexIterationMatrix {
   std::vector<int> outer_, inner_;  // the structure sparseLU_ was analysed for
   Eigen::SparseLU<Sparse, Eigen::COLAMDOrdering<int>> sparseLU_;
   Eigen::VectorXcd rhs_, x_;
+  const Eigen::SparseMatrix<double>* J_ = nullptr;  // of the last factorize()
+  bool reduced_ = false;
+  SecondOrderReduction<std::complex<double>> reduction_;
+  std::vector<std::complex<double>> b_, full_;  // the reduced solve's full-size vectors
 };
 
 }  // namespace phase::detail

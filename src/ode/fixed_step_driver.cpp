@@ -1,6 +1,8 @@
 // The one fixed-step loop: integrate() with a fixed step, and through it the scene runner (with
 // colliders and emitters as the between-steps hook) and the viewer.
+#include <algorithm>
 #include <cmath>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -69,6 +71,22 @@ IntegrateResult integrateFixed(OdeSystem& system, Stepper& stepper, double t0, d
     result.message = std::move(message);
   };
 
+  // The step from tBegin to tEnd; where the method's Newton iteration fails on it, its two
+  // halves, and so on down to 2^maxStepSplits pieces (the between-steps hook and the output
+  // still see only whole steps).
+  std::function<void(double, double, int)> advance = [&](double tBegin, double tEnd, int depth) {
+    try {
+      stepper.step(system, tBegin, tEnd - tBegin);
+    } catch (const StepFailure& e) {
+      if (e.kind() != StepFailureKind::newton || depth >= options.maxStepSplits) throw;
+      if (depth == 0) ++result.stats.splitSteps;
+      const double middle = tBegin + 0.5 * (tEnd - tBegin);
+      advance(tBegin, middle, depth + 1);
+      advance(middle, tEnd, depth + 1);
+      result.stats.deepestSplit = std::max(result.stats.deepestSplit, depth + 1);
+    }
+  };
+
   // One step from tBegin to tEnd, with its output and the hook; false when the run must stop.
   std::uint64_t taken = 0;
   const auto step = [&](double tBegin, double tEnd) {
@@ -82,10 +100,19 @@ IntegrateResult integrateFixed(OdeSystem& system, Stepper& stepper, double t0, d
       resize();
       system.getState(before);
     }
+    const std::uint64_t splitBefore = result.stats.splitSteps;
     try {
-      stepper.step(system, tBegin, tEnd - tBegin);
-    } catch (const StepFailure& e) {  // the stepper left the state as it was
-      fail(integrateFailureOf(e.kind()), e.what());
+      advance(tBegin, tEnd, 0);
+    } catch (const StepFailure& e) {
+      // The stepper left the state as it was; a failed piece leaves it where the piece began.
+      system.setState(before);
+      std::string message = e.what();
+      if (result.stats.splitSteps != splitBefore) {
+        message += " (in a piece of the step from t = " + formatNumber(tBegin) + " to " +
+                   formatNumber(tEnd) + ", which was halved up to " +
+                   std::to_string(options.maxStepSplits) + " times where Newton failed)";
+      }
+      fail(integrateFailureOf(e.kind()), std::move(message));
       return false;
     }
     system.getState(after);

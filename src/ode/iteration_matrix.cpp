@@ -4,6 +4,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "phase/ode/second_order_system.hpp"
 #include "sparse_util.hpp"
 
 namespace phase::detail {
@@ -33,6 +34,18 @@ void IterationMatrix::evaluateJacobian(const OdeSystem& system, std::span<const 
     solver_ = makeLinearSolver(linearOptions_, n);
     solverSize_ = n;
   }
+  // Direct solvers only: CG's preconditioners are chosen for the full matrix.
+  const auto* second = dynamic_cast<const SecondOrderSystem*>(&system);
+  const LinearSolverKind kind = linearOptions_.kind;
+  width_ = second != nullptr ? second->blockWidth() : 0;
+  reducible_ = linearOptions_.reduceSecondOrder && width_ > 0 && n % (2 * width_) == 0 && n > 0 &&
+               (kind == LinearSolverKind::automatic || kind == LinearSolverKind::denseLU ||
+                kind == LinearSolverKind::sparseLU);
+  if (reducible_ && !reduction_.sameStructure(*J_)) {
+    reduction_.analyse(*J_, width_);
+    reducedSolver_ = makeLinearSolver(linearOptions_, n / 2);
+    reducedX_.resize(n / 2);
+  }
 }
 
 bool IterationMatrix::factorize(double alpha, double beta) {
@@ -44,6 +57,13 @@ bool IterationMatrix::factorize(double alpha, double beta) {
     if (preconditioner_ == nullptr) return true;
     preconditionerScale_ = 1 / alpha;
     return preconditioner_->setupPreconditioner(preconditionerX_, preconditionerT_, beta / alpha);
+  }
+  reduced_ = reducible_ && reduction_.applies(*J_);
+  if (reduced_) {
+    reduction_.assemble(*J_, alpha, beta);
+    ++counters_.factorizations;
+    ++counters_.reducedFactorizations;
+    return reducedSolver_->factorize(reduction_.reduced());
   }
   const double* j = J_->valuePtr();
   double* a = A_.valuePtr();
@@ -137,6 +157,13 @@ bool IterationMatrix::solve(std::span<const double> b, std::span<double> x) {
         gmres_.solve(op, weights_, b, x, krylovTolerance_, linearOptions_.krylovRestarts);
     ++counters_.linearSolves;
     counters_.linearIterations += static_cast<std::uint64_t>(gmres_.iterations());
+    return ok;
+  }
+  if (reduced_) {
+    const bool ok = reducedSolver_->solve(reduction_.reduceRhs(*J_, b), reducedX_);
+    reduction_.expand(*J_, b, reducedX_, x);
+    ++counters_.linearSolves;
+    counters_.linearIterations += static_cast<std::uint64_t>(reducedSolver_->iterations());
     return ok;
   }
   const bool ok = solver_->solve(b, x);

@@ -10,6 +10,7 @@
 #include "phase/ode/implicit.hpp"
 #include "phase/ode/jacobian.hpp"
 #include "phase/ode/linear_solver.hpp"
+#include "second_order_reduction.hpp"
 
 namespace phase::detail {
 
@@ -59,6 +60,9 @@ class IterationMatrix {
   bool solve(std::span<const double> b, std::span<double> x);
 
   const Eigen::SparseMatrix<double>& jacobian() const { return *J_; }
+  /// The block width w of the last J's system when it is a SecondOrderSystem whose state the
+  /// direct solvers may reduce to its velocities (second_order_reduction.hpp); 0 otherwise.
+  std::size_t secondOrderWidth() const { return reducible_ ? width_ : 0; }
   /// f evaluations made by finite-difference Jacobians so far.
   std::uint64_t jacobianEvaluations() const { return jacobian_.evaluations(); }
   /// f evaluations made by matrix-free products J v so far.
@@ -74,6 +78,12 @@ class IterationMatrix {
   std::vector<Eigen::Index> diagonal_;
   std::unique_ptr<LinearSolver> solver_;
   std::size_t solverSize_ = 0;
+  // The velocity-half system of a second-order J (used while reduced_ is true).
+  bool reducible_ = false, reduced_ = false;
+  std::size_t width_ = 0;
+  SecondOrderReduction<double> reduction_;
+  std::unique_ptr<LinearSolver> reducedSolver_;
+  std::vector<double> reducedX_;
   SolverCounters counters_;
 
   // Matrix-free Newton–Krylov.

@@ -269,8 +269,10 @@ class Radau5 final : public ErrorControlledStepper, public CountsSolverWork {
     if (factorised_ && h == factorisedH_) return;
     factorised_ = false;
     const bool ok = matrix_.factorize(k.gamma / h, 1.0) &&
-                    complex_.factorize(matrix_.jacobian(), {k.alpha / h, -k.beta / h});
+                    complex_.factorize(matrix_.jacobian(), {k.alpha / h, -k.beta / h},
+                                       matrix_.secondOrderWidth());
     ++matrix_.counters().factorizations;  // the complex one
+    if (complex_.reduced()) ++matrix_.counters().reducedFactorizations;
     if (!ok) {
       throw StepFailure("radau5: an iteration matrix is singular at t = " + formatNumber(t) +
                         " (h = " + formatNumber(h) + "): try a smaller step");
@@ -368,6 +370,10 @@ class Radau5 final : public ErrorControlledStepper, public CountsSolverWork {
         const double thq = dyno / dynold;
         theta = newt == 2 ? thq : std::sqrt(thq * thqold);
         thqold = thq;
+        // A fixed step iterates to rounding, where the corrections stop shrinking: once they
+        // are below fixed_'s own tolerances (1e-10 relative) and shrink by less than half, the
+        // iterate is as good as rounding lets it be (cloth-fold stalls at 0.013 of them).
+        if (fixedStep_ && dyno <= 1 && thq >= 0.5) break;
         if (!(theta < 0.99)) newtonFailed(t, h, "the iteration does not contract");
         faccon = theta / (1 - theta);
         const double predicted = faccon * dyno * std::pow(theta, nit - 1 - newt) / fnewt;

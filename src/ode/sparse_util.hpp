@@ -8,8 +8,8 @@
 namespace phase::detail {
 
 /// Index into m.valuePtr() of entry (row, col); throws std::logic_error if not structural.
-inline Eigen::Index entryIndex(const Eigen::SparseMatrix<double>& m, Eigen::Index row,
-                               Eigen::Index col) {
+template <class Scalar>
+Eigen::Index entryIndex(const Eigen::SparseMatrix<Scalar>& m, Eigen::Index row, Eigen::Index col) {
   const auto* inner = m.innerIndexPtr();
   const auto* begin = inner + m.outerIndexPtr()[col];
   const auto* end = inner + m.outerIndexPtr()[col + 1];

@@ -71,6 +71,7 @@ void readSimulation(TableReader& root, Scene& scene) {
   s.duration = r.number("duration", s.duration, Range::nonNegative);
   s.fps = r.number("fps", s.fps, Range::positive);
   s.threads = r.whole("threads", s.threads, 1, 4096);
+  s.maxStepSplits = r.whole("max_step_splits", s.maxStepSplits, 0, 30);
   if (const toml::table* options = r.table("options")) {
     // The integrator's own settings: any value as text, each checked by makeStepper, which
     // knows the method's names and ranges, so that an error points at its own line.

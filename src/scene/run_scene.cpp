@@ -154,6 +154,7 @@ SceneRunResult runScene(Scene& scene, const FrameObserver& frame, const StepObse
     options.adaptive = false;
     options.dt = scene.settings.dt;
     options.stepsEndOnOutputTimes = true;
+    options.maxStepSplits = scene.settings.maxStepSplits;
     options.betweenSteps = [&](double t0, double t1) {
       const SceneRunStats acted = actBetweenSteps(scene, t0, t1);
       ++stepsActed;
@@ -165,6 +166,7 @@ SceneRunResult runScene(Scene& scene, const FrameObserver& frame, const StepObse
   } else {
     // An adaptive method picks its own first step from the tolerances; a fixed-step one takes dt.
     options.dt = isAdaptive(scene.settings.integrator) ? 0.0 : scene.settings.dt;
+    options.maxStepSplits = scene.settings.maxStepSplits;
     // A hook that changes nothing: the output is the same as without one.
     if (afterStep) {
       options.betweenSteps = [&](double, double t1) {

@@ -29,6 +29,10 @@ void checkSettings(const SceneSettings& s) {
   if (s.threads < 0) {
     throw SettingError("threads", "must be a whole number >= 1, got " + std::to_string(s.threads));
   }
+  if (s.maxStepSplits < 0 || s.maxStepSplits > 30) {
+    throw SettingError("max_step_splits", "must be a whole number from 0 to 30, got " +
+                                              std::to_string(s.maxStepSplits));
+  }
   (void)makeStepper(s.integrator, s.options);  // the name, and the options it has
   // Named as the command line's flag, the only way a bad voxel size gets past the scene reader.
   requirePositive(s.volume.voxelSize, "voxel-size", "a positive finite length in metres");

@@ -114,19 +114,19 @@ TEST_F(CliOptions, AValidOptionRunsAndWritesStates) {
 }
 
 TEST_F(CliOptions, AnOptionReachesTheMethod) {
-  // One Newton iteration cannot converge on a stiff string at a large step: the run fails
-  // (exit 1, nothing written) where the default succeeds.
+  // One Newton iteration cannot converge on a stiff string at a large step: where the default
+  // takes every step whole, the run takes each in pieces (and says so).
   const std::string args =
       "run string --set particles=6 --set stiffness=5000 --integrator backward_euler --dt 0.01 "
       "--duration 0.2 --fps 10";
   const fs::path good = dir_ / "good", bad = dir_ / "bad";
   const Outcome ok = phase(args + " --out " + good.string());
   ASSERT_EQ(ok.code, 0) << ok.err;
-  const Outcome failed = phase(args + " --option newton_iterations=1 --out " + bad.string());
-  EXPECT_EQ(failed.code, 1) << failed.err;
-  EXPECT_TRUE(contains(failed.err, "backward_euler: Newton's method did not converge"))
-      << failed.err;
-  EXPECT_FALSE(fs::exists(bad / "states.csv"));
+  EXPECT_FALSE(contains(ok.out, "steps split")) << ok.out;
+  // With one iteration every step fails whole and is taken in halves instead.
+  const Outcome split = phase(args + " --option newton_iterations=1 --out " + bad.string());
+  EXPECT_EQ(split.code, 0) << split.err;
+  EXPECT_TRUE(contains(split.out, "steps split where Newton failed: 20 of 20")) << split.out;
 }
 
 TEST_F(CliOptions, ALaterOptionWins) {
@@ -217,12 +217,14 @@ TEST_F(CliOptions, CompareRefusesABadValue) {
 }
 
 // Options for backward_euler that make it fail: one Newton iteration cannot converge on a stiff
-// string at this step (the default, 20, does). Whether a run fails shows whether they applied.
+// string at this step (the default, 20, does), and the steps are not split where it fails.
+// Whether a run fails shows whether they applied.
 const char* kOneNewtonIteration = R"([simulation]
 integrator = "backward_euler"
 dt = 0.01
 duration = 0.2
 fps = 10
+max_step_splits = 0
 
 [simulation.options]
 newton_iterations = 1

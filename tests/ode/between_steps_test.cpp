@@ -146,6 +146,7 @@ TEST(IntegrateFailures, EachFailureSaysWhichItIs) {
       [](std::span<const double> y, double, std::span<double> f) { f[0] = y[0] * y[0]; }, {1.0});
   options.method = "backward_euler";
   options.dt = 0.6;
+  options.maxStepSplits = 0;  // in halves it gets further (fixed_step_split_test)
   r = integrate(noRoot, 0.0, 0.9, options);
   EXPECT_EQ(r.failure, IntegrateFailure::newtonFailed);
   EXPECT_EQ(r.status, IntegrateStatus::failed);

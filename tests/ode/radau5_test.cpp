@@ -137,6 +137,7 @@ TEST(Radau5, AFixedStepWhoseNewtonFailsSaysToTakeASmallerDt) {
   options.method = "radau5";
   options.adaptive = false;
   options.dt = 2.0;
+  options.maxStepSplits = 0;  // the step itself (halves fail too: fixed_step_split_test)
   const auto r = integrate(blowUp, 0.0, 2.0, options);
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.failure, IntegrateFailure::newtonFailed);

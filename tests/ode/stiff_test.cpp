@@ -229,6 +229,7 @@ TEST(StiffMethods, NewtonFailureSaysWhatWhereAndWhatToTry) {
   IntegrateOptions options;
   options.method = "backward_euler";
   options.dt = 0.6;
+  options.maxStepSplits = 0;  // the step itself (fixed_step_split_test splits it)
   const auto result = integrate(system, 0.0, 0.9, options);
   EXPECT_EQ(result.status, IntegrateStatus::failed);
   for (const char* word : {"backward_euler", "Newton", "t = 0", "try a smaller step"})

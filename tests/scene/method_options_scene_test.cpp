@@ -134,9 +134,20 @@ TEST(MethodOptionsScene, OneNewtonIterationFailsWhereTheDefaultSucceeds) {
   Scene defaults = parseScene(stringScene(""), "default.toml");
   const SceneRunResult good = run(defaults);
   ASSERT_TRUE(good.ok()) << good.message;
+  EXPECT_EQ(good.stats.splitSteps, 0u);
+
+  // With the steps split where Newton fails, one iteration gets through in pieces.
+  Scene split =
+      parseScene(stringScene("[simulation.options]\nnewton_iterations = 1\n"), "split.toml");
+  const SceneRunResult pieces = run(split);
+  ASSERT_TRUE(pieces.ok()) << pieces.message;
+  EXPECT_GT(pieces.stats.splitSteps, 0u);
+  EXPECT_GT(pieces.stats.deepestSplit, 0);
 
   Scene oneIteration =
-      parseScene(stringScene("[simulation.options]\nnewton_iterations = 1\n"), "one.toml");
+      parseScene(stringScene("max_step_splits = 0\n[simulation.options]\nnewton_iterations = 1\n"),
+                 "one.toml");
+  ASSERT_EQ(oneIteration.settings.maxStepSplits, 0);
   ASSERT_EQ(oneIteration.settings.options.values.at("newton_iterations"), "1");
   const SceneRunResult bad = run(oneIteration);
   EXPECT_FALSE(bad.ok());

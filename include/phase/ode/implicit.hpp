@@ -38,6 +38,9 @@ struct SolverCounters {
   /// Newton iterations that did not converge and made the step fail (bdf: the step is retried
   /// with a smaller h), as CVODE's ncfn.
   std::uint64_t convergenceFailures = 0;
+  /// Of the factorisations, those of a second-order system's velocity half (see
+  /// LinearSolverOptions::reduceSecondOrder).
+  std::uint64_t reducedFactorizations = 0;
 };
 
 /// Implemented by every stepper that has SolverCounters.

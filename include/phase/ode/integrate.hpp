@@ -96,6 +96,11 @@ struct IntegrateOptions {
   /// times is filled with whole steps of equal length, at most dt, so every output time is a
   /// step's end and is never interpolated (what betweenSteps that changes the state needs).
   bool stepsEndOnOutputTimes = false;
+  /// Fixed steps only: a step on which the method's Newton iteration fails is taken as two
+  /// halves instead, each of them split again where it fails, down to 2^maxStepSplits pieces
+  /// (the between-steps hook and the output still act only at the ends of whole steps).
+  /// 0: the run fails at the first such step.
+  int maxStepSplits = kDefaultMaxStepSplits;
 };
 
 /// Why a run failed (IntegrateResult::failure); r.message says it in words.
@@ -146,6 +151,10 @@ struct IntegrateStats {
   std::uint64_t switches = 0;
   std::uint64_t stiffSteps = 0;
   double stiffTime = 0;
+  /// Fixed steps only: steps taken in pieces because Newton failed on them whole, and the
+  /// most halvings one of them needed (see IntegrateOptions::maxStepSplits).
+  std::uint64_t splitSteps = 0;
+  int deepestSplit = 0;
 };
 
 struct IntegrateResult {

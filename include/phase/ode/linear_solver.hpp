@@ -45,6 +45,11 @@ struct LinearSolverOptions {
   double krylovTolerance = 0.05;
   /// gmres: use the system's PreconditionerProvider when it offers one (false: none).
   bool systemPreconditioner = true;
+  /// Direct solvers (automatic, dense LU, sparse LU) on a SecondOrderSystem whose J has
+  /// dq'/dv in its position rows and nothing else there: solve alpha I - beta J through its
+  /// velocity half, a system of half the unknowns (the same solution up to rounding).
+  /// false: always the full matrix.
+  bool reduceSecondOrder = true;
 };
 
 class LinearSolver {

@@ -45,6 +45,10 @@ class StepFailure : public std::runtime_error {
 /// smaller step (CVODE's MXNCF: 10 convergence failures in one step).
 inline constexpr int kMaxConsecutiveStepFailures = 10;
 
+/// A fixed-step run takes a step on which Newton fails in halves, at most this many times
+/// halved by default (IntegrateOptions::maxStepSplits, a scene's max_step_splits).
+inline constexpr int kDefaultMaxStepSplits = 10;
+
 class Stepper {
  public:
   virtual ~Stepper() = default;

@@ -42,6 +42,10 @@ struct SceneSettings {
   /// Threads of the library's loops ([simulation] threads, --threads; phase/ode/threads.hpp):
   /// >= 1, or 0 for "not set", which leaves phase::threads() as it is (every core by default).
   int threads = 0;
+  /// A fixed step on which the method's Newton iteration fails is taken in halves, down to
+  /// 2^maxStepSplits pieces ([simulation] max_step_splits, 0 to 30; 0: the run fails there).
+  /// See IntegrateOptions::maxStepSplits. `phase compare` takes every step whole.
+  int maxStepSplits = kDefaultMaxStepSplits;
   std::string output;  ///< output folder; empty: the command line's default
   /// Frame files written besides states.csv and energy.csv: "vtk" (ParaView), "obj".
   std::vector<std::string> formats;

@@ -134,10 +134,14 @@ int runCommand(const SimulationSettings& settings, std::ostream& out,
              wall > 0 ? s.duration / wall : 0.0);
   if (result.stats.jacobians + result.stats.linearIterations > 0) {
     const auto steps = std::max<std::uint64_t>(result.stats.steps, 1);
-    fmt::print(out,
-               "  Jacobians {}, factorisations {}, linear-solver iterations {} ({:.3g} per step)\n",
-               result.stats.jacobians, result.stats.factorizations, result.stats.linearIterations,
-               static_cast<double>(result.stats.linearIterations) / static_cast<double>(steps));
+    const std::string reduced =
+        result.stats.reducedFactorizations > 0
+            ? fmt::format(" ({} of the velocities alone)", result.stats.reducedFactorizations)
+            : "";
+    fmt::print(
+        out, "  Jacobians {}, factorisations {}{}, linear-solver iterations {} ({:.3g} per step)\n",
+        result.stats.jacobians, result.stats.factorizations, reduced, result.stats.linearIterations,
+        static_cast<double>(result.stats.linearIterations) / static_cast<double>(steps));
   }
   if (s.integrator == "auto") {
     fmt::print(out, "  auto: {} switch{}, {} of {} steps and {:.3g} of {} s by the stiff method\n",

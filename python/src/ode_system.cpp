@@ -136,7 +136,8 @@ struct IntegrateReport {
 
 IntegrateReport integrateSystem(OdeSystem& system, double t0, double t1, const std::string& method,
                                 double dt, bool adaptive, double rtol, double atol, double maxStep,
-                                std::uint64_t maxSteps, std::vector<double> outputTimes,
+                                std::uint64_t maxSteps, int maxStepSplits,
+                                std::vector<double> outputTimes,
                                 const std::map<std::string, std::string>& methodOptions) {
   MethodOptions mo;
   for (const auto& [k, v] : methodOptions)
@@ -150,6 +151,7 @@ IntegrateReport integrateSystem(OdeSystem& system, double t0, double t1, const s
   o.atol = atol;
   o.hmax = maxStep;
   o.maxSteps = maxSteps;
+  o.maxStepSplits = maxStepSplits;
   IntegrateReport report;
   const bool output = !outputTimes.empty();
   o.outputTimes = std::move(outputTimes);
@@ -233,6 +235,9 @@ void bindOdeSystem(py::module_& m) {
                              [](const IntegrateReport& r) { return r.result.stats.jacobians; })
       .def_property_readonly("factorizations",
                              [](const IntegrateReport& r) { return r.result.stats.factorizations; })
+      .def_property_readonly(
+          "split_steps", [](const IntegrateReport& r) { return r.result.stats.splitSteps; },
+          "Fixed steps taken in halves because Newton failed on them whole (max_step_splits).")
       .def_property_readonly("times",
                              [](const IntegrateReport& r) {
                                return py::array_t<double>(static_cast<py::ssize_t>(r.times.size()),
@@ -255,8 +260,8 @@ void bindOdeSystem(py::module_& m) {
 
   m.def("_integrate", &integrateSystem, py::arg("system"), py::arg("t0"), py::arg("t1"),
         py::arg("method"), py::arg("dt"), py::arg("adaptive"), py::arg("rtol"), py::arg("atol"),
-        py::arg("max_step"), py::arg("max_steps"), py::arg("output_times"),
-        py::arg("method_options"));
+        py::arg("max_step"), py::arg("max_steps"), py::arg("max_step_splits"),
+        py::arg("output_times"), py::arg("method_options"));
 }
 
 }  // namespace phase::python

@@ -164,7 +164,15 @@ def test_a_newton_failure_is_named():
         def evaluate_derivatives(self, x, t, dxdt):
             dxdt[:] = x * x
 
-    r = phase.integrate(Square(), 0.0, 0.9, method="backward_euler", dt=0.6)
+    r = phase.integrate(Square(), 0.0, 0.9, method="backward_euler", dt=0.6, max_step_splits=0)
     assert not r.ok
     assert r.failure == "newton_failed"
     assert "Newton's method did not converge" in r.message
+    # In halves: y1 = y0 + 0.15 y1^2 has a root where y1 = 1 + 0.3 y1^2 has none.
+    square = Square()
+    r = phase.integrate(square, 0.0, 0.3, method="backward_euler", dt=0.3)
+    assert r.ok, r.message
+    assert r.steps == 1 and r.split_steps == 1
+    half = (1 - np.sqrt(1 - 0.6)) / 0.3
+    expected = (1 - np.sqrt(1 - 0.6 * half)) / 0.3
+    assert abs(square.y[0] - expected) < 1e-9 * expected

@@ -56,6 +56,7 @@ void recordSolverWork(const Stepper& stepper, IntegrateStats& stats) {
     const SolverCounters& c = counting->solverCounters();
     stats.jacobians = c.jacobians;
     stats.factorizations = c.factorizations;
+    stats.reducedFactorizations = c.reducedFactorizations;
     stats.linearIterations = c.linearIterations;
     stats.newtonIterations = c.newtonIterations;
     stats.convergenceFailures = c.convergenceFailures;

@@ -143,6 +143,9 @@ struct IntegrateStats {
   std::uint64_t jacobians = 0;
   std::uint64_t factorizations = 0;
   std::uint64_t linearIterations = 0;
+  /// Of the factorisations, those of a second-order system's velocity half alone
+  /// (LinearSolverOptions::reduceSecondOrder).
+  std::uint64_t reducedFactorizations = 0;
   /// Newton iterations, and Newton solves that failed and made a step fail (bdf).
   std::uint64_t newtonIterations = 0;
   std::uint64_t convergenceFailures = 0;

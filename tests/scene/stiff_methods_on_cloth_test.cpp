@@ -1,0 +1,47 @@
+// The stiff methods with Newton iterations on scenes/cloth-fold.toml at its own 1/120 s step.
+// The cloth starts flat and at rest: its velocities are zero, and so are their error weights'
+// relative parts, and the first steps bend it far from the prediction.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+#include "phase/scene/load_scene.hpp"
+#include "phase/scene/run_scene.hpp"
+
+namespace phase {
+namespace {
+
+SceneRunResult runFold(const std::string& method, int maxStepSplits, double duration) {
+  Scene scene = loadScene(std::filesystem::path(PHASE_SCENES_DIR) / "cloth-fold.toml");
+  SettingsOverrides overrides;
+  overrides.integrator = method;
+  overrides.duration = duration;
+  applyOverrides(scene.settings, overrides);
+  scene.settings.maxStepSplits = maxStepSplits;
+  return runScene(scene, [](double, std::span<const double>) {});
+}
+
+TEST(StiffMethodsOnCloth, Radau5TakesClothFoldsFirstStepsWhole) {
+  // radau5 iterated a fixed step to 1e-10 relative, below what rounding lets the cloth reach
+  // (its corrections stall at 0.013 of that), and reported "does not contract" at t = 1/120 s.
+  const SceneRunResult r = runFold("radau5", 0, 0.05);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(r.stats.steps, 6u);
+  EXPECT_EQ(r.stats.splitSteps, 0u);
+  EXPECT_GT(r.stats.reducedFactorizations, 0u);  // 2400 unknowns solved as 1200
+}
+
+TEST(StiffMethodsOnCloth, BdfGetsPastClothFoldsFirstSteps) {
+  // bdf gave up at t = 0 after its 4 Newton iterations, which contracted by 0.1 each (a fixed
+  // step now iterates up to 20 times), and at t = 1/120 s Newton diverged from its prediction
+  // even with a fresh J, at any dt down to 1/960 s. Now that step is taken in halves.
+  const SceneRunResult r = runFold("bdf", kDefaultMaxStepSplits, 0.1);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(r.stats.steps, 12u);
+  EXPECT_GT(r.stats.splitSteps, 0u);
+  EXPECT_LT(r.stats.splitSteps, r.stats.steps);  // most steps are taken whole
+}
+
+}  // namespace
+}  // namespace phase

@@ -48,7 +48,7 @@ void cells(std::string& out, const char* name, const std::vector<std::array<std:
 
 }  // namespace
 
-std::string vtpText(const FrameData& frame) {
+std::string vtpText(const FrameData& frame, const PieceArrays* piece) {
   std::vector<std::array<std::uint32_t, 1>> verts;
   for (auto i : frame.freePoints)
     verts.push_back({i});
@@ -79,6 +79,12 @@ std::string vtpText(const FrameData& frame) {
     dataArray(out, "type=\"Float64\" Name=\"Normals\" NumberOfComponents=\"3\"", frame.normals,
               kTriple);
     dataArray(out, "type=\"Float64\" Name=\"uv\" NumberOfComponents=\"2\"", frame.uvs, kPair);
+  }
+  if (piece != nullptr) {
+    dataArray(out, "type=\"Int64\" Name=\"id\"", piece->ids,
+              [](std::uint64_t id) { return fmt::format(" {}", id); });
+    dataArray(out, "type=\"UInt8\" Name=\"vtkGhostType\"", piece->ghost,
+              [](std::uint8_t g) { return fmt::format(" {}", g); });
   }
   out += "      </PointData>\n      <Points>\n";
   dataArray(out, "type=\"Float64\" NumberOfComponents=\"3\"", frame.positions, kTriple);

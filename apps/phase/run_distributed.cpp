@@ -17,6 +17,7 @@
 #include "errors.hpp"
 #include "export_pvtp.hpp"
 #include "export_vtk.hpp"
+#include "frame_data.hpp"
 #include "frame_export.hpp"
 #include "phase/mpi/distributed_scene.hpp"
 #include "phase/ode/threads.hpp"
@@ -28,8 +29,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// The pieces of --format vtk: written by every rank into a staging folder that rank 0
-/// creates and, after the run, moves to DIR/vtk.
+/// The pieces of --format vtk, one per rank and frame: rank 0 writes them into a staging folder
+/// and, after the run, moves it to DIR/vtk. It has the whole frame (gathered for states.csv)
+/// and its mirror of the scene has the whole cloth, so each piece gets its rank's triangles and
+/// lines, with the other ranks' particles they reach as ghost points (export_pvtp.hpp): no
+/// exchange beyond the gather.
 class PieceExport {
  public:
   PieceExport(const fs::path& folder, std::string name, int rank, int size, long stagingPid)
@@ -52,19 +56,23 @@ class PieceExport {
   }
   void frame(const mpi::DistributedFrame& f, const mpi::DistributedScene& run) {
     const std::size_t index = times_.size();
-    std::vector<double> masses(f.ids.size());
-    for (std::size_t k = 0; k < masses.size(); ++k)
-      masses[k] = run.ownedMass(k);
-    writeTextFile(staging_ / piece(index, rank_), vtpPieceText(f.owned, masses, f.ids));
-    if (rank_ == 0) {
-      std::vector<std::string> pieces;
-      for (int r = 0; r < size_; ++r)
-        pieces.push_back(piece(index, r));
-      const std::string file = fmt::format("{}_{:05d}.pvtp", name_, index);
-      writeTextFile(staging_ / file, pvtpText(pieces));
-      files_.push_back(file);
-    }
     times_.push_back(f.t);
+    if (rank_ != 0) return;
+    const PhysicalSystem& whole = *run.mirror()->system;
+    if (whole.dimension() != f.global.size()) {
+      throw std::logic_error("vtk pieces: the mirror of the scene lost count of particles");
+    }
+    const FrameData frame = frameData(whole, f.t, f.global);
+    std::vector<std::string> pieces;
+    PieceArrays arrays;
+    for (int r = 0; r < size_; ++r) {
+      pieces.push_back(piece(index, r));
+      const FrameData part = framePiece(frame, f.owners, r, f.globalIds, arrays);
+      writeTextFile(staging_ / pieces.back(), vtpText(part, &arrays));
+    }
+    const std::string file = fmt::format("{}_{:05d}.pvtp", name_, index);
+    writeTextFile(staging_ / file, pvtpText(pieces, frame));
+    files_.push_back(file);
   }
   /// Collective: every rank's pieces are written before rank 0 moves the folder.
   fs::path commit() {

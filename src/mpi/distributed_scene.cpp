@@ -271,6 +271,16 @@ void DistributedScene::gather(std::span<const double> owned, std::vector<double>
   for (std::size_t k = 0; k < total; ++k)
     std::copy_n(gathered_.begin() + static_cast<std::ptrdiff_t>(6 * order_[k]), 6,
                 out.begin() + static_cast<std::ptrdiff_t>(6 * k));
+  // Who sent each: rank r's particles are at [displacements_[r], displacements_[r + 1]).
+  owners_.resize(total);
+  sortedIds_.resize(total);
+  for (std::size_t k = 0; k < total; ++k) {
+    const auto at = static_cast<int>(order_[k]);
+    owners_[k] =
+        static_cast<int>(std::upper_bound(displacements_.begin(), displacements_.end(), at) -
+                         displacements_.begin() - 1);
+    sortedIds_[k] = gatheredIds_[order_[k]];
+  }
 }
 
 void DistributedScene::actOnWholeCloth(SceneRunStats& stats, double t0, double t1) {
@@ -442,7 +452,7 @@ SceneRunResult DistributedScene::run(const DistributedFrameObserver& frame,
   std::vector<double> global;
   options.observer = [&](double t, std::span<const double> X) {
     gather(X, global);
-    frame({t, global, X, ownedIds_});
+    frame({t, global, X, ownedIds_, owners_, sortedIds_});
   };
   SceneRunResult result;
   std::uint64_t stepsActed = 0;  // for a run that SceneDiverged ends

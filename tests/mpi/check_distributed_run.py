@@ -3,7 +3,9 @@
 energy.csv agree to 1e-12 (the fixed-step scenes bit for bit: f of each particle is the same
 sum in the same order on its rank), the summary says how many ranks and threads ran, emitted
 particles migrated, and --format vtk reads back with VTK's XMLPPolyDataReader as one data set
-per frame holding every particle of that frame's states.csv row, at its position, by id.
+per frame holding every particle of that frame's states.csv row once, at its position, by id,
+the ghost points that the pieces' triangles reach, and the one-rank run's triangles, lines and
+vertices.
 
 Usage: check_distributed_run.py PHASE WORKDIR MPIRUN...  (exit 0 passed, 1 failed)
 """
@@ -57,7 +59,21 @@ def compare_csv(one, two, name):
     print(f"  {name}: {len(a) - 1} rows, {'bit-identical' if identical else f'max |diff| {worst:.3g}'}")
 
 
-def check_vtk(out, states):
+def cells_by_id(data, ids, kind):
+    """The cells of one kind (Polys, Lines, Verts) as sorted tuples of global particle ids."""
+    import vtk
+    array = {"Polys": data.GetPolys, "Lines": data.GetLines, "Verts": data.GetVerts}[kind]()
+    array.InitTraversal()
+    cell, out = vtk.vtkIdList(), []
+    while array.GetNextCell(cell):
+        out.append(tuple(sorted(int(ids[cell.GetId(k)]) for k in range(cell.GetNumberOfIds()))))
+    return sorted(out)
+
+
+def check_vtk(out, states, single):
+    """The pieces read back as one data set per frame: the owned points (vtkGhostType 0) are
+    states.csv's particles, each once; the ghosts copy owned points; and the triangles, lines
+    and vertices, by global id, are those of the one-rank run's frame (`single`)."""
     import vtk
     from vtk.util.numpy_support import vtk_to_numpy
 
@@ -65,9 +81,13 @@ def check_vtk(out, states):
     if not check(len(pvds) == 1, f"{out}/vtk: {len(pvds)} .pvd files"):
         return
     datasets = ET.parse(pvds[0]).getroot().find("Collection").findall("DataSet")
+    singles = ET.parse(next((single / "vtk").glob("*.pvd"))).getroot().find("Collection")
+    singles = singles.findall("DataSet")
     table = rows(states)[1:]
-    check(len(datasets) == len(table), f"pvd: {len(datasets)} data sets, {len(table)} frames")
-    for d, row in zip(datasets, table):
+    check(len(datasets) == len(table) == len(singles),
+          f"pvd: {len(datasets)} data sets, {len(table)} frames, one rank {len(singles)}")
+    ghosts = polys = 0
+    for d, s, row in zip(datasets, singles, table):
         check(abs(float(d.get("timestep")) - float(row[0])) <= 1e-12, "pvd timestep")
         values = [float(v) for v in row[1:] if v != ""]
         reader = vtk.vtkXMLPPolyDataReader()
@@ -75,20 +95,36 @@ def check_vtk(out, states):
         reader.Update()
         data = reader.GetOutput()
         n = len(values) // 6
-        if not check(data.GetNumberOfPoints() == n,
-                     f"t = {row[0]}: {data.GetNumberOfPoints()} points, states.csv has {n}"):
-            continue
-        if n == 0:
+        if data.GetNumberOfPoints() == 0:
+            check(n == 0, f"t = {row[0]}: no points, states.csv has {n}")
             continue
         points = vtk_to_numpy(data.GetPoints().GetData())
         ids = vtk_to_numpy(data.GetPointData().GetArray("id"))
-        check(sorted(ids.tolist()) == sorted(set(ids.tolist())), "duplicate ids")
+        ghost = vtk_to_numpy(data.GetPointData().GetArray("vtkGhostType"))
+        owned = [k for k in range(len(ids)) if ghost[k] == 0]
+        if not check(len(owned) == n, f"t = {row[0]}: {len(owned)} owned points, states.csv has {n}"):
+            continue
+        check(len({int(ids[k]) for k in owned}) == n, "duplicate ids among the owned points")
         # The ids rank the particles: the k-th smallest is column block k of states.csv.
-        order = sorted(range(n), key=lambda k: ids[k])
-        worst = max(abs(points[k][c] - values[6 * j + c]) for j, k in enumerate(order)
-                    for c in range(3))
-        check(worst == 0.0, f"t = {row[0]}: positions differ from states.csv by {worst}")
-    print(f"  vtk: {len(datasets)} frames read back as one data set each")
+        order = sorted(owned, key=lambda k: ids[k])
+        rank_of = {int(ids[k]): j for j, k in enumerate(order)}
+        worst = max(abs(points[k][c] - values[6 * rank_of[int(ids[k])] + c])
+                    for k in range(len(ids)) for c in range(3))
+        check(worst == 0.0, f"t = {row[0]}: points (ghosts too) differ from states.csv by {worst}")
+        ghosts += len(ids) - n
+        one = vtk.vtkXMLPolyDataReader()
+        one.SetFileName(str(single / "vtk" / s.get("file")))
+        one.Update()
+        whole = one.GetOutput()
+        # The one-rank run numbers its points in states.csv's order, the ranks of the ids.
+        by_rank = sorted(rank_of, key=rank_of.get)
+        for kind in ("Polys", "Lines", "Verts"):
+            mine = cells_by_id(data, ids, kind)
+            theirs = cells_by_id(whole, by_rank, kind)
+            check(mine == theirs, f"t = {row[0]}: {kind}: {len(mine)} cells, one rank {len(theirs)}")
+        polys += data.GetNumberOfPolys()
+    print(f"  vtk: {len(datasets)} frames read back as one data set each, "
+          f"{polys} triangles, {ghosts} ghost points in all")
 
 
 def have_vtk():
@@ -126,7 +162,7 @@ def main():
         print(name)
         one, two = work / f"{name}-1", work / f"{name}-2"
         fmt = ["--format", "vtk"] if vtk else []
-        run([phase, "run", *args, "--threads", "1", "--out", str(one)])
+        run([phase, "run", *args, *fmt, "--threads", "1", "--out", str(one)])
         summary = run([*mpirun, phase, "run", *args, *fmt, "--threads", "1", "--out", str(two)])
         check("2 ranks, 1 thread each" in summary, f"{name}: summary: {summary.splitlines()[0]}")
         if name == "smoke":
@@ -143,7 +179,7 @@ def main():
         compare_csv(one / "states.csv", two / "states.csv", f"{name} states.csv")
         compare_csv(one / "energy.csv", two / "energy.csv", f"{name} energy.csv")
         if vtk and have_vtk():
-            check_vtk(two, two / "states.csv")
+            check_vtk(two, two / "states.csv", one)
     # A method that needs more than f is refused by name, before anything is written.
     refused = subprocess.run([*mpirun, phase, "run", str(scenes / "cloth-on-sphere.toml"),
                               "--integrator", "bdf", "--out", str(work / "refused")],

@@ -48,9 +48,13 @@ struct SlabPartition {
 /// and `ids` are this rank's particles (its VTK piece).
 struct DistributedFrame {
   double t = 0;
-  std::span<const double> global;
-  std::span<const double> owned;
-  std::span<const std::uint64_t> ids;
+  std::span<const double> global;      ///< rank 0: the whole state, by global particle id
+  std::span<const double> owned;       ///< this rank's particles
+  std::span<const std::uint64_t> ids;  ///< of this rank's particles
+  /// Rank 0 (empty on the others): for each particle of `global`, the rank that owns it and
+  /// its global id.
+  std::span<const int> owners;
+  std::span<const std::uint64_t> globalIds;
 };
 using DistributedFrameObserver = std::function<void(const DistributedFrame&)>;
 
@@ -131,8 +135,9 @@ class DistributedScene final : public OdeSystem, public WorldReduction {
   mutable std::vector<MPI_Request> requests_;
   // Gathering (rank 0): per-rank counts and the order of the ids gathered.
   std::vector<int> counts_, displacements_;
-  std::vector<std::uint64_t> gatheredIds_;
+  std::vector<std::uint64_t> gatheredIds_, sortedIds_;
   std::vector<std::size_t> order_;
+  std::vector<int> owners_;  // rank 0: of each particle of the last gather, in global order
   std::vector<double> gathered_, globalState_;
 };
 

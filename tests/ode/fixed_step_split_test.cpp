@@ -17,6 +17,14 @@ auto squareGrowth() {
       [](std::span<const double> y, double, std::span<double> f) { f[0] = y[0] * y[0]; }, {1.0});
 }
 
+IntegrateOptions backwardEuler(double dt, int maxStepSplits = kDefaultMaxStepSplits) {
+  IntegrateOptions options;
+  options.method = "backward_euler";
+  options.dt = dt;
+  options.maxStepSplits = maxStepSplits;
+  return options;
+}
+
 /// Backward Euler's y1 = y0 + h y1^2, the root that tends to y0 as h -> 0.
 double backwardEulerStep(double y0, double h) {
   const double discriminant = 1 - 4 * h * y0;
@@ -27,9 +35,7 @@ double backwardEulerStep(double y0, double h) {
 TEST(FixedStepSplit, HalvesTakeAStepWhoseNewtonFails) {
   // At h = 0.3, y1 = 1 + 0.3 y1^2 has no real root (1 - 1.2 < 0); at 0.15 both halves have one.
   auto system = squareGrowth();
-  IntegrateOptions options;
-  options.method = "backward_euler";
-  options.dt = 0.3;
+  IntegrateOptions options = backwardEuler(0.3);
   std::vector<double> times;
   options.observer = [&](double t, std::span<const double>) { times.push_back(t); };
   const auto r = integrate(system, 0.0, 0.3, options);
@@ -45,11 +51,7 @@ TEST(FixedStepSplit, HalvesTakeAStepWhoseNewtonFails) {
 TEST(FixedStepSplit, AStepThatFailsInEveryPieceLeavesTheStateAtItsStart) {
   // A step of 2 across the blow-up at t = 1: pieces get close to it, then fail however small.
   auto system = squareGrowth();
-  IntegrateOptions options;
-  options.method = "backward_euler";
-  options.dt = 2.0;
-  options.maxStepSplits = 6;
-  const auto r = integrate(system, 0.0, 2.0, options);
+  const auto r = integrate(system, 0.0, 2.0, backwardEuler(2.0, 6));
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.failure, IntegrateFailure::newtonFailed);
   EXPECT_NE(
@@ -62,11 +64,7 @@ TEST(FixedStepSplit, AStepThatFailsInEveryPieceLeavesTheStateAtItsStart) {
 
 TEST(FixedStepSplit, NoSplitsLeavesTheFailureToTheStep) {
   auto system = squareGrowth();
-  IntegrateOptions options;
-  options.method = "backward_euler";
-  options.dt = 0.3;
-  options.maxStepSplits = 0;
-  const auto r = integrate(system, 0.0, 0.3, options);
+  const auto r = integrate(system, 0.0, 0.3, backwardEuler(0.3, 0));
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.message.find("halved"), std::string::npos) << r.message;
   EXPECT_EQ(r.stats.splitSteps, 0u);
@@ -74,10 +72,7 @@ TEST(FixedStepSplit, NoSplitsLeavesTheFailureToTheStep) {
 
 TEST(FixedStepSplit, StepsThatConvergeWholeAreNotSplit) {
   auto system = squareGrowth();
-  IntegrateOptions options;
-  options.method = "backward_euler";
-  options.dt = 0.05;
-  const auto r = integrate(system, 0.0, 0.5, options);
+  const auto r = integrate(system, 0.0, 0.5, backwardEuler(0.05));
   ASSERT_TRUE(r.ok()) << r.message;
   EXPECT_EQ(r.stats.splitSteps, 0u);
   EXPECT_EQ(r.stats.steps, 10u);

@@ -299,11 +299,33 @@ TEST(Bdf, AFixedStepWhoseNewtonFailsSaysToTakeASmallerDt) {
   options.method = "bdf";
   options.adaptive = false;
   options.dt = 2.0;
+  options.maxStepSplits = 0;  // the step itself
   const auto r = integrate(blowUp, 0.0, 2.0, options);
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.message.find("a fixed step cannot shrink: try a smaller dt"), std::string::npos)
       << r.message;
   EXPECT_EQ(r.message.find("retried"), std::string::npos) << r.message;
+}
+
+TEST(Bdf, AFixedStepIteratesNewtonOnWhileItContracts) {
+  // y' = -sinh(5 y) from 0.5 at a fixed step of 0.1, taken whole (no splits): from the explicit
+  // prediction 0.5 - 0.1 sinh(2.5) = -0.1 Newton needs 18 iterations, past the 4 an adaptive
+  // step allows before it shrinks. The result is backward Euler's root of
+  // z = 0.5 - 0.1 sinh(5 z).
+  auto system = makeOdeSystem(
+      [](std::span<const double> y, double, std::span<double> f) { f[0] = -std::sinh(5 * y[0]); },
+      {0.5});
+  IntegrateOptions options;
+  options.method = "bdf";
+  options.adaptive = false;
+  options.dt = 0.1;
+  options.maxStepSplits = 0;
+  const auto r = integrate(system, 0.0, 0.1, options);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_GT(r.stats.newtonIterations, 4u);
+  const double z = system.state()[0];
+  // To Newton's tolerance: 0.006 of the weight 1e-9 + 1e-6 |y| (the default rtol and atol).
+  EXPECT_NEAR(z, 0.5 - 0.1 * std::sinh(5 * z), 1e-8);
 }
 
 TEST(Bdf, FixedStepsRunAtTheGivenStep) {

@@ -58,7 +58,6 @@ bool ComplexIterationMatrix::factorizeReduced(const Sparse& S) {
 
 bool ComplexIterationMatrix::factorize(const Eigen::SparseMatrix<double>& J,
                                        std::complex<double> shift, std::size_t secondOrderWidth) {
-  J_ = &J;
   reduced_ = false;
   if (secondOrderWidth > 0) {
     if (!reduction_.sameStructure(J)) reduction_.analyse(J, secondOrderWidth);
@@ -109,7 +108,7 @@ bool ComplexIterationMatrix::solve(std::span<const double> bRe, std::span<const 
   if (reduced_) {
     for (std::size_t i = 0; i < b_.size(); ++i)
       b_[i] = {bRe[i], bIm[i]};
-    const auto rhs = reduction_.reduceRhs(*J_, b_);
+    const auto rhs = reduction_.reduceRhs(b_);
     std::copy(rhs.begin(), rhs.end(), rhs_.data());
   } else {
     for (Eigen::Index i = 0; i < rhs_.size(); ++i) {
@@ -126,7 +125,7 @@ bool ComplexIterationMatrix::solve(std::span<const double> bRe, std::span<const 
   }
   std::span<const std::complex<double>> x(x_.data(), static_cast<std::size_t>(x_.size()));
   if (reduced_) {
-    reduction_.expand(*J_, b_, x, full_);
+    reduction_.expand(b_, x, full_);
     x = full_;
   }
   for (std::size_t i = 0; i < x.size(); ++i) {

@@ -49,7 +49,6 @@ class ComplexIterationMatrix {
   std::vector<int> outer_, inner_;  // the structure sparseLU_ was analysed for
   Eigen::SparseLU<Sparse, Eigen::COLAMDOrdering<int>> sparseLU_;
   Eigen::VectorXcd rhs_, x_;
-  const Eigen::SparseMatrix<double>* J_ = nullptr;  // of the last factorize()
   bool reduced_ = false;
   SecondOrderReduction<std::complex<double>> reduction_;
   std::vector<std::complex<double>> b_, full_;  // the reduced solve's full-size vectors

@@ -160,8 +160,8 @@ bool IterationMatrix::solve(std::span<const double> b, std::span<double> x) {
     return ok;
   }
   if (reduced_) {
-    const bool ok = reducedSolver_->solve(reduction_.reduceRhs(*J_, b), reducedX_);
-    reduction_.expand(*J_, b, reducedX_, x);
+    const bool ok = reducedSolver_->solve(reduction_.reduceRhs(b), reducedX_);
+    reduction_.expand(b, reducedX_, x);
     ++counters_.linearSolves;
     counters_.linearIterations += static_cast<std::uint64_t>(reducedSolver_->iterations());
     return ok;

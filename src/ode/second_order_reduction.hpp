@@ -69,6 +69,8 @@ class SecondOrderReduction {
       diagonal_[d] = entryIndex(S_, i, i);
     }
     rhs_.resize(dofs);
+    p_.resize(dofs);
+    values_.resize(entries_.size());
   }
 
   /// True when J has the structure analyse() read.
@@ -88,47 +90,51 @@ class SecondOrderReduction {
     return true;
   }
 
-  /// S's values for J, alpha and beta (kept for the next solves).
+  /// S's values for J, alpha and beta. What the solves need of J is kept with them, so that a
+  /// J evaluated before the next factorisation does not mix with this S.
   void assemble(const Eigen::SparseMatrix<double>& J, Scalar alpha, Scalar beta) {
     alpha_ = alpha;
     beta_ = beta;
     const double* j = J.valuePtr();
+    for (std::size_t d = 0; d < p_.size(); ++d)
+      p_[d] = ownVelocity_[d] < 0 ? 0.0 : j[ownVelocity_[d]];
+    for (std::size_t k = 0; k < entries_.size(); ++k)
+      values_[k] = j[entries_[k].source];
     Scalar* s = S_.valuePtr();
     std::fill(s, s + S_.nonZeros(), Scalar(0));
     const Scalar coupling = -beta * beta / alpha;
-    for (const Entry& e : entries_) {
+    for (std::size_t k = 0; k < entries_.size(); ++k) {
+      const Entry& e = entries_[k];
       s[e.target] += e.positionColumn
-                         ? coupling * j[e.source] * p(j, static_cast<std::size_t>(e.colDof))
-                         : -beta * j[e.source];
+                         ? coupling * values_[k] * p_[static_cast<std::size_t>(e.colDof)]
+                         : -beta * values_[k];
     }
     for (Eigen::Index k : diagonal_)
       s[k] += alpha;
   }
   const Eigen::SparseMatrix<Scalar>& reduced() const { return S_; }
 
-  /// The right-hand side bv + (beta / alpha) A bq of S dv, from b over the full state.
-  std::span<const Scalar> reduceRhs(const Eigen::SparseMatrix<double>& J,
-                                    std::span<const Scalar> b) {
+  /// The right-hand side bv + (beta / alpha) A bq of S dv, from b over the full state (with
+  /// the J of the last assemble()).
+  std::span<const Scalar> reduceRhs(std::span<const Scalar> b) {
     for (std::size_t d = 0; d < rhs_.size(); ++d)
       rhs_[d] = b[velocityIndex(d)];
-    const double* j = J.valuePtr();
     const Scalar factor = beta_ / alpha_;
-    for (const Entry& e : entries_) {
+    for (std::size_t k = 0; k < entries_.size(); ++k) {
+      const Entry& e = entries_[k];
       if (e.positionColumn)
         rhs_[static_cast<std::size_t>(e.rowDof)] +=
-            factor * j[e.source] * b[static_cast<std::size_t>(e.column)];
+            factor * values_[k] * b[static_cast<std::size_t>(e.column)];
     }
     return rhs_;
   }
 
   /// x over the full state from b and S's solution dv.
-  void expand(const Eigen::SparseMatrix<double>& J, std::span<const Scalar> b,
-              std::span<const Scalar> dv, std::span<Scalar> x) const {
-    const double* j = J.valuePtr();
+  void expand(std::span<const Scalar> b, std::span<const Scalar> dv, std::span<Scalar> x) const {
     for (std::size_t d = 0; d < dv.size(); ++d) {
       const std::size_t v = velocityIndex(d), q = v - w_;
       x[v] = dv[d];
-      x[q] = (b[q] + beta_ * p(j, d) * dv[d]) / alpha_;
+      x[q] = (b[q] + beta_ * p_[d] * dv[d]) / alpha_;
     }
   }
 
@@ -142,9 +148,6 @@ class SecondOrderReduction {
   bool isPosition(std::size_t i) const { return i % (2 * w_) < w_; }
   std::size_t dof(std::size_t i) const { return i / (2 * w_) * w_ + i % w_; }
   std::size_t velocityIndex(std::size_t d) const { return d / w_ * 2 * w_ + w_ + d % w_; }
-  double p(const double* j, std::size_t d) const {
-    return ownVelocity_[d] < 0 ? 0.0 : j[ownVelocity_[d]];
-  }
 
   std::size_t w_ = 1, n_ = 0;
   std::vector<int> outer_, inner_;  // J's structure at analyse()
@@ -154,6 +157,8 @@ class SecondOrderReduction {
   Eigen::SparseMatrix<Scalar> S_;
   std::vector<Eigen::Index> diagonal_;
   std::vector<Scalar> rhs_;
+  std::vector<double> p_;       // dq'/dv of each degree of freedom at the last assemble()
+  std::vector<double> values_;  // J's value of each entry at the last assemble()
   Scalar alpha_ = Scalar(1), beta_ = Scalar(0);
 };
 

@@ -30,7 +30,8 @@ std::vector<MethodOptionSpec> linearAlgebraOptionSpecs(JacobianSource jacobian,
   std::vector<MethodOptionSpec> specs = {
       {"jacobian", choiceName(jacobian, kJacobianSources),
        "where df/dX comes from: " + choiceList(kJacobianSources) +
-           " (automatic: analytic when the system offers it, else differences)"},
+           " (automatic: analytic when the system offers it, else differences; definite: a "
+           "mechanical system's springs without their negative stiffness under compression)"},
       {"linear_solver",
        krylov ? choiceName(linear.kind, kKrylovLinearSolvers)
               : choiceName(linear.kind, kLinearSolvers),

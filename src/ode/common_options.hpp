@@ -17,11 +17,12 @@ inline constexpr std::array<Choice<ControllerKind>, 4> kControllerKinds = {
      {"pid", ControllerKind::pid},
      {"gustafsson", ControllerKind::gustafsson}}};
 
-inline constexpr std::array<Choice<JacobianSource>, 4> kJacobianSources = {
+inline constexpr std::array<Choice<JacobianSource>, 5> kJacobianSources = {
     {{"automatic", JacobianSource::automatic},
      {"analytic", JacobianSource::analytic},
      {"coloured_differences", JacobianSource::colouredDifferences},
-     {"dense_differences", JacobianSource::denseDifferences}}};
+     {"dense_differences", JacobianSource::denseDifferences},
+     {"definite", JacobianSource::definite}}};
 
 inline constexpr std::array<Choice<LinearSolverKind>, 5> kLinearSolvers = {
     {{"automatic", LinearSolverKind::automatic},

@@ -21,6 +21,8 @@ std::string_view toString(JacobianSource source) {
       return "coloured differences";
     case JacobianSource::denseDifferences:
       return "dense differences";
+    case JacobianSource::definite:
+      return "definite";
   }
   return "?";
 }
@@ -113,6 +115,11 @@ void JacobianEvaluator::Impl::setUp(const OdeSystem& sys) {
         "analytic Jacobian requested, but the system offers none (implement JacobianProvider "
         "or MechanicalSystem force Jacobians, or use finite differences)");
   }
+  if (used == JacobianSource::definite && !mechanicalAnalytic) {
+    throw std::invalid_argument(
+        "definite Jacobian requested, but the system is not a mechanical system with force "
+        "Jacobians (MechanicalSystem)");
+  }
   if (used == JacobianSource::colouredDifferences && provider == nullptr && !mechanicalAnalytic) {
     throw std::invalid_argument(
         "coloured finite-difference Jacobian requested, but the system offers no sparsity "
@@ -139,7 +146,8 @@ void JacobianEvaluator::Impl::setUp(const OdeSystem& sys) {
     return;
   }
   if (mechanicalAnalytic && used != JacobianSource::denseDifferences &&
-      (used == JacobianSource::analytic || provider == nullptr)) {
+      (used == JacobianSource::analytic || used == JacobianSource::definite ||
+       provider == nullptr)) {
     setUpMechanical();  // the structure of J (and, for differences, the pattern to colour)
     if (used == JacobianSource::colouredDifferences) {
       mechanical = nullptr;
@@ -360,8 +368,10 @@ const Eigen::SparseMatrix<double>& JacobianEvaluator::evaluate(const OdeSystem& 
     const double* source = m.Jsystem.valuePtr();
     for (std::size_t k = 0; k < m.systemToJ.size(); ++k)
       values[m.systemToJ[k]] = source[k];
-  } else if (m.used == JacobianSource::analytic && m.mechanical != nullptr) {
-    m.mechanical->forceJacobians(X, t, m.dFdq, m.dFdv, ForceJacobianMode::exact);
+  } else if (m.mechanical != nullptr) {  // analytic or definite
+    m.mechanical->forceJacobians(X, t, m.dFdq, m.dFdv,
+                                 m.used == JacobianSource::definite ? ForceJacobianMode::definite
+                                                                    : ForceJacobianMode::exact);
     m.mechanical->massDiagonal(m.mass);
     m.mechanical->constraintFilter(m.filter);
     std::fill_n(values, m.J.nonZeros(), 0.0);

@@ -96,6 +96,21 @@ class Diagonal final : public OdeSystem, public JacobianProvider {
   bool hasJacobian() const override { return false; }
 };
 
+TEST(DefiniteJacobian, NeedsAMechanicalSystem) {
+  // Robertson is no MechanicalSystem: the definite form of its Jacobian does not exist.
+  auto system = test::robertsonWithoutJacobian();
+  JacobianEvaluator evaluator(JacobianSource::definite);
+  std::vector<double> X(system.dimension()), f(system.dimension());
+  system.getState(X);
+  system.evaluateDerivatives(X, 0.0, f);
+  try {
+    (void)evaluator.evaluate(system, X, 0.0, f);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("not a mechanical system"), std::string::npos) << e.what();
+  }
+}
+
 TEST(DifferenceJacobian, ColouredColumnsKeepTheirOwnIncrements) {
   const Diagonal system;
   const std::vector<double> y{1e-13, 1e3, 0};

@@ -12,11 +12,13 @@
 namespace phase {
 namespace {
 
-SceneRunResult runFold(const std::string& method, int maxStepSplits, double duration) {
+SceneRunResult runFold(const std::string& method, int maxStepSplits, double duration,
+                       const std::string& jacobian = "") {
   Scene scene = loadScene(std::filesystem::path(PHASE_SCENES_DIR) / "cloth-fold.toml");
   SettingsOverrides overrides;
   overrides.integrator = method;
   overrides.duration = duration;
+  if (!jacobian.empty()) overrides.options.set("jacobian", jacobian);
   applyOverrides(scene.settings, overrides);
   scene.settings.maxStepSplits = maxStepSplits;
   return runScene(scene, [](double, std::span<const double>) {});
@@ -41,6 +43,19 @@ TEST(StiffMethodsOnCloth, BdfGetsPastClothFoldsFirstSteps) {
   EXPECT_EQ(r.stats.steps, 12u);
   EXPECT_GT(r.stats.splitSteps, 0u);
   EXPECT_LT(r.stats.splitSteps, r.stats.steps);  // most steps are taken whole
+}
+
+TEST(StiffMethodsOnCloth, Rosenbrock23WithTheDefiniteJacobianGetsPastTheRunaway) {
+  // With the exact J, rosenbrock23 runs away at t = 0.3 s (particle 1, beside the pinned
+  // corner, moves hundreds of rest lengths in one step); with the definite one, which leaves
+  // out the negative stiffness of compressed springs, it ran the scene's 3 s.
+  const SceneRunResult exact = runFold("rosenbrock23", 0, 0.5);
+  ASSERT_FALSE(exact.ok());
+  EXPECT_EQ(exact.failure, IntegrateFailure::diverged);
+  EXPECT_LT(exact.t, 0.31);
+  const SceneRunResult definite = runFold("rosenbrock23", 0, 0.5, "definite");
+  ASSERT_TRUE(definite.ok()) << definite.message;
+  EXPECT_EQ(definite.stats.steps, 60u);
 }
 
 }  // namespace

@@ -66,6 +66,10 @@ enum class JacobianSource {
   analytic,   ///< JacobianProvider::jacobian or MechanicalSystem force Jacobians (else throws)
   colouredDifferences,  ///< forward differences, columns grouped by Curtis–Powell–Reid colouring
   denseDifferences,     ///< forward differences, one evaluation of f per column
+  /// A MechanicalSystem's force Jacobians in their definite form (ForceJacobianMode::definite:
+  /// a compressed spring's negative transverse stiffness left out), else throws. Not df/dX:
+  /// for methods that stay stable with an approximate J (Newton iterations, W-methods).
+  definite,
 };
 
 std::string_view toString(JacobianSource source);

@@ -29,13 +29,6 @@ bool ComplexIterationMatrix::denseFactorized() {
   return true;
 }
 
-bool ComplexIterationMatrix::sameStructure(const int* outer, const int* inner, Eigen::Index n,
-                                           std::size_t nnz) const {
-  return outer_.size() == static_cast<std::size_t>(n) + 1 && inner_.size() == nnz &&
-         std::equal(outer_.begin(), outer_.end(), outer) &&
-         std::equal(inner_.begin(), inner_.end(), inner);
-}
-
 bool ComplexIterationMatrix::factorizeReduced(const Sparse& S) {
   const Eigen::Index n = S.rows();
   choose(n);
@@ -44,10 +37,8 @@ bool ComplexIterationMatrix::factorizeReduced(const Sparse& S) {
     return denseFactorized();
   }
   const auto nnz = static_cast<std::size_t>(S.nonZeros());
-  if (!sameStructure(S.outerIndexPtr(), S.innerIndexPtr(), n, nnz)) {
+  if (key_.changed(S)) {
     sparse_ = S;
-    outer_.assign(S.outerIndexPtr(), S.outerIndexPtr() + n + 1);
-    inner_.assign(S.innerIndexPtr(), S.innerIndexPtr() + nnz);
     sparseLU_.analyzePattern(sparse_);
   } else {
     std::copy(S.valuePtr(), S.valuePtr() + nnz, sparse_.valuePtr());
@@ -83,11 +74,9 @@ bool ComplexIterationMatrix::factorize(const Eigen::SparseMatrix<double>& J,
     return denseFactorized();
   }
   const auto nnz = static_cast<std::size_t>(J.nonZeros());
-  if (!sameStructure(J.outerIndexPtr(), J.innerIndexPtr(), n, nnz)) {
+  if (key_.changed(J)) {
     sparse_ = J.cast<std::complex<double>>();
     sparse_.makeCompressed();
-    outer_.assign(J.outerIndexPtr(), J.outerIndexPtr() + n + 1);
-    inner_.assign(J.innerIndexPtr(), J.innerIndexPtr() + nnz);
     diagonal_.resize(static_cast<std::size_t>(n));
     for (Eigen::Index i = 0; i < n; ++i)
       diagonal_[static_cast<std::size_t>(i)] = entryIndex(J, i, i);  // J holds its diagonal

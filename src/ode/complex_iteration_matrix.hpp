@@ -38,7 +38,6 @@ class ComplexIterationMatrix {
   using Sparse = Eigen::SparseMatrix<std::complex<double>>;
   void choose(Eigen::Index n);  // dense or sparse for n unknowns; sizes rhs_ and x_
   bool denseFactorized();       // LU of matrix_; false when singular
-  bool sameStructure(const int* outer, const int* inner, Eigen::Index n, std::size_t nnz) const;
   bool factorizeReduced(const Sparse& S);
   LinearSolverOptions linear_;
   bool dense_ = true;
@@ -46,7 +45,7 @@ class ComplexIterationMatrix {
   Eigen::PartialPivLU<Eigen::MatrixXcd> denseLU_;
   Sparse sparse_;
   std::vector<Eigen::Index> diagonal_;
-  std::vector<int> outer_, inner_;  // the structure sparseLU_ was analysed for
+  StructureKey key_;  // the structure sparseLU_ was analysed for
   Eigen::SparseLU<Sparse, Eigen::COLAMDOrdering<int>> sparseLU_;
   Eigen::VectorXcd rhs_, x_;
   bool reduced_ = false;

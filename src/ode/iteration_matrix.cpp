@@ -18,11 +18,7 @@ void IterationMatrix::evaluateJacobian(const OdeSystem& system, std::span<const 
   J_ = &jacobian_.evaluate(system, X, t, f0);
   ++counters_.jacobians;
   const auto n = static_cast<std::size_t>(J_->rows());
-  const bool sameStructure =
-      A_.rows() == J_->rows() && A_.nonZeros() == J_->nonZeros() &&
-      std::equal(J_->innerIndexPtr(), J_->innerIndexPtr() + J_->nonZeros(), A_.innerIndexPtr()) &&
-      std::equal(J_->outerIndexPtr(), J_->outerIndexPtr() + n + 1, A_.outerIndexPtr());
-  if (!sameStructure) {
+  if (structure_.changed(*J_)) {
     A_ = *J_;  // J's structure includes the diagonal, so alpha I - beta J has J's structure
     diagonal_.resize(n);
     for (std::size_t i = 0; i < n; ++i) {

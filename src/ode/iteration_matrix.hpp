@@ -75,6 +75,7 @@ class IterationMatrix {
   LinearSolverOptions linearOptions_;
   const Eigen::SparseMatrix<double>* J_ = nullptr;
   Eigen::SparseMatrix<double> A_;
+  StructureKey structure_;  // J's structure, which A_ and diagonal_ were built for
   std::vector<Eigen::Index> diagonal_;
   std::unique_ptr<LinearSolver> solver_;
   std::size_t solverSize_ = 0;

@@ -44,25 +44,6 @@ class DenseLU final : public LinearSolver {
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
 };
 
-/// Remembers a structure to tell when a matrix has a new one.
-class StructureKey {
- public:
-  bool changed(const Sparse& A) {
-    const auto cols = static_cast<std::size_t>(A.cols());
-    const auto nnz = static_cast<std::size_t>(A.nonZeros());
-    const bool same = outer_.size() == cols + 1 && inner_.size() == nnz &&
-                      std::equal(outer_.begin(), outer_.end(), A.outerIndexPtr()) &&
-                      std::equal(inner_.begin(), inner_.end(), A.innerIndexPtr());
-    if (same) return false;
-    outer_.assign(A.outerIndexPtr(), A.outerIndexPtr() + cols + 1);
-    inner_.assign(A.innerIndexPtr(), A.innerIndexPtr() + nnz);
-    return true;
-  }
-
- private:
-  std::vector<int> outer_, inner_;
-};
-
 class SparseLU final : public LinearSolver {
  public:
   std::string_view name() const override { return "sparse LU"; }
@@ -78,7 +59,7 @@ class SparseLU final : public LinearSolver {
   }
 
  private:
-  StructureKey key_;
+  detail::StructureKey key_;
   Eigen::SparseLU<Sparse, Eigen::COLAMDOrdering<int>> lu_;
 };
 
@@ -197,7 +178,7 @@ class IncompleteCholeskyCG final : public ConjugateGradient {
   }
 
  private:
-  StructureKey key_;
+  detail::StructureKey key_;
   Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::AMDOrdering<int>> ic_;
 };
 

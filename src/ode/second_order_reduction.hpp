@@ -33,18 +33,18 @@ class SecondOrderReduction {
     w_ = w;
     n_ = static_cast<std::size_t>(J.rows());
     const std::size_t dofs = n_ / 2;
-    outer_.assign(J.outerIndexPtr(), J.outerIndexPtr() + J.outerSize() + 1);
-    inner_.assign(J.innerIndexPtr(), J.innerIndexPtr() + J.nonZeros());
+    key_.remember(J);
+    const std::span<const int> outer = key_.outer(), inner = key_.inner();
     std::vector<Eigen::Triplet<Scalar>> pattern;
-    pattern.reserve(inner_.size() / 2 + dofs);
+    pattern.reserve(inner.size() / 2 + dofs);
     for (std::size_t d = 0; d < dofs; ++d)
       pattern.emplace_back(static_cast<int>(d), static_cast<int>(d), Scalar(0));
     entries_.clear();
     positionEntries_.clear();
     ownVelocity_.assign(dofs, -1);
     for (std::size_t c = 0; c < n_; ++c) {
-      for (int k = outer_[c]; k < outer_[c + 1]; ++k) {
-        const auto r = static_cast<std::size_t>(inner_[static_cast<std::size_t>(k)]);
+      for (int k = outer[c]; k < outer[c + 1]; ++k) {
+        const auto r = static_cast<std::size_t>(inner[static_cast<std::size_t>(k)]);
         if (isPosition(r)) {
           if (c == r + w_) {
             ownVelocity_[dof(r)] = k;
@@ -75,10 +75,7 @@ class SecondOrderReduction {
 
   /// True when J has the structure analyse() read.
   bool sameStructure(const Eigen::SparseMatrix<double>& J) const {
-    return static_cast<std::size_t>(J.rows()) == n_ && n_ > 0 &&
-           static_cast<std::size_t>(J.nonZeros()) == inner_.size() &&
-           std::equal(outer_.begin(), outer_.end(), J.outerIndexPtr()) &&
-           std::equal(inner_.begin(), inner_.end(), J.innerIndexPtr());
+    return static_cast<std::size_t>(J.rows()) == n_ && n_ > 0 && key_.same(J);
   }
 
   /// True when every position row of J is zero but for dq'/dv on its own degree of freedom.
@@ -150,7 +147,7 @@ class SecondOrderReduction {
   std::size_t velocityIndex(std::size_t d) const { return d / w_ * 2 * w_ + w_ + d % w_; }
 
   std::size_t w_ = 1, n_ = 0;
-  std::vector<int> outer_, inner_;  // J's structure at analyse()
+  StructureKey key_;  // J's structure at analyse()
   std::vector<Entry> entries_;
   std::vector<int> positionEntries_;  // J's position-row entries other than dq'/dv
   std::vector<int> ownVelocity_;      // per degree of freedom: J's index of dq'/dv, or -1

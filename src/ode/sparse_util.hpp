@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <span>
 #include <stdexcept>
+#include <vector>
 
 namespace phase::detail {
 
@@ -32,5 +33,39 @@ inline void multiply(const Eigen::SparseMatrix<double>& A, std::span<const doubl
       y[static_cast<std::size_t>(inner[e])] += values[e] * xc;
   }
 }
+
+/// Remembers the compressed structure (outer and inner indices) of a matrix, to tell when a
+/// later matrix has another one: a sparse LU analysed for one structure, or an index map built
+/// from it, must be rebuilt then.
+class StructureKey {
+ public:
+  /// True when A has the structure last remembered (never before the first remember()).
+  template <class Scalar>
+  bool same(const Eigen::SparseMatrix<Scalar>& A) const {
+    const auto cols = static_cast<std::size_t>(A.outerSize());
+    const auto nnz = static_cast<std::size_t>(A.nonZeros());
+    return A.isCompressed() && outer_.size() == cols + 1 && inner_.size() == nnz &&
+           std::equal(outer_.begin(), outer_.end(), A.outerIndexPtr()) &&
+           std::equal(inner_.begin(), inner_.end(), A.innerIndexPtr());
+  }
+  /// Remembers A's structure (A compressed). Allocates.
+  template <class Scalar>
+  void remember(const Eigen::SparseMatrix<Scalar>& A) {
+    outer_.assign(A.outerIndexPtr(), A.outerIndexPtr() + A.outerSize() + 1);
+    inner_.assign(A.innerIndexPtr(), A.innerIndexPtr() + A.nonZeros());
+  }
+  /// remember(A), returning whether its structure differed from the one remembered.
+  template <class Scalar>
+  bool changed(const Eigen::SparseMatrix<Scalar>& A) {
+    if (same(A)) return false;
+    remember(A);
+    return true;
+  }
+  std::span<const int> outer() const { return outer_; }
+  std::span<const int> inner() const { return inner_; }
+
+ private:
+  std::vector<int> outer_, inner_;
+};
 
 }  // namespace phase::detail

@@ -192,12 +192,12 @@ class AutoSwitching final : public ErrorControlledStepper,
 
  private:
   /// Estimates rho at (x, t) and switches when the last few checks agree.
-  /// check() at the system's state, with the error weights of the default tolerances.
+  /// check() at the system's state, in the plain norm: error weights (rtol |x| + atol) made the
+  /// two-step growth read a string of 20 masses, rho = 141, as rho > 3000, since a spring that
+  /// turns couples a position far from zero to one at zero, whose weight is atol alone.
   void checkState(const OdeSystem& system, double t, double h) {
     system.getState(x_);
-    for (std::size_t i = 0; i < x_.size(); ++i)
-      weights_[i] = IntegrateOptions{}.rtol * std::abs(x_[i]) + IntegrateOptions{}.atol;
-    check(system, t, x_, {}, weights_, h, true);
+    check(system, t, x_, {}, {}, h, true);
   }
 
   void check(const OdeSystem& system, double t, std::span<const double> x,
@@ -220,13 +220,13 @@ class AutoSwitching final : public ErrorControlledStepper,
   /// Two steps of a power iteration on J v ~ (f(x + d v) - f(x)) / d in the weighted norm.
   /// Between adaptive steps, started from the error estimate (which the stiff components
   /// dominate), rho ~ |J w| / |w| of the last step, w = J v. Before fixed steps there is no
-  /// error estimate and the start is f, so rho ~ sqrt(|J^2 v| / |v|) (`twoStepGrowth`): the last
-  /// ratio is a norm of the weighted J, which exceeds the spectral radius by the ratio of the
-  /// weights when J is far from normal. On the circle (J a rotation) at a point where y ~ 0 the
-  /// weights of x and y differ a thousandfold and that ratio read rho ~ 1000, so that fixed steps
-  /// of 0.05 went stiff; J^2 = -I there in any weighting. (Between adaptive steps the
-  /// two-step growth was tried and missed stiffness: HIRES at rtol 1e-10 stayed explicit for
-  /// 18,786 steps, where the last ratio switches after a few hundred.)
+  /// error estimate and the start is f plus a fixed pattern of signs, so rho ~ sqrt(|J^2 v| / |v|)
+  /// (`twoStepGrowth`): the last ratio is a norm of the weighted J, which exceeds the spectral
+  /// radius by the ratio of the weights when J is far from normal. On the circle (J a rotation) at
+  /// a point where y ~ 0 the weights of x and y differ a thousandfold and that ratio read rho ~
+  /// 1000, so that fixed steps of 0.05 went stiff; J^2 = -I there in any weighting. (Between
+  /// adaptive steps the two-step growth was tried and missed stiffness: HIRES at rtol 1e-10 stayed
+  /// explicit for 18,786 steps, where the last ratio switches after a few hundred.)
   double spectralRadius(const OdeSystem& system, double t, std::span<const double> x,
                         std::span<const double> start, std::span<const double> weights,
                         bool twoStepGrowth) {
@@ -245,7 +245,17 @@ class AutoSwitching final : public ErrorControlledStepper,
     if (start.size() == n) {
       std::copy(start.begin(), start.end(), v_.begin());
     } else {
-      std::copy(f0_.begin(), f0_.end(), v_.begin());
+      // f alone misses the stiff modes of a system that starts at rest: a cloth lying flat under
+      // gravity has f uniform but for its pinned corner, and J f ~ 0 almost everywhere, so
+      // dopri5's fixed steps on cloth-fold ran 5 steps before the first check and diverged. A
+      // fixed pattern of signs in the error weights (of weighted norm 1, like f / |f|) holds
+      // every mode.
+      const double nf = norm(f0_);
+      for (std::size_t i = 0; i < n; ++i) {
+        const double sign = ((i * 2654435761u) >> 13) & 1u ? 1.0 : -1.0;
+        v_[i] = (nf > 0 && std::isfinite(nf) ? f0_[i] / nf : 0.0) +
+                (weighted ? weights[i] : 1.0) * sign;
+      }
     }
     std::copy(x.begin(), x.end(), y_.begin());
     const double size = std::max(norm(y_), 1.0);

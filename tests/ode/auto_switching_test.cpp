@@ -3,6 +3,7 @@
 // non-stiff problem (where auto must be dopri5 step for step), and stiff reference problems.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -209,6 +210,50 @@ TEST(AutoSwitching, AReusedStepperChecksBeforeTheFirstFixedStepOfEachRun) {
   ASSERT_TRUE(second.ok()) << second.message;
   EXPECT_EQ(second.stats.switches, 1u);
   EXPECT_EQ(second.stats.stiffSteps, second.stats.steps);
+}
+
+TEST(AutoSwitching, AChainAtRestUnderGravitySwitchesBeforeItsFirstFixedStep) {
+  // 20 unit masses on springs of stiffness 10^4 in a line, the first held, starting at rest at
+  // their rest lengths under gravity: f is g on every free mass, and J f is zero but next to the
+  // held one, so a check started from f alone read h rho ~ 2 where it is 10 (rho = 2 sqrt(k)
+  // = 200, h = 0.05) and dopri5 stepped on and diverged. State [x1, v1, x2, v2, ...].
+  constexpr int kMasses = 20;
+  constexpr double kStiffness = 1e4, kGravity = -9.81;
+  std::vector<double> start(2 * kMasses, 0.0);
+  for (int i = 0; i < kMasses; ++i)
+    start[static_cast<std::size_t>(2 * i)] = i;
+  const auto chain = [](std::span<const double> y, double, std::span<double> f) {
+    const auto x = [&](int i) { return y[static_cast<std::size_t>(2 * i)]; };
+    f[0] = f[1] = 0;  // held
+    for (int i = 1; i < kMasses; ++i) {
+      double force = kGravity - kStiffness * (x(i) - x(i - 1) - 1);
+      if (i + 1 < kMasses) force += kStiffness * (x(i + 1) - x(i) - 1);
+      f[static_cast<std::size_t>(2 * i)] = y[static_cast<std::size_t>(2 * i + 1)];
+      f[static_cast<std::size_t>(2 * i + 1)] = force;
+    }
+  };
+  // The largest |x_i - i| of a run: the sag under gravity is below 0.2 (the weight below each
+  // spring over k, summed), so a run that stays near it is stable.
+  const auto run = [&](const char* method) {
+    auto system = makeOdeSystem(chain, start);
+    IntegrateOptions options;
+    options.method = method;
+    options.adaptive = false;
+    options.dt = 0.05;
+    double largest = 0;
+    options.observer = [&](double, std::span<const double> y) {
+      for (int i = 0; i < kMasses; ++i)
+        largest = std::max(largest, std::abs(y[static_cast<std::size_t>(2 * i)] - i));
+    };
+    const IntegrateResult r = integrate(system, 0.0, 2.0, options);
+    return std::pair{r, largest};
+  };
+  EXPECT_GT(run("dopri5").second, 1e3);
+  const auto [r, largest] = run("auto");
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_EQ(r.stats.switches, 1u);
+  EXPECT_EQ(r.stats.stiffSteps, r.stats.steps);
+  EXPECT_LT(largest, 0.5);
 }
 
 TEST(AutoSwitching, AtFixedStepsARotationStaysExplicit) {

@@ -60,6 +60,28 @@ TEST(StiffParticles, StiffStringAtAFrameStep) {
   EXPECT_FALSE(rk4.ok && rk4.energyGain < 1.0) << "rk4 unexpectedly stable";
 }
 
+TEST(StiffParticles, AutoAtFixedStepsGoesStiffForTheStiffStringOnly) {
+  // auto's check before and between fixed steps: the String of 20 masses at h = 10^-3
+  // (rho <= 2 sqrt(k / m) = 141, h rho <= 0.14, inside dopri5's 3.3) stays explicit; the stiff
+  // String at a frame step (h rho ~ 33) is stiff from the first step. Read in error weights,
+  // the check took the first for stiff (h rho > 3 in three checks) by its 10th step.
+  const auto runAuto = [](const StringOptions& options, double dt) {
+    auto system = makeString(options);
+    IntegrateOptions o;
+    o.method = "auto";
+    o.adaptive = false;
+    o.dt = dt;
+    return integrate(*system, 0.0, 1.0, o);
+  };
+  const IntegrateResult mild = runAuto({.particles = 20}, 1e-3);
+  ASSERT_TRUE(mild.ok()) << mild.message;
+  EXPECT_EQ(mild.stats.switches, 0u);
+  const IntegrateResult stiff = runAuto({.particles = 10, .mass = 0.1, .stiffness = 1e5}, kFrame);
+  ASSERT_TRUE(stiff.ok()) << stiff.message;
+  EXPECT_EQ(stiff.stats.switches, 1u);
+  EXPECT_EQ(stiff.stats.stiffSteps, stiff.stats.steps);
+}
+
 TEST(StiffParticles, ClothPatchAtAFrameStep) {
   for (const std::string method : {"backward_euler", "baraff_witkin"}) {
     // 5 x 5 keeps backward Euler on the dense LU (150 unknowns): fast under ASan too.

@@ -218,8 +218,11 @@ int runDistributedCommand(const SimulationSettings& settings, std::ostream& out,
              "evaluation in all\n",
              size, total[0], total[1], total[2]);
   if (result.scene.contacts + result.scene.born + result.scene.expired > 0) {
-    fmt::print(out, "  contacts {}, particles born {}, expired {}, migrated between ranks {}\n",
-               result.scene.contacts, result.scene.born, result.scene.expired, run.migrated());
+    fmt::print(out,
+               "  contacts {}, particles born {}, expired {}, migrated between ranks {}, slabs "
+               "cut again {} times\n",
+               result.scene.contacts, result.scene.born, result.scene.expired, run.migrated(),
+               run.recuts());
   }
   printStrainLimit(out, result.scene, result.stats.steps, " (on rank 0)");
   if (scene.particles != nullptr && !scene.particles->selfCollision().empty())

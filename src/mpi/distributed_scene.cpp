@@ -18,6 +18,12 @@ namespace {
 constexpr int kGhostTag = 17;
 // A migrating particle: id, x, v, mass, pinned, expiresAt, bornAt.
 constexpr std::size_t kPacked = 11;
+// The slabs are cut again (at the quantiles of the emitted particles' x) when the fullest
+// rank holds more than this times the mean, and the scene has at least kRecutMinimum emitted
+// particles per rank; at most about kRecutSample x values cross the network for it.
+constexpr double kRecutImbalance = 1.25;
+constexpr long kRecutMinimum = 64;
+constexpr std::size_t kRecutSample = 1 << 14;
 
 void pack(std::vector<double>& out, std::uint64_t id, const Particle& p) {
   out.insert(out.end(), {static_cast<double>(id), p.position.x(), p.position.y(), p.position.z(),
@@ -43,6 +49,22 @@ int SlabPartition::owner(double x) const {
   return static_cast<int>(std::upper_bound(bounds.begin(), bounds.end(), x) - bounds.begin());
 }
 
+SlabPartition SlabPartition::atQuantiles(std::vector<double> xs, int ranks) {
+  SlabPartition slabs;
+  const std::size_t n = xs.size();
+  if (n == 0) {
+    slabs.bounds.assign(static_cast<std::size_t>(std::max(ranks - 1, 0)), 0.0);
+    return slabs;
+  }
+  std::sort(xs.begin(), xs.end());
+  for (int r = 1; r < ranks; ++r) {
+    const std::size_t k = std::min(n - 1, static_cast<std::size_t>(r) * n / ranks);
+    // Between two particles, so that a column of equal x stays together.
+    slabs.bounds.push_back(k == 0 ? xs[0] : 0.5 * (xs[k - 1] + xs[k]));
+  }
+  return slabs;
+}
+
 SlabPartition SlabPartition::of(const Scene& scene, int ranks) {
   SlabPartition slabs;
   const ParticleSystem& ps = *scene.particles;
@@ -51,12 +73,7 @@ SlabPartition SlabPartition::of(const Scene& scene, int ranks) {
     std::vector<double> xs(n);
     for (std::size_t i = 0; i < n; ++i)
       xs[i] = ps.state()[6 * i];
-    std::sort(xs.begin(), xs.end());
-    for (int r = 1; r < ranks; ++r) {
-      const std::size_t k = std::min(n - 1, static_cast<std::size_t>(r) * n / ranks);
-      // Between two particles, so that a column of equal x stays together.
-      slabs.bounds.push_back(k == 0 ? xs[0] : 0.5 * (xs[k - 1] + xs[k]));
-    }
+    slabs = atQuantiles(std::move(xs), ranks);
   } else {
     double lo = 0, hi = 0;
     bool any = false;
@@ -379,6 +396,40 @@ void DistributedScene::migrate(std::size_t firstBorn, double t1, std::uint64_t& 
   }
 }
 
+void DistributedScene::recutIfUnbalanced(std::size_t firstBorn) {
+  if (size_ < 2) return;
+  // The emitted particles each rank has kept since the last migration (births of this step
+  // are on every rank alike and go where the new cut puts them).
+  const int mine = static_cast<int>(firstBorn - initialLocal_);
+  std::vector<int> counts(static_cast<std::size_t>(size_));
+  MPI_Allgather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+  const long total = std::accumulate(counts.begin(), counts.end(), 0L);
+  const long most = *std::max_element(counts.begin(), counts.end());
+  if (total < kRecutMinimum * size_ || static_cast<double>(most) * size_ <= kRecutImbalance * total)
+    return;
+  // Every stride-th particle's x from each rank (the same stride everywhere, so that each
+  // rank's share of the sample is its share of the particles), gathered in rank order: every
+  // rank sorts the same numbers and cuts alike.
+  const std::size_t stride =
+      std::max<std::size_t>(1, static_cast<std::size_t>(total) / kRecutSample);
+  std::vector<double> sample;
+  for (std::size_t i = initialLocal_; i < firstBorn; i += stride)
+    sample.push_back(local_.state()[6 * i]);
+  const int sampled = static_cast<int>(sample.size());
+  std::vector<int> sizes(static_cast<std::size_t>(size_)), offsets(static_cast<std::size_t>(size_));
+  MPI_Allgather(&sampled, 1, MPI_INT, sizes.data(), 1, MPI_INT, MPI_COMM_WORLD);
+  int all = 0;
+  for (int r = 0; r < size_; ++r) {
+    offsets[static_cast<std::size_t>(r)] = all;
+    all += sizes[static_cast<std::size_t>(r)];
+  }
+  std::vector<double> xs(static_cast<std::size_t>(all));
+  MPI_Allgatherv(sample.data(), sampled, MPI_DOUBLE, xs.data(), sizes.data(), offsets.data(),
+                 MPI_DOUBLE, MPI_COMM_WORLD);
+  slabs_ = SlabPartition::atQuantiles(std::move(xs), size_);
+  ++recuts_;
+}
+
 SceneRunStats DistributedScene::actBetweenSteps(double t0, double t1, bool& changed) {
   SceneRunStats acted;
   // Colliders act on each particle alone: each rank on its own (and its ghosts, which the
@@ -392,7 +443,10 @@ SceneRunStats DistributedScene::actBetweenSteps(double t0, double t1, bool& chan
     id_.push_back(nextId_++);
   std::uint64_t expired = 0, moved = 0;
   // Collective: every rank of a scene with emitters takes part, with particles to move or not.
-  if (!scene_.emitters.empty()) migrate(firstBorn, t1, expired, moved);
+  if (!scene_.emitters.empty()) {
+    recutIfUnbalanced(firstBorn);
+    migrate(firstBorn, t1, expired, moved);
+  }
   reindex();
   if (mirror_ != nullptr) {  // the whole scene follows the births and deaths
     for (Emitter& emitter : mirror_->emitters)

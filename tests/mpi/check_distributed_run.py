@@ -11,6 +11,7 @@ Usage: check_distributed_run.py PHASE WORKDIR MPIRUN...  (exit 0 passed, 1 faile
 """
 import csv
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -166,9 +167,8 @@ def main():
         summary = run([*mpirun, phase, "run", *args, *fmt, "--threads", "1", "--out", str(two)])
         check("2 ranks, 1 thread each" in summary, f"{name}: summary: {summary.splitlines()[0]}")
         if name == "smoke":
-            migrated = [l for l in summary.splitlines() if "migrated between ranks" in l]
-            check(migrated and int(migrated[0].split()[-1]) > 0,
-                  f"smoke: no particle migrated: {migrated}")
+            migrated = re.findall(r"migrated between ranks (\d+)", summary)
+            check(migrated and int(migrated[0]) > 0, f"smoke: no particle migrated: {migrated}")
         if name == "cloth":
             check("ghost particles" in summary and " 0 ghost" not in summary,
                   f"cloth: no ghosts: {summary}")

@@ -7,7 +7,9 @@
 #include <filesystem>
 #include <vector>
 
+#include <mpi.h>
 #include "phase/mpi/distributed_scene.hpp"
+
 #include "phase/scene/load_scene.hpp"
 
 namespace {
@@ -108,6 +110,62 @@ TEST(DistributedScene, RunawayClothEndsTheRunOnEveryRankAsOnOne) {
       << result.message;
   EXPECT_EQ(result.t, serial.t);
   EXPECT_EQ(result.stats.steps, serial.stats.steps);
+}
+
+TEST(DistributedScene, ADriftingPlumeIsCutAgainAndStillMatchesTheOneRankRun) {
+  // Smoke born at x = 0 (where the first cut lies, between the birth ball's halves) and blown
+  // along +x at 1 m/s^2: without a new cut rank 1 would end up with nearly every particle.
+  const std::string text = R"(
+[simulation]
+integrator = "rk4"
+dt = 0.01
+duration = 1.5
+fps = 10
+[gravity]
+enabled = false
+[[emitter]]
+position = [0, 0, 0]
+radius = 0.05
+rate = 400
+lifetime = 10
+velocity = [0, 0.2, 0]
+spread = 0.2
+mass = 0.001
+[buoyancy]
+acceleration = [1, 0.5, 0]
+)";
+  const auto make = [&] {
+    phase::Scene scene = phase::parseScene(text, "drifting-plume");
+    scene.settings.threads = 1;
+    return scene;
+  };
+  phase::Scene whole = make();
+  std::vector<std::vector<double>> alone;
+  const auto serial = phase::runScene(
+      whole, [&](double, std::span<const double> X) { alone.emplace_back(X.begin(), X.end()); });
+  ASSERT_TRUE(serial.ok()) << serial.message;
+  phase::Scene mine = make();
+  std::unique_ptr<phase::Scene> mirror;
+  if (phase::mpi::worldRank() == 0) mirror = std::make_unique<phase::Scene>(make());
+  phase::mpi::DistributedScene run(mine, std::move(mirror));
+  std::vector<std::vector<double>> split;
+  const auto result = run.run([&](const phase::mpi::DistributedFrame& f) {
+    split.emplace_back(f.global.begin(), f.global.end());
+  });
+  ASSERT_TRUE(result.ok()) << result.message;
+  EXPECT_GT(run.recuts(), 0u);
+  EXPECT_GT(run.slabs().bounds.at(0), 0.1);  // the cut followed the plume downwind
+  // Balanced at the end: each rank within the threshold of the mean (600 particles).
+  const int mine_count = static_cast<int>(run.ownedCount());
+  std::vector<int> counts(static_cast<std::size_t>(phase::mpi::worldSize()));
+  MPI_Allgather(&mine_count, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+  const double mean = 600.0 / static_cast<double>(counts.size());
+  for (int c : counts)
+    EXPECT_LE(c, 1.25 * mean + 8) << "a rank holds " << c << " of 600";
+  if (phase::mpi::worldRank() != 0) return;
+  ASSERT_EQ(split.size(), alone.size());
+  for (std::size_t k = 0; k < alone.size(); ++k)
+    ASSERT_EQ(split[k], alone[k]) << "frame " << k;
 }
 
 TEST(DistributedScene, SlabsCutAtTheQuantilesOfX) {

@@ -11,9 +11,11 @@
 ///
 /// The particles of the loaded scene keep the rank of their first slab (the forces that name
 /// them were built there); emitted particles, which no force names, belong to the slab they
-/// are in and migrate between steps. Every rank runs the emitters alike (the same random
-/// sequence) and keeps the births in its slab. Global ids are the one-rank run's order
-/// (particles of the scene, then births), so gathered states match that run's columns.
+/// are in and migrate between steps. When they drift so that one rank holds more than 1.25
+/// times the mean, the slabs are cut again at their quantiles of x (recuts()). Every rank runs the
+/// emitters alike (the same random sequence) and keeps the births in its slab. Global ids are the
+/// one-rank run's order (particles of the scene, then births), so gathered states match that run's
+/// columns.
 ///
 /// What stays serial: the cloth strain limiter (a Gauss–Seidel sweep over all links with a
 /// momentum correction per cloth) runs on rank 0 on the gathered state, and rank 0 keeps a
@@ -41,6 +43,8 @@ struct SlabPartition {
   /// Cuts at the quantiles of the scene's particles' x (equal counts per rank); a scene that
   /// starts empty is cut evenly across its emitters' birth balls.
   static SlabPartition of(const Scene& scene, int ranks);
+  /// Cuts at the quantiles of `xs` (equal counts per rank); all zero for no values.
+  static SlabPartition atQuantiles(std::vector<double> xs, int ranks);
 };
 
 /// A frame as integrate() reports it, gathered: `global` (rank 0 only; empty elsewhere) is the
@@ -88,6 +92,11 @@ class DistributedScene final : public OdeSystem, public WorldReduction {
   std::size_t ghostMessages() const;
   /// Particles that moved from one rank to another between steps, over all ranks, so far.
   std::uint64_t migrated() const { return migrated_; }
+  /// Times the slabs were cut again because the emitted particles had drifted: a rank held more
+  /// than 1.25 times the mean (checked every step; the cut moves to their quantiles of x).
+  std::uint64_t recuts() const { return recuts_; }
+  /// The slabs now (alike on every rank).
+  const SlabPartition& slabs() const { return slabs_; }
 
   std::size_t dimension() const override { return 6 * owned_.size(); }
   void getState(std::span<double> X) const override;
@@ -103,6 +112,9 @@ class DistributedScene final : public OdeSystem, public WorldReduction {
   /// throws SceneDiverged on every rank when the cloth ran away in the step t0 -> t1.
   void actOnWholeCloth(SceneRunStats& stats, double t0, double t1);
   void migrate(std::size_t firstBorn, double t1, std::uint64_t& expired, std::uint64_t& moved);
+  /// Collective: cuts the slabs again where the emitted particles kept so far, [initialLocal_,
+  /// firstBorn) on each rank, are spread unevenly (recuts()); migrate() then moves them.
+  void recutIfUnbalanced(std::size_t firstBorn);
   /// Owned particles' states to rank 0, in global-id order there (`out`, rank 0 only), with
   /// the counts and order each rank sent (for scattering back).
   void gather(std::span<const double> owned, std::vector<double>& out);
@@ -124,6 +136,7 @@ class DistributedScene final : public OdeSystem, public WorldReduction {
   bool actsBetweenSteps_ = false;
   bool clothActs_ = false;  // a strain limit or self-collision (rank 0, on the mirror)
   std::uint64_t migrated_ = 0;
+  std::uint64_t recuts_ = 0;
   // Ghost exchange with each peer: local indices of the particles sent (owned here) and of
   // the ghosts received, in increasing global id on both sides.
   struct Peer {

@@ -193,8 +193,8 @@ class AutoSwitching final : public ErrorControlledStepper,
  private:
   /// Estimates rho at (x, t) and switches when the last few checks agree.
   /// check() at the system's state, in the plain norm: error weights (rtol |x| + atol) made the
-  /// two-step growth read a string of 20 masses, rho = 141, as rho > 3000, since a spring that
-  /// turns couples a position far from zero to one at zero, whose weight is atol alone.
+  /// two-step growth read a string of 20 masses, rho <= 141, as rho ~ 3000 or more, since a
+  /// spring that turns couples a position far from zero to one at zero, whose weight is atol.
   void checkState(const OdeSystem& system, double t, double h) {
     system.getState(x_);
     check(system, t, x_, {}, {}, h, true);
@@ -217,16 +217,16 @@ class AutoSwitching final : public ErrorControlledStepper,
     switchedAtLastAccept_ = true;
   }
 
-  /// Two steps of a power iteration on J v ~ (f(x + d v) - f(x)) / d in the weighted norm.
-  /// Between adaptive steps, started from the error estimate (which the stiff components
-  /// dominate), rho ~ |J w| / |w| of the last step, w = J v. Before fixed steps there is no
-  /// error estimate and the start is f plus a fixed pattern of signs, so rho ~ sqrt(|J^2 v| / |v|)
-  /// (`twoStepGrowth`): the last ratio is a norm of the weighted J, which exceeds the spectral
-  /// radius by the ratio of the weights when J is far from normal. On the circle (J a rotation) at
-  /// a point where y ~ 0 the weights of x and y differ a thousandfold and that ratio read rho ~
-  /// 1000, so that fixed steps of 0.05 went stiff; J^2 = -I there in any weighting. (Between
-  /// adaptive steps the two-step growth was tried and missed stiffness: HIRES at rtol 1e-10 stayed
-  /// explicit for 18,786 steps, where the last ratio switches after a few hundred.)
+  /// Two steps of a power iteration on J v ~ (f(x + d v) - f(x)) / d.
+  /// Between adaptive steps, in the error weights and started from the error estimate (which the
+  /// stiff components dominate), rho ~ |J w| / |w| of the last step, w = J v. Before fixed steps
+  /// (checkState) there is no error estimate: the start is f / |f| plus a fixed pattern of signs,
+  /// in the plain norm, and rho ~ sqrt(|J^2 v| / |v|) (`twoStepGrowth`). The last ratio is a
+  /// norm of J, which exceeds the spectral radius where J is far from normal in that norm: on
+  /// the circle (J a rotation) at a point where y ~ 0, in error weights a thousandfold apart, it
+  /// read rho ~ 1000 and fixed steps of 0.05 went stiff; J^2 = -I there in any norm. (Between
+  /// adaptive steps the two-step growth was tried and missed stiffness: HIRES at rtol 1e-10
+  /// stayed explicit for 18,786 steps, where the last ratio switches after a few hundred.)
   double spectralRadius(const OdeSystem& system, double t, std::span<const double> x,
                         std::span<const double> start, std::span<const double> weights,
                         bool twoStepGrowth) {
@@ -248,8 +248,7 @@ class AutoSwitching final : public ErrorControlledStepper,
       // f alone misses the stiff modes of a system that starts at rest: a cloth lying flat under
       // gravity has f uniform but for its pinned corner, and J f ~ 0 almost everywhere, so
       // dopri5's fixed steps on cloth-fold ran 5 steps before the first check and diverged. A
-      // fixed pattern of signs in the error weights (of weighted norm 1, like f / |f|) holds
-      // every mode.
+      // fixed pattern of signs (of norm 1 in the norm used, like f / |f|) holds every mode.
       const double nf = norm(f0_);
       for (std::size_t i = 0; i < n; ++i) {
         const double sign = ((i * 2654435761u) >> 13) & 1u ? 1.0 : -1.0;
@@ -282,7 +281,7 @@ class AutoSwitching final : public ErrorControlledStepper,
   /// allocate nothing.
   void resize(std::size_t n) {
     if (f0_.size() == n) return;
-    for (auto* v : {&f0_, &f1_, &v_, &y_, &x_, &weights_})
+    for (auto* v : {&f0_, &f1_, &v_, &y_, &x_})
       v->resize(n);
   }
 
@@ -306,7 +305,7 @@ class AutoSwitching final : public ErrorControlledStepper,
   double lastT_ = 0, lastH_ = 0;
   std::span<const double> lastXNew_, lastError_;
   mutable std::span<const double> lastScale_;
-  std::vector<double> f0_, f1_, v_, y_, x_, weights_;
+  std::vector<double> f0_, f1_, v_, y_, x_;
   MethodSwitching counts_;
   SolverCounters none_;
 };

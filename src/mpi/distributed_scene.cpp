@@ -532,6 +532,7 @@ SceneRunResult DistributedScene::run(const DistributedFrameObserver& frame,
       };
     }
   }
+  const std::uint64_t evaluationsBefore = stepper->evaluations();
   try {
     static_cast<IntegrateResult&>(result) = integrate(*this, *stepper, 0.0, s.duration, options);
   } catch (const SceneDiverged& e) {  // thrown on every rank alike (actOnWholeCloth)
@@ -539,6 +540,7 @@ SceneRunResult DistributedScene::run(const DistributedFrameObserver& frame,
     result.status = IntegrateStatus::failed;
     result.failure = IntegrateFailure::diverged;
     result.stats.steps = stepsActed;
+    result.stats.evaluations = stepper->evaluations() - evaluationsBefore;
     result.message = divergenceMessage(e.t, stepsActed + 1) + "; " + e.what();
   }
   return result;

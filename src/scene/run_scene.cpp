@@ -175,6 +175,7 @@ SceneRunResult runScene(Scene& scene, const FrameObserver& frame, const StepObse
       };
     }
   }
+  const std::uint64_t evaluationsBefore = stepper->evaluations();
   try {
     static_cast<IntegrateResult&>(result) =
         integrate(*scene.system, *stepper, 0.0, scene.settings.duration, options);
@@ -184,6 +185,7 @@ SceneRunResult runScene(Scene& scene, const FrameObserver& frame, const StepObse
     result.status = IntegrateStatus::failed;
     result.failure = IntegrateFailure::diverged;
     result.stats.steps = stepsActed;
+    result.stats.evaluations = stepper->evaluations() - evaluationsBefore;
     result.message = divergenceMessage(e.t, stepsActed + 1) + "; " + e.what();
   }
   return result;

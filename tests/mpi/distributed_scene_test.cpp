@@ -110,6 +110,8 @@ TEST(DistributedScene, RunawayClothEndsTheRunOnEveryRankAsOnOne) {
       << result.message;
   EXPECT_EQ(result.t, serial.t);
   EXPECT_EQ(result.stats.steps, serial.stats.steps);
+  EXPECT_EQ(result.stats.evaluations, serial.stats.evaluations);
+  EXPECT_GT(result.stats.evaluations, 0u);
 }
 
 TEST(DistributedScene, ADriftingPlumeIsCutAgainAndStillMatchesTheOneRankRun) {

@@ -159,6 +159,12 @@ TEST(ClothRunaway, ExplicitMethodsRunningAwayOnClothFoldAtItsStepAreReportedDive
         << r.message;
     EXPECT_LT(r.t, 0.1);  // 12 steps of 1/120 s
     EXPECT_EQ(r.stats.steps, static_cast<std::uint64_t>(std::lround(r.t * 120)));
+    // The evaluations of f include the runaway step's (phase compare printed 0 for them).
+    if (method == "rk4") {
+      EXPECT_EQ(r.stats.evaluations, 4 * (r.stats.steps + 1));
+    } else {
+      EXPECT_GT(r.stats.evaluations, r.stats.steps);
+    }
     const auto state = scene.particles->state();  // finite: the non-finite test could not see it
     EXPECT_TRUE(std::all_of(state.begin(), state.end(), [](double x) { return std::isfinite(x); }));
   }

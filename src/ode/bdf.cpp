@@ -24,6 +24,9 @@ constexpr int kNewtonIterations = 4;  // SciPy's NEWTON_MAXITER
 // A fixed step cannot be retried smaller: Newton goes on while it contracts (the first step of
 // cloth-fold, from rest, contracts by 0.1 per iteration and needs 8).
 constexpr int kFixedStepNewtonIterations = 20;
+// A fixed step whose Newton fails goes on from its last iterate with J evaluated there, at most
+// this many times, before it fails (and the driver splits it).
+constexpr int kFixedStepRefreshes = 6;
 constexpr double kNewtonCoefficient = 0.003;  // see newtonTolerance()
 constexpr double kRefactorChange = 0.3;       // CVODE's DGMAX: |c / c_factorised - 1| above this
 constexpr int kStepsPerFactorization = 20;    // CVODE's MSBP
@@ -155,7 +158,8 @@ class Bdf final : public ErrorControlledStepper, public CountsSolverWork {
   void newJacobian(const OdeSystem& system, double tNew, double h);
   void factorize(double c, double t, double h);
   /// Modified Newton on d = c f(t_new, y_pred + d) - psi from d = 0; true when it converged.
-  bool newton(const OdeSystem& system, double tNew, double c);
+  /// `resume`: from the d (and y = y_pred + d) where the last call stopped instead.
+  bool newton(const OdeSystem& system, double tNew, double c, bool resume = false);
   [[noreturn]] void fail(const std::string& why, double t, double h,
                          StepFailureKind kind = StepFailureKind::newton) const {
     throw StepFailure("bdf: " + why + " at t = " + formatNumber(t) + " (h = " + formatNumber(h) +
@@ -244,6 +248,37 @@ void Bdf::attempt(const OdeSystem& system, double t, std::span<const double> x, 
       factorize(c, t, h);
     }
     if (newton(system, tNew_, c)) break;
+    if (fixedStep_) {
+      // A fixed step cannot shrink: Newton goes on from where it stopped, with J evaluated
+      // there (not at the prediction again). J at the prediction is poor when the prediction is
+      // far from the solution: cloth-fold's steps start with corrections 10^4 times the
+      // tolerance and contracted by only 0.4-0.7. On its 3 s this took the steps split in
+      // halves from 340 of 360 to 16, and the run from 24 s to 6.3 s (docs/stiff.md).
+      bool converged = false;
+      for (int refresh = 0; refresh < kFixedStepRefreshes && !converged && allFinite(y_);
+           ++refresh) {
+        evaluate(system, y_, tNew_, f_);
+        matrix_.setScale(weights_, h, rtol_);
+        if (!matrix_.matrixFree()) {
+          const std::uint64_t before = matrix_.jacobianEvaluations();
+          matrix_.evaluateJacobian(system, y_, tNew_, f_);
+          evaluations_ += matrix_.jacobianEvaluations() - before;
+        }
+        haveJacobian_ = true;
+        stepsSinceJacobian_ = 0;
+        if (!matrix_.factorize(1.0, c)) {  // singular there: fail as below (and be split)
+          haveFactorization_ = false;
+          break;
+        }
+        haveFactorization_ = true;
+        factorizedC_ = c;
+        stepsSinceFactorization_ = 0;
+        rate_ = 1;
+        converged = newton(system, tNew_, c, true);
+      }
+      if (converged) break;
+      freshJacobian = true;  // J was evaluated at the last iterate: fail below
+    }
     if (freshJacobian) {
       ++matrix_.counters().convergenceFailures;
       newtonFailed_ = true;
@@ -283,7 +318,7 @@ void Bdf::factorize(double c, double t, double h) {
   rate_ = 1;
 }
 
-bool Bdf::newton(const OdeSystem& system, double tNew, double c) {
+bool Bdf::newton(const OdeSystem& system, double tNew, double c, bool resume) {
   const std::size_t n = y_.size();
   const double tolerance = newtonTolerance();
   // With an older factorisation of I - c0 J, CVODE scales the correction by 2 / (1 + c / c0):
@@ -293,12 +328,15 @@ bool Bdf::newton(const OdeSystem& system, double tNew, double c) {
   const double ratio = matrixFree ? 1.0 : c / factorizedC_;
   const double scale = ratio == 1 ? 1.0 : 2 / (1 + ratio);
   if (matrixFree) matrix_.setScale(weights_, 0.0, rtol_);  // the weights of this attempt
-  std::copy(predicted_.begin(), predicted_.end(), y_.begin());
-  std::fill(d_.begin(), d_.end(), 0.0);
+  if (!resume) {
+    std::copy(predicted_.begin(), predicted_.end(), y_.begin());
+    std::fill(d_.begin(), d_.end(), 0.0);
+  }
   double previous = 0;
   const int iterations = fixedStep_ ? kFixedStepNewtonIterations : kNewtonIterations;
   for (int k = 0; k < iterations; ++k) {
-    const std::span<const double> f = k == 0 ? std::span<const double>(fPredicted_) : f_;
+    // Resumed, f at y is in f_ already (the caller evaluated it for J).
+    const std::span<const double> f = k == 0 && !resume ? std::span<const double>(fPredicted_) : f_;
     if (k > 0) evaluate(system, y_, tNew, f_);
     if (!allFinite(f)) return false;
     for (std::size_t i = 0; i < n; ++i)

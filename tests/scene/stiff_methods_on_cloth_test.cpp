@@ -34,15 +34,22 @@ TEST(StiffMethodsOnCloth, Radau5TakesClothFoldsFirstStepsWhole) {
   EXPECT_GT(r.stats.reducedFactorizations, 0u);  // 2400 unknowns solved as 1200
 }
 
-TEST(StiffMethodsOnCloth, BdfGetsPastClothFoldsFirstSteps) {
+TEST(StiffMethodsOnCloth, BdfTakesClothFoldsFirstStepsWhole) {
   // bdf gave up at t = 0 after its 4 Newton iterations, which contracted by 0.1 each (a fixed
-  // step now iterates up to 20 times), and at t = 1/120 s Newton diverged from its prediction
-  // even with a fresh J, at any dt down to 1/960 s. Now that step is taken in halves.
-  const SceneRunResult r = runFold("bdf", kDefaultMaxStepSplits, 0.1);
-  ASSERT_TRUE(r.ok()) << r.message;
-  EXPECT_EQ(r.stats.steps, 12u);
-  EXPECT_GT(r.stats.splitSteps, 0u);
-  EXPECT_LT(r.stats.splitSteps, r.stats.steps);  // most steps are taken whole
+  // step now iterates up to 20 times), and at t = 1/120 s Newton, started from the prediction
+  // with J there, contracted by only 0.4-0.7 from corrections 10^4 times its tolerance, at any
+  // dt down to 1/960 s. A fixed step now goes on from its last iterate with J evaluated there:
+  // the first 0.3 s take every step whole.
+  const SceneRunResult whole = runFold("bdf", 0, 0.3);
+  ASSERT_TRUE(whole.ok()) << whole.message;
+  EXPECT_EQ(whole.stats.steps, 36u);
+  EXPECT_EQ(whole.stats.splitSteps, 0u);
+  // Later, as the cloth swings down, some steps still need halves (10 of the first 60).
+  const SceneRunResult split = runFold("bdf", kDefaultMaxStepSplits, 0.5);
+  ASSERT_TRUE(split.ok()) << split.message;
+  EXPECT_EQ(split.stats.steps, 60u);
+  EXPECT_GT(split.stats.splitSteps, 0u);
+  EXPECT_LT(split.stats.splitSteps, split.stats.steps / 2);  // most steps are taken whole
 }
 
 TEST(StiffMethodsOnCloth, Rosenbrock23WithTheDefiniteJacobianGetsPastTheRunaway) {

@@ -19,6 +19,11 @@
 
 namespace phase {
 
+namespace {
+// Power iterations of the check before a run's first fixed step (checkState).
+constexpr int kFirstIterations = 12;
+}  // namespace
+
 double realStabilityBoundary(ErrorControlledStepper& method) {
   double lambda = 0;
   auto test = makeOdeSystem(
@@ -161,7 +166,9 @@ class AutoSwitching final : public ErrorControlledStepper,
     // A run's first step: one that does not start where the last one ended, within half a
     // step (drivers compute t as start + k h). A stepper reused for a second run is seen here;
     // reset() cannot tell, since it also comes between the steps of one run.
-    if (!lastStepEnd_ || std::abs(t - *lastStepEnd_) > 0.5 * std::abs(h)) checkState(system, t, h);
+    if (!lastStepEnd_ || std::abs(t - *lastStepEnd_) > 0.5 * std::abs(h)) {
+      checkState(system, t, h, true);
+    }
     current_->step(system, t, h);
     lastStepEnd_ = t + h;
     stepped_ = current_;
@@ -171,7 +178,7 @@ class AutoSwitching final : public ErrorControlledStepper,
     }
     if (++sinceCheck_ >= interval_) {
       sinceCheck_ = 0;
-      checkState(system, t + h, h);
+      checkState(system, t + h, h, false);
     }
     syncEvaluations();
   }
@@ -191,20 +198,37 @@ class AutoSwitching final : public ErrorControlledStepper,
   bool stiff() const override { return current_ == stiff_; }
 
  private:
-  /// Estimates rho at (x, t) and switches when the last few checks agree.
-  /// check() at the system's state, in the plain norm: error weights (rtol |x| + atol) made the
-  /// two-step growth read a string of 20 masses, rho <= 141, as rho ~ 3000 or more, since a
-  /// spring that turns couples a position far from zero to one at zero, whose weight is atol.
-  void checkState(const OdeSystem& system, double t, double h) {
+  /// check() at the system's state before a fixed step. Between fixed steps: from f, in the
+  /// error weights of the default tolerances, two iterations (as between adaptive steps, f has
+  /// by then taken up the modes the motion excites). Before a run's first fixed step (`first`):
+  /// from f / |f| plus a fixed pattern of signs, in the plain norm, kFirstIterations
+  /// iterations. f alone misses the stiff modes of a system that starts at rest: a chain of
+  /// stiff springs held at one end, at its rest lengths under gravity, has f = g on every free
+  /// mass and J f = 0 but next to the held one; it read h rho ~ 2 for h rho = 10, and dopri5
+  /// had diverged by the next check. Two iterations from the signs read too much: in error
+  /// weights the String of 20 masses (rho <= 141) read rho ~ 3000 or more (a spring that turns
+  /// couples a position far from zero to one at zero, whose weight is atol), and in the plain
+  /// norm cloth-on-sphere read h rho = 3.8 (J^2 maps positions to velocities through damping
+  /// times stiffness, of other units) where 200-600 iterations converge to 0.73 and dopri5
+  /// runs the scene at its step. Twelve iterations read 0.69.
+  void checkState(const OdeSystem& system, double t, double h, bool first) {
     system.getState(x_);
-    check(system, t, x_, {}, {}, h, true);
+    if (first) {
+      check(system, t, x_, {}, {}, h, true, kFirstIterations, true);
+      return;
+    }
+    for (std::size_t i = 0; i < x_.size(); ++i)
+      weights_[i] = IntegrateOptions{}.rtol * std::abs(x_[i]) + IntegrateOptions{}.atol;
+    check(system, t, x_, {}, weights_, h, true, 2, false);
   }
 
+  /// Estimates rho at (x, t) and switches when the last few checks agree.
   void check(const OdeSystem& system, double t, std::span<const double> x,
              std::span<const double> start, std::span<const double> weights, double h,
-             bool fixedStep = false) {
+             bool fixedStep = false, int iterations = 2, bool signs = false) {
     ++counts_.stiffnessChecks;
-    const double hRho = std::abs(h) * spectralRadius(system, t, x, start, weights, fixedStep);
+    const double hRho =
+        std::abs(h) * spectralRadius(system, t, x, start, weights, fixedStep, iterations, signs);
     const bool explicitNow = current_ == explicit_.get();
     const bool vote = explicitNow ? hRho > 0.9 * beta_ : hRho < 0.5 * beta_;
     votes_ = vote ? votes_ + 1 : 0;
@@ -217,19 +241,20 @@ class AutoSwitching final : public ErrorControlledStepper,
     switchedAtLastAccept_ = true;
   }
 
-  /// Two steps of a power iteration on J v ~ (f(x + d v) - f(x)) / d.
+  /// A power iteration on J v ~ (f(x + d v) - f(x)) / d, `iterations` steps (>= 2).
   /// Between adaptive steps, in the error weights and started from the error estimate (which the
   /// stiff components dominate), rho ~ |J w| / |w| of the last step, w = J v. Before fixed steps
-  /// (checkState) there is no error estimate: the start is f / |f| plus a fixed pattern of signs,
-  /// in the plain norm, and rho ~ sqrt(|J^2 v| / |v|) (`twoStepGrowth`). The last ratio is a
-  /// norm of J, which exceeds the spectral radius where J is far from normal in that norm: on
-  /// the circle (J a rotation) at a point where y ~ 0, in error weights a thousandfold apart, it
-  /// read rho ~ 1000 and fixed steps of 0.05 went stiff; J^2 = -I there in any norm. (Between
-  /// adaptive steps the two-step growth was tried and missed stiffness: HIRES at rtol 1e-10
-  /// stayed explicit for 18,786 steps, where the last ratio switches after a few hundred.)
+  /// (checkState) there is no error estimate: the start is f (plus a fixed pattern of signs,
+  /// `signs`), and rho ~ sqrt(|J^2 w| / |w|) over the last two steps (`twoStepGrowth`). The
+  /// last ratio is a norm of J, which exceeds the spectral radius where J is far from normal in
+  /// that norm: on the circle (J a rotation) at a point where y ~ 0, in error weights a
+  /// thousandfold apart, it read rho ~ 1000 and fixed steps of 0.05 went stiff; J^2 = -I there
+  /// in any norm, and a complex pair (a spring) makes single ratios oscillate. (Between adaptive
+  /// steps the two-step growth was tried and missed stiffness: HIRES at rtol 1e-10 stayed
+  /// explicit for 18,786 steps, where the last ratio switches after a few hundred.)
   double spectralRadius(const OdeSystem& system, double t, std::span<const double> x,
                         std::span<const double> start, std::span<const double> weights,
-                        bool twoStepGrowth) {
+                        bool twoStepGrowth, int iterations, bool signs) {
     const std::size_t n = x.size();
     const bool weighted = weights.size() == n;
     const auto norm = [&](const std::vector<double>& v) {
@@ -244,23 +269,21 @@ class AutoSwitching final : public ErrorControlledStepper,
     ++own_;
     if (start.size() == n) {
       std::copy(start.begin(), start.end(), v_.begin());
-    } else {
-      // f alone misses the stiff modes of a system that starts at rest: a cloth lying flat under
-      // gravity has f uniform but for its pinned corner, and J f ~ 0 almost everywhere, so
-      // dopri5's fixed steps on cloth-fold ran 5 steps before the first check and diverged. A
-      // fixed pattern of signs (of norm 1 in the norm used, like f / |f|) holds every mode.
+    } else if (signs) {
       const double nf = norm(f0_);
       for (std::size_t i = 0; i < n; ++i) {
         const double sign = ((i * 2654435761u) >> 13) & 1u ? 1.0 : -1.0;
         v_[i] = (nf > 0 && std::isfinite(nf) ? f0_[i] / nf : 0.0) +
                 (weighted ? weights[i] : 1.0) * sign;
       }
+    } else {
+      std::copy(f0_.begin(), f0_.end(), v_.begin());
     }
     std::copy(x.begin(), x.end(), y_.begin());
     const double size = std::max(norm(y_), 1.0);
     double rho = 0;
-    double growth = 1;  // |J^k v| / |v| so far
-    for (int k = 0; k < 2; ++k) {
+    double previous = 0;  // the ratio |J v| / |v| of the step before
+    for (int k = 0; k < iterations; ++k) {
       const double nv = norm(v_);
       if (!(nv > 0) || !std::isfinite(nv)) break;
       const double d = std::sqrt(std::numeric_limits<double>::epsilon()) * size / nv;
@@ -270,9 +293,14 @@ class AutoSwitching final : public ErrorControlledStepper,
       ++own_;
       for (std::size_t i = 0; i < n; ++i)
         v_[i] = (f1_[i] - f0_[i]) / d;
-      const double ratio = norm(v_) / nv;
-      growth *= ratio;
-      rho = twoStepGrowth ? std::pow(growth, 1.0 / (k + 1)) : ratio;
+      const double nJv = norm(v_);
+      const double ratio = nJv / nv;
+      rho = !twoStepGrowth ? ratio : k == 0 ? ratio : std::sqrt(ratio * previous);
+      previous = ratio;
+      if (nJv > 0 && std::isfinite(nJv)) {  // kept of norm 1: J^k v would overflow
+        for (double& vi : v_)
+          vi /= nJv;
+      }
     }
     return std::isfinite(rho) ? rho : 0.0;
   }
@@ -281,7 +309,7 @@ class AutoSwitching final : public ErrorControlledStepper,
   /// allocate nothing.
   void resize(std::size_t n) {
     if (f0_.size() == n) return;
-    for (auto* v : {&f0_, &f1_, &v_, &y_, &x_})
+    for (auto* v : {&f0_, &f1_, &v_, &y_, &x_, &weights_})
       v->resize(n);
   }
 
@@ -305,7 +333,7 @@ class AutoSwitching final : public ErrorControlledStepper,
   double lastT_ = 0, lastH_ = 0;
   std::span<const double> lastXNew_, lastError_;
   mutable std::span<const double> lastScale_;
-  std::vector<double> f0_, f1_, v_, y_, x_;
+  std::vector<double> f0_, f1_, v_, y_, x_, weights_;
   MethodSwitching counts_;
   SolverCounters none_;
 };

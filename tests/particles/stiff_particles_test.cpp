@@ -63,8 +63,9 @@ TEST(StiffParticles, StiffStringAtAFrameStep) {
 TEST(StiffParticles, AutoAtFixedStepsGoesStiffForTheStiffStringOnly) {
   // auto's check before and between fixed steps: the String of 20 masses at h = 10^-3
   // (rho <= 2 sqrt(k / m) = 141, h rho <= 0.14, inside dopri5's 3.3) stays explicit; the stiff
-  // String at a frame step (h rho ~ 33) is stiff from the first step. Read in error weights,
-  // the check took the first for stiff (h rho > 3 in three checks) by its 10th step.
+  // String at a frame step (h rho ~ 33) is stiff from the first step. A check that started
+  // from a pattern of signs in error weights took the first for stiff (h rho > 3 in three
+  // checks) by its 10th step.
   const auto runAuto = [](const StringOptions& options, double dt) {
     auto system = makeString(options);
     IntegrateOptions o;

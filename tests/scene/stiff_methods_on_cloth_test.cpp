@@ -52,6 +52,26 @@ TEST(StiffMethodsOnCloth, BdfTakesClothFoldsFirstStepsWhole) {
   EXPECT_LT(split.stats.splitSteps, split.stats.steps / 2);  // most steps are taken whole
 }
 
+TEST(StiffMethodsOnCloth, AutoGoesStiffOnClothFoldFromItsFirstStepAndNotOnClothOnSphere) {
+  // auto's check before the first fixed step: cloth-fold at 1/120 s has h rho ~ 7 (dopri5 is
+  // stable to 3.3), cloth-on-sphere at 1/1000 s h rho ~ 0.7. Read from f alone cloth-fold
+  // looked mild (its cloth lies at rest) and dopri5 diverged at step 5; read in two iterations
+  // from a pattern of signs cloth-on-sphere looked stiff and ran 60 times slower.
+  const SceneRunResult fold = runFold("auto", 0, 0.05);
+  ASSERT_TRUE(fold.ok()) << fold.message;
+  EXPECT_EQ(fold.stats.switches, 1u);
+  EXPECT_EQ(fold.stats.stiffSteps, fold.stats.steps);
+  Scene sphere = loadScene(std::filesystem::path(PHASE_SCENES_DIR) / "cloth-on-sphere.toml");
+  SettingsOverrides overrides;
+  overrides.integrator = "auto";
+  overrides.duration = 0.05;
+  applyOverrides(sphere.settings, overrides);
+  const SceneRunResult mild = runScene(sphere, [](double, std::span<const double>) {});
+  ASSERT_TRUE(mild.ok()) << mild.message;
+  EXPECT_EQ(mild.stats.switches, 0u);
+  EXPECT_EQ(mild.stats.stiffSteps, 0u);
+}
+
 TEST(StiffMethodsOnCloth, Rosenbrock23WithTheDefiniteJacobianGetsPastTheRunaway) {
   // With the exact J, rosenbrock23 runs away at t = 0.3 s (particle 1, beside the pinned
   // corner, moves hundreds of rest lengths in one step); with the definite one, which leaves

@@ -144,9 +144,12 @@ int runCommand(const SimulationSettings& settings, std::ostream& out,
         static_cast<double>(result.stats.linearIterations) / static_cast<double>(steps));
   }
   if (s.integrator == "auto") {
-    fmt::print(out, "  auto: {} switch{}, {} of {} steps and {:.3g} of {} s by the stiff method\n",
-               result.stats.switches, result.stats.switches == 1 ? "" : "es",
-               result.stats.stiffSteps, result.stats.steps, result.stats.stiffTime, s.duration);
+    const IntegrateStats& st = result.stats;
+    fmt::print(
+        out, "  auto: {} switch{}, {} of {} steps{} and {:.3g} of {} s by the stiff method\n",
+        st.switches, st.switches == 1 ? "" : "es", st.stiffSteps,
+        st.steps - st.splitSteps + st.splitPieces,
+        st.splitSteps > 0 ? " (the pieces of split steps counted)" : "", st.stiffTime, s.duration);
   }
   if (result.stats.newtonIterations > 0) {
     fmt::print(out, "  Newton iterations {}, convergence failures {}\n",

@@ -84,11 +84,13 @@ class AutoSwitching final : public ErrorControlledStepper,
   /// `tightMethod` may be null (the stiff method at every rtol).
   AutoSwitching(std::unique_ptr<ErrorControlledStepper> explicitMethod,
                 std::unique_ptr<ErrorControlledStepper> stiffMethod,
-                std::unique_ptr<ErrorControlledStepper> tightMethod, double beta,
+                std::unique_ptr<ErrorControlledStepper> tightMethod,
+                std::unique_ptr<ErrorControlledStepper> fixedMethod, double beta,
                 const AutoOptions& options)
       : explicit_(std::move(explicitMethod)),
         loose_(std::move(stiffMethod)),
         tight_(std::move(tightMethod)),
+        fixed_(std::move(fixedMethod)),
         stiff_(loose_.get()),
         tightRtol_(options.tightRtol),
         interval_(options.checkInterval),
@@ -163,6 +165,11 @@ class AutoSwitching final : public ErrorControlledStepper,
   void step(OdeSystem& system, double t, double h) override {
     requireStepSize(h);
     resize(system.dimension());
+    if (fixed_ && stiff_ != fixed_.get()) {  // fixed steps: the fixed-step stiff method
+      if (current_ == stiff_) current_ = fixed_.get();
+      if (stepped_ == stiff_) stepped_ = fixed_.get();
+      stiff_ = fixed_.get();
+    }
     // A run's first step: one that does not start where the last one ended, within half a
     // step (drivers compute t as start + k h). A stepper reused for a second run is seen here;
     // reset() cannot tell, since it also comes between the steps of one run.
@@ -187,6 +194,7 @@ class AutoSwitching final : public ErrorControlledStepper,
     explicit_->reset();
     loose_->reset();
     if (tight_) tight_->reset();
+    if (fixed_) fixed_->reset();
     sinceCheck_ = 0;
   }
 
@@ -198,13 +206,13 @@ class AutoSwitching final : public ErrorControlledStepper,
   bool stiff() const override { return current_ == stiff_; }
 
  private:
-  /// check() at the system's state before a fixed step. Between fixed steps: from f, in the
-  /// error weights of the default tolerances, two iterations (as between adaptive steps, f has
-  /// by then taken up the modes the motion excites). Before a run's first fixed step (`first`):
-  /// from f / |f| plus a fixed pattern of signs, in the plain norm, kFirstIterations
-  /// iterations. f alone misses the stiff modes of a system that starts at rest: a chain of
-  /// stiff springs held at one end, at its rest lengths under gravity, has f = g on every free
-  /// mass and J f = 0 but next to the held one; it read h rho ~ 2 for h rho = 10, and dopri5
+  /// check() at the system's state before a fixed step. Between fixed steps of the explicit
+  /// method: from f, in the error weights of the default tolerances, two iterations (f has by
+  /// then taken up the modes the motion excites). Before a run's first fixed step (`first`) and
+  /// under the stiff method: from f / |f| plus a fixed pattern of signs, in the plain norm,
+  /// kFirstIterations iterations. f alone misses the stiff modes of a system that starts at rest: a
+  /// chain of stiff springs held at one end, at its rest lengths under gravity, has f = g on every
+  /// free mass and J f = 0 but next to the held one; it read h rho ~ 2 for h rho = 10, and dopri5
   /// had diverged by the next check. Two iterations from the signs read too much: in error
   /// weights the String of 20 masses (rho <= 141) read rho ~ 3000 or more (a spring that turns
   /// couples a position far from zero to one at zero, whose weight is atol), and in the plain
@@ -213,7 +221,9 @@ class AutoSwitching final : public ErrorControlledStepper,
   /// runs the scene at its step. Twelve iterations read 0.69.
   void checkState(const OdeSystem& system, double t, double h, bool first) {
     system.getState(x_);
-    if (first) {
+    // Under the stiff method too: it damps the stiff modes out of f, so that f read them no
+    // more (bdf on a chain of undamped stiff springs switched back to dopri5 and diverged).
+    if (first || current_ == stiff_) {
       check(system, t, x_, {}, {}, h, true, kFirstIterations, true);
       return;
     }
@@ -271,10 +281,15 @@ class AutoSwitching final : public ErrorControlledStepper,
       std::copy(start.begin(), start.end(), v_.begin());
     } else if (signs) {
       const double nf = norm(f0_);
-      for (std::size_t i = 0; i < n; ++i) {
-        const double sign = ((i * 2654435761u) >> 13) & 1u ? 1.0 : -1.0;
-        v_[i] = (nf > 0 && std::isfinite(nf) ? f0_[i] / nf : 0.0) +
-                (weighted ? weights[i] : 1.0) * sign;
+      const auto sign = [&](std::size_t i) {
+        return (((i * 2654435761u) >> 13) & 1u ? 1.0 : -1.0) * (weighted ? weights[i] : 1.0);
+      };
+      for (std::size_t i = 0; i < n; ++i)
+        v_[i] = (nf > 0 && std::isfinite(nf) ? f0_[i] / nf : 0.0) + sign(i);
+      // f / |f| may cancel the signs (y' = -1000 y, where both are +-1): the signs alone then.
+      if (!(norm(v_) >= 0.5)) {
+        for (std::size_t i = 0; i < n; ++i)
+          v_[i] = sign(i);
       }
     } else {
       std::copy(f0_.begin(), f0_.end(), v_.begin());
@@ -315,11 +330,13 @@ class AutoSwitching final : public ErrorControlledStepper,
 
   void syncEvaluations() {
     evaluations_ = own_ + explicit_->evaluations() + loose_->evaluations() +
-                   (tight_ ? tight_->evaluations() : 0);
+                   (tight_ ? tight_->evaluations() : 0) + (fixed_ ? fixed_->evaluations() : 0);
   }
 
-  std::unique_ptr<ErrorControlledStepper> explicit_, loose_, tight_;  // tight_ may be null
-  ErrorControlledStepper* stiff_;  // the run's stiff method: loose_, or tight_ at a tight rtol
+  // tight_ and fixed_ may be null (loose_ at every rtol, and at fixed steps).
+  std::unique_ptr<ErrorControlledStepper> explicit_, loose_, tight_, fixed_;
+  // The run's stiff method: loose_, or tight_ at a tight rtol, or fixed_ at fixed steps.
+  ErrorControlledStepper* stiff_;
   double tightRtol_;
   int interval_;
   ErrorControlledStepper* current_;
@@ -380,7 +397,9 @@ std::unique_ptr<ErrorControlledStepper> makeAutoStepper(const AutoOptions& optio
                                 "' is stable at every step, so it is not explicit");
   }
   const bool tight = !options.tightStiffMethod.empty();
-  for (const std::string* stiff : {&options.stiffMethod, &options.tightStiffMethod}) {
+  const bool fixed = !options.fixedStiffMethod.empty();
+  for (const std::string* stiff :
+       {&options.stiffMethod, &options.tightStiffMethod, &options.fixedStiffMethod}) {
     if (stiff->empty()) continue;
     if (std::isfinite(cachedStabilityBoundary(*stiff, adaptive))) {
       throw std::invalid_argument("auto: '" + *stiff +
@@ -390,7 +409,8 @@ std::unique_ptr<ErrorControlledStepper> makeAutoStepper(const AutoOptions& optio
   }
   return std::make_unique<AutoSwitching>(
       adaptive(options.explicitMethod, {}), adaptive(options.stiffMethod, stiffOptions),
-      tight ? adaptive(options.tightStiffMethod, stiffOptions) : nullptr, beta, options);
+      tight ? adaptive(options.tightStiffMethod, stiffOptions) : nullptr,
+      fixed ? adaptive(options.fixedStiffMethod, stiffOptions) : nullptr, beta, options);
 }
 
 }  // namespace phase
@@ -406,6 +426,8 @@ void addAutoSteppers(std::vector<StepperEntry>& registry) {
        "the stiff method when rtol < tight_below ('none': stiff at every rtol; the default "
        "when stiff is given)"},
       {"tight_below", formatNumber(defaults.tightRtol), "the rtol below which stiff_tight is used"},
+      {"stiff_fixed", defaults.fixedStiffMethod,
+       "the stiff method of fixed steps ('none': stiff; the default when stiff is given)"},
       {"check_interval", std::to_string(defaults.checkInterval),
        "accepted steps between stiffness checks, >= 1"},
       {"start_stiff", defaults.startStiff ? "true" : "false", "start with the stiff method"}};
@@ -414,7 +436,8 @@ void addAutoSteppers(std::vector<StepperEntry>& registry) {
   registry.push_back(
       {{"auto", 5,
         "switches between an explicit pair (dopri5) and a stiff method (rodas5p, radau5 "
-        "below rtol 1e-8) as the problem's stiffness, estimated from f, changes",
+        "below rtol 1e-8, bdf at fixed steps) as the problem's stiffness, estimated from f, "
+        "changes",
         true, "", specs},
        [](const MethodOptions& given) {
          AutoOptions o;
@@ -422,10 +445,15 @@ void addAutoSteppers(std::vector<StepperEntry>& registry) {
            if (const auto it = given.values.find(key); it != given.values.end()) out = it->second;
          };
          text("explicit", o.explicitMethod);
-         if (given.values.count("stiff") != 0) o.tightStiffMethod.clear();  // the user's choice
+         if (given.values.count("stiff") != 0) {  // the user's choice, at every rtol and step
+           o.tightStiffMethod.clear();
+           o.fixedStiffMethod.clear();
+         }
          text("stiff", o.stiffMethod);
          text("stiff_tight", o.tightStiffMethod);
          if (o.tightStiffMethod == "none") o.tightStiffMethod.clear();
+         text("stiff_fixed", o.fixedStiffMethod);
+         if (o.fixedStiffMethod == "none") o.fixedStiffMethod.clear();
          const OptionReader r("auto", given);
          o.checkInterval = r.whole("check_interval", o.checkInterval, 1);
          o.startStiff = r.boolean("start_stiff", o.startStiff);

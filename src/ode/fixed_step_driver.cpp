@@ -77,6 +77,7 @@ IntegrateResult integrateFixed(OdeSystem& system, Stepper& stepper, double t0, d
   std::function<void(double, double, int)> advance = [&](double tBegin, double tEnd, int depth) {
     try {
       stepper.step(system, tBegin, tEnd - tBegin);
+      if (depth > 0) ++result.stats.splitPieces;
     } catch (const StepFailure& e) {
       if (e.kind() != StepFailureKind::newton || depth >= options.maxStepSplits) throw;
       if (depth == 0) ++result.stats.splitSteps;

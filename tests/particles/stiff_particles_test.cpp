@@ -80,7 +80,9 @@ TEST(StiffParticles, AutoAtFixedStepsGoesStiffForTheStiffStringOnly) {
   const IntegrateResult stiff = runAuto({.particles = 10, .mass = 0.1, .stiffness = 1e5}, kFrame);
   ASSERT_TRUE(stiff.ok()) << stiff.message;
   EXPECT_EQ(stiff.stats.switches, 1u);
-  EXPECT_EQ(stiff.stats.stiffSteps, stiff.stats.steps);
+  // Every step by the stiff method (bdf at fixed steps), the pieces of split steps counted.
+  EXPECT_EQ(stiff.stats.stiffSteps,
+            stiff.stats.steps - stiff.stats.splitSteps + stiff.stats.splitPieces);
 }
 
 TEST(StiffParticles, ClothPatchAtAFrameStep) {

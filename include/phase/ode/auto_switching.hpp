@@ -13,7 +13,7 @@
 ///
 /// The stiff method depends on the run's rtol: rodas5p down to 1e-8, radau5 below, where its
 /// steps grow slowest (measured with phase_bench_stiff against every stiff method on Robertson,
-/// HIRES, the Oregonator and Van der Pol; docs/benchmarks.md).
+/// HIRES, the Oregonator and Van der Pol; docs/benchmarks.md). Fixed steps use bdf.
 
 #include <cstdint>
 #include <memory>
@@ -49,6 +49,11 @@ struct AutoOptions {
   /// through setTolerances; fixed steps use stiffMethod). Empty: stiffMethod at every rtol.
   std::string tightStiffMethod = "radau5";
   double tightRtol = 1e-8;
+  /// The stiff method of fixed steps (no rtol): bdf, which goes on from its last Newton
+  /// iterate where a fixed step fails, where rodas5p cannot (a Rosenbrock step has no
+  /// iteration): it runs cloth-fold at 1/120 s, where rodas5p runs away at 0.225 s, and the
+  /// other cloth scenes 4-7 times faster. Empty: stiffMethod.
+  std::string fixedStiffMethod = "bdf";
   /// Accepted steps between two stiffness checks (>= 1).
   int checkInterval = 5;
   /// Start with the stiff method (a problem known to be stiff from t0).

@@ -149,8 +149,8 @@ struct IntegrateStats {
   /// Newton iterations, and Newton solves that failed and made a step fail (bdf).
   std::uint64_t newtonIterations = 0;
   std::uint64_t convergenceFailures = 0;
-  /// auto only (see auto_switching.hpp): changes of method, and the accepted steps and the
-  /// length of t the stiff method took.
+  /// auto only (see auto_switching.hpp): changes of method, and the accepted steps (at fixed
+  /// steps: whole steps and pieces of split ones) and the length of t the stiff method took.
   std::uint64_t switches = 0;
   std::uint64_t stiffSteps = 0;
   double stiffTime = 0;
@@ -158,6 +158,9 @@ struct IntegrateStats {
   /// most halvings one of them needed (see IntegrateOptions::maxStepSplits).
   std::uint64_t splitSteps = 0;
   int deepestSplit = 0;
+  /// The pieces those split steps were taken in (so the method stepped steps - splitSteps +
+  /// splitPieces times; auto's stiffSteps counts those).
+  std::uint64_t splitPieces = 0;
 };
 
 struct IntegrateResult {

@@ -192,6 +192,33 @@ TEST(AutoSwitching, AFixedStepBeyondTheExplicitBoundarySwitchesBeforeItDiverges)
   EXPECT_LT(std::abs(y), 1e-6);  // exp(-1000) ~ 0: the stiff method damps it
 }
 
+TEST(AutoSwitching, FixedStepsUseTheFixedStepStiffMethod) {
+  // y' = -1000 y at h = 0.01: stiff from the first step. By default the stiff method of fixed
+  // steps is bdf (Newton iterations counted); stiff_fixed = none takes stiff (rodas5p, none),
+  // and a stiff given alone is used at fixed steps too.
+  const auto run = [](const MethodOptions& given) {
+    auto system = makeOdeSystem(
+        [](std::span<const double> y, double, std::span<double> f) { f[0] = -1000 * y[0]; }, {1.0});
+    auto stepper = makeStepper("auto", given);
+    IntegrateOptions options;
+    options.adaptive = false;
+    options.dt = 0.01;
+    return integrate(system, *stepper, 0.0, 1.0, options);
+  };
+  const IntegrateResult byDefault = run({});
+  ASSERT_TRUE(byDefault.ok()) << byDefault.message;
+  EXPECT_EQ(byDefault.stats.stiffSteps, byDefault.stats.steps);
+  EXPECT_GT(byDefault.stats.newtonIterations, 0u);
+  for (const MethodOptions& rosenbrock :
+       {MethodOptions{}.set("stiff_fixed", "none"), MethodOptions{}.set("stiff", "rodas4")}) {
+    const IntegrateResult r = run(rosenbrock);
+    ASSERT_TRUE(r.ok()) << r.message;
+    EXPECT_EQ(r.stats.stiffSteps, r.stats.steps);
+    EXPECT_EQ(r.stats.newtonIterations, 0u);
+    EXPECT_GT(r.stats.factorizations, 0u);
+  }
+}
+
 TEST(AutoSwitching, AReusedStepperChecksBeforeTheFirstFixedStepOfEachRun) {
   // The same stepper runs a non-stiff problem (it stays explicit), then y' = -1000 y at
   // h = 0.01 from t = 0 again: that run's first step must already be stiff.
@@ -284,6 +311,8 @@ TEST(AutoSwitching, BadChoicesAreRefused) {
   EXPECT_THROW(makeStepper("auto", MethodOptions{}.set("check_interval", "0")),
                std::invalid_argument);
   EXPECT_THROW(makeStepper("auto", MethodOptions{}.set("stiff_tight", "dop853")),
+               std::invalid_argument);
+  EXPECT_THROW(makeStepper("auto", MethodOptions{}.set("stiff_fixed", "dopri5")),
                std::invalid_argument);
   EXPECT_THROW(makeStepper("auto", MethodOptions{}.set("tight_below", "0")), std::invalid_argument);
   EXPECT_THROW(makeStepper("auto", MethodOptions{}.set("tight_below", "-1e-8")),

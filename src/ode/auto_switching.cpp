@@ -279,11 +279,9 @@ class AutoSwitching final : public ErrorControlledStepper,
     ++own_;
     if (start.size() == n) {
       std::copy(start.begin(), start.end(), v_.begin());
-    } else if (signs) {
+    } else if (signs) {  // in the plain norm (checkState passes no weights): of norm 1 as f / |f|
       const double nf = norm(f0_);
-      const auto sign = [&](std::size_t i) {
-        return (((i * 2654435761u) >> 13) & 1u ? 1.0 : -1.0) * (weighted ? weights[i] : 1.0);
-      };
+      const auto sign = [](std::size_t i) { return ((i * 2654435761u) >> 13) & 1u ? 1.0 : -1.0; };
       for (std::size_t i = 0; i < n; ++i)
         v_[i] = (nf > 0 && std::isfinite(nf) ? f0_[i] / nf : 0.0) + sign(i);
       // f / |f| may cancel the signs (y' = -1000 y, where both are +-1): the signs alone then.

@@ -155,7 +155,12 @@ class Bdf final : public ErrorControlledStepper, public CountsSolverWork {
   /// SciPy's max(10 eps / rtol, min(0.03, sqrt(rtol))) takes the same steps with up to 1.4
   /// times the f evaluations and 4 times the Jacobians.
   double newtonTolerance() const { return kNewtonCoefficient / errorConstant(order_); }
-  void newJacobian(const OdeSystem& system, double tNew, double h);
+  /// J at (tNew, y), f(y) = fy (the prediction, or a fixed step's last iterate).
+  void newJacobian(const OdeSystem& system, std::span<const double> y, std::span<const double> fy,
+                   double tNew, double h);
+  /// I - c J factorised; false when it is singular.
+  bool tryFactorize(double c);
+  /// tryFactorize, failing the attempt when it is singular.
   void factorize(double c, double t, double h);
   /// Modified Newton on d = c f(t_new, y_pred + d) - psi from d = 0; true when it converged.
   /// `resume`: from the d (and y = y_pred + d) where the last call stopped instead.
@@ -239,7 +244,7 @@ void Bdf::attempt(const OdeSystem& system, double t, std::span<const double> x, 
   evaluate(system, predicted_, tNew_, fPredicted_);
   bool freshJacobian = false;
   if (!haveJacobian_ || stepsSinceJacobian_ >= kStepsPerJacobian) {
-    newJacobian(system, tNew_, h);
+    newJacobian(system, predicted_, fPredicted_, tNew_, h);
     freshJacobian = true;
   }
   while (true) {
@@ -258,22 +263,8 @@ void Bdf::attempt(const OdeSystem& system, double t, std::span<const double> x, 
       for (int refresh = 0; refresh < kFixedStepRefreshes && !converged && allFinite(y_);
            ++refresh) {
         evaluate(system, y_, tNew_, f_);
-        matrix_.setScale(weights_, h, rtol_);
-        if (!matrix_.matrixFree()) {
-          const std::uint64_t before = matrix_.jacobianEvaluations();
-          matrix_.evaluateJacobian(system, y_, tNew_, f_);
-          evaluations_ += matrix_.jacobianEvaluations() - before;
-        }
-        haveJacobian_ = true;
-        stepsSinceJacobian_ = 0;
-        if (!matrix_.factorize(1.0, c)) {  // singular there: fail as below (and be split)
-          haveFactorization_ = false;
-          break;
-        }
-        haveFactorization_ = true;
-        factorizedC_ = c;
-        stepsSinceFactorization_ = 0;
-        rate_ = 1;
+        newJacobian(system, y_, f_, tNew_, h);
+        if (!tryFactorize(c)) break;  // singular there: fail as below (and be split)
         converged = newton(system, tNew_, c, true);
       }
       if (converged) break;
@@ -284,7 +275,7 @@ void Bdf::attempt(const OdeSystem& system, double t, std::span<const double> x, 
       newtonFailed_ = true;
       fail("Newton's method did not converge with a fresh Jacobian", t, h);
     }
-    newJacobian(system, tNew_, h);  // an old J: evaluate it at the prediction and try again
+    newJacobian(system, predicted_, fPredicted_, tNew_, h);  // an old J: at the prediction
     freshJacobian = true;
   }
   std::copy(y_.begin(), y_.end(), xNew.begin());
@@ -293,13 +284,14 @@ void Bdf::attempt(const OdeSystem& system, double t, std::span<const double> x, 
     error[i] = e * d_[i];
 }
 
-void Bdf::newJacobian(const OdeSystem& system, double tNew, double h) {
+void Bdf::newJacobian(const OdeSystem& system, std::span<const double> y,
+                      std::span<const double> fy, double tNew, double h) {
   matrix_.setScale(weights_, h, rtol_);
   if (matrix_.matrixFree()) {
-    matrix_.setPreconditionerPoint(system, predicted_, tNew);  // no J: its products are taken
+    matrix_.setPreconditionerPoint(system, y, tNew);  // no J: its products are taken
   } else {
     const std::uint64_t before = matrix_.jacobianEvaluations();
-    matrix_.evaluateJacobian(system, predicted_, tNew, fPredicted_);
+    matrix_.evaluateJacobian(system, y, tNew, fy);
     evaluations_ += matrix_.jacobianEvaluations() - before;
   }
   haveJacobian_ = true;
@@ -307,15 +299,19 @@ void Bdf::newJacobian(const OdeSystem& system, double tNew, double h) {
   stepsSinceJacobian_ = 0;
 }
 
-void Bdf::factorize(double c, double t, double h) {
-  if (!matrix_.factorize(1.0, c)) {
-    haveFactorization_ = false;
-    fail("the iteration matrix I - c J is singular", t, h, StepFailureKind::singularMatrix);
-  }
-  haveFactorization_ = true;
+bool Bdf::tryFactorize(double c) {
+  haveFactorization_ = matrix_.factorize(1.0, c);
+  if (!haveFactorization_) return false;
   factorizedC_ = c;
   stepsSinceFactorization_ = 0;
   rate_ = 1;
+  return true;
+}
+
+void Bdf::factorize(double c, double t, double h) {
+  if (!tryFactorize(c)) {
+    fail("the iteration matrix I - c J is singular", t, h, StepFailureKind::singularMatrix);
+  }
 }
 
 bool Bdf::newton(const OdeSystem& system, double tNew, double c, bool resume) {

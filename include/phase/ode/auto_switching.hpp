@@ -52,7 +52,7 @@ struct AutoOptions {
   /// The stiff method of fixed steps (no rtol): bdf, which goes on from its last Newton
   /// iterate where a fixed step fails, where rodas5p cannot (a Rosenbrock step has no
   /// iteration): it runs cloth-fold at 1/120 s, where rodas5p runs away at 0.225 s, and the
-  /// other cloth scenes 4-7 times faster. Empty: stiffMethod.
+  /// other cloth scenes (forced stiff) 3-7 times faster. Empty: stiffMethod.
   std::string fixedStiffMethod = "bdf";
   /// Accepted steps between two stiffness checks (>= 1).
   int checkInterval = 5;

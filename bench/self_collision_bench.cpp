@@ -59,13 +59,13 @@ fps = 60
   const double wall = since(start);
   fmt::print(
       "| {} | {} | {:.3f} | {:.3f} | {:.3f} | {:.3f} / {:.3f} | {:.1f} | {:.1f} | "
-      "{:.2f} | {} ({}) |\n",
+      "{:.2f} | {} ({}) | {} |\n",
       n, selfCollision ? "on" : "off", wall / duration, stepWall / duration, actWall / duration,
       self.collisionSeconds / duration, self.zoneSeconds / duration,
       static_cast<double>(self.proximityImpulses) / steps,
       static_cast<double>(self.collisionImpulses) / steps,
       static_cast<double>(self.collisionPasses) / steps, self.impactZoneSteps,
-      self.largestImpactZone);
+      self.largestImpactZone, self.broadPhaseWalks);
 }
 
 }  // namespace
@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
   fmt::print(
       "| n | self_collision | wall / sim s | step | between steps | proximity + CCD / zones | "
       "proximity impulses / step | collision impulses / step | passes / step | zone steps "
-      "(largest zone) |\n|---|---|---|---|---|---|---|---|---|---|\n");
+      "(largest zone) | broad-phase walks |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
   run(n, duration, false);
   run(n, duration, true);
 }

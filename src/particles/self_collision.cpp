@@ -21,6 +21,8 @@ constexpr double kContactTolerance = 1e-3;
 constexpr double kSeparation = 0.1;
 // Rounds of impact-zone growth before the whole mesh becomes one zone.
 constexpr std::size_t kZoneRounds = 64;
+// The candidate list's boxes are grown by this many thicknesses on every side.
+constexpr double kSkin = 0.5;
 
 bool overlap(const Vec3& alo, const Vec3& ahi, const Vec3& blo, const Vec3& bhi) {
   return alo.x() <= bhi.x() && blo.x() <= ahi.x() && alo.y() <= bhi.y() && blo.y() <= ahi.y() &&
@@ -167,12 +169,21 @@ void SelfCollision::rebuild() {
   zoneTouched_.assign(n, 0);
   zoneMembers_.reserve(n);
   h_ = 1;
+  grownVertexBox_.resize(n);
+  grownTriangleBox_.resize(triangles_.size());
+  grownEdgeBox_.resize(edges_.size());
+  haveCandidates_ = false;
+  // The margin of the candidate list: larger keeps a list through more motion, smaller keeps
+  // fewer pairs in it (measured on the bench cloth: docs/cloth.md).
+  skin_ =
+      kSkin * (thickness_.empty() ? 0.0 : *std::max_element(thickness_.begin(), thickness_.end()));
   sweptBoxes(false, 1.0);
   triangleTree_.build(triangleBox_);
   edgeTree_.build(edgeBox_);
 }
 
 void SelfCollision::restart(std::span<const double> state) {
+  haveCandidates_ = false;  // found for other positions
   for (std::size_t v = 0; v < particle_.size(); ++v)
     start_[v] = Eigen::Map<const Vec3>(state.data() + kParticleStride * particle_[v]);
 }
@@ -207,45 +218,147 @@ void SelfCollision::particlesRemoved(std::span<const std::size_t> newIndex) {
 // ---- Detection ----
 
 void SelfCollision::sweptBoxes(bool swept, double padding) {
+  // The boxes sweep each vertex's motion less the mean motion of all of them. Whether two
+  // primitives come close depends only on their relative motion, which a common translation
+  // does not change, so any pair that collides still has overlapping boxes; the narrow phase
+  // works on the true motion. A cloth falling at speed v would otherwise sweep boxes v h long
+  // (5 cm, five grid spacings of the 100 x 100 bench cloth), each overlapping dozens of
+  // triangles that move with it.
+  Vec3 common = Vec3::Zero();
+  if (swept && !vbar_.empty()) {
+    for (const Vec3& v : vbar_)
+      common += v;
+    common *= h_ / static_cast<double>(vbar_.size());
+  }
+  largestSweep_ = 0;
   for (std::size_t v = 0; v < particle_.size(); ++v) {
     const Vec3 pad = Vec3::Constant(padding * thickness_[v]);
-    const Vec3 end = swept ? Vec3(start_[v] + h_ * vbar_[v]) : start_[v];
+    const Vec3 sweep = swept ? Vec3(h_ * vbar_[v] - common) : Vec3::Zero();
+    largestSweep_ = std::max(largestSweep_, sweep.cwiseAbs().maxCoeff());
+    const Vec3 end = start_[v] + sweep;
     vertexBox_[v] = {start_[v].cwiseMin(end) - pad, start_[v].cwiseMax(end) + pad};
   }
+  unionBoxes(vertexBox_, triangleBox_, edgeBox_);
+}
+
+void SelfCollision::unionBoxes(std::span<const Box> vertex, std::span<Box> triangle,
+                               std::span<Box> edge) const {
   for (std::size_t k = 0; k < triangles_.size(); ++k) {
     const auto& t = triangles_[k];
-    Box& b = triangleBox_[k];
-    b = vertexBox_[t[0]];
+    Box& b = triangle[k];
+    b = vertex[t[0]];
     for (std::size_t j = 1; j < 3; ++j) {
-      b.lo = b.lo.cwiseMin(vertexBox_[t[j]].lo);
-      b.hi = b.hi.cwiseMax(vertexBox_[t[j]].hi);
+      b.lo = b.lo.cwiseMin(vertex[t[j]].lo);
+      b.hi = b.hi.cwiseMax(vertex[t[j]].hi);
     }
   }
   for (std::size_t k = 0; k < edges_.size(); ++k) {
     const auto& e = edges_[k];
-    edgeBox_[k] = {vertexBox_[e[0]].lo.cwiseMin(vertexBox_[e[1]].lo),
-                   vertexBox_[e[0]].hi.cwiseMax(vertexBox_[e[1]].hi)};
+    edge[k] = {vertex[e[0]].lo.cwiseMin(vertex[e[1]].lo),
+               vertex[e[0]].hi.cwiseMax(vertex[e[1]].hi)};
   }
 }
 
-template <class Pair>
-void SelfCollision::forEachCandidate(Pair&& pair) const {
-  for (std::size_t v = 0; v < particle_.size(); ++v) {
-    const auto vertex = static_cast<std::uint32_t>(v);
-    triangleTree_.query(vertexBox_[v], [&](std::size_t k) {
+bool SelfCollision::candidatesHold() const {
+  if (!haveCandidates_) return false;
+  const std::size_t n = vertexBox_.size();
+  Vec3 centre = Vec3::Zero();
+  for (const Box& b : vertexBox_)
+    centre += 0.5 * (b.lo + b.hi);
+  const Vec3 shift = centre / static_cast<double>(std::max<std::size_t>(n, 1)) - grownCentre_;
+  // Boxes that overlap now, moved alike by -shift, still overlap, and lie inside their grown
+  // boxes with room to spare for the rounding of the shift: the grown boxes overlap, and the
+  // pair is in the list. NaN fails every comparison, and the trees are walked.
+  const double margin = 0.01 * skin_;
+  int inside = 1;
+  for (std::size_t v = 0; v < n; ++v) {
+    const Box& b = vertexBox_[v];
+    const Box& g = grownVertexBox_[v];
+    for (Eigen::Index a = 0; a < 3; ++a) {
+      inside &= static_cast<int>(b.lo[a] - shift[a] >= g.lo[a] + margin) &
+                static_cast<int>(b.hi[a] - shift[a] <= g.hi[a] - margin);
+    }
+  }
+  return inside != 0;
+}
+
+template <class PointTriangle, class EdgeEdge>
+void SelfCollision::walk(std::span<const Box> vertex, std::span<const Box> triangle,
+                         std::span<const Box> edge, PointTriangle&& pointTriangle,
+                         EdgeEdge&& edgeEdge) {
+  triangleTree_.refit(triangle);
+  edgeTree_.refit(edge);
+  for (std::size_t v = 0; v < vertex.size(); ++v) {
+    const auto id = static_cast<std::uint32_t>(v);
+    triangleTree_.query(vertex[v], [&](std::size_t k) {
       const auto& t = triangles_[k];
-      if (t[0] == vertex || t[1] == vertex || t[2] == vertex) return;
-      pair(PairKind::pointTriangle, std::array<std::uint32_t, 4>{vertex, t[0], t[1], t[2]});
+      if (t[0] == id || t[1] == id || t[2] == id) return;
+      pointTriangle(id, static_cast<std::uint32_t>(k));
     });
   }
   for (std::size_t e = 0; e < edges_.size(); ++e) {
     const auto& a = edges_[e];
-    edgeTree_.query(edgeBox_[e], [&](std::size_t f) {
+    edgeTree_.query(edge[e], [&](std::size_t f) {
       if (f <= e) return;  // each pair once
       const auto& b = edges_[f];
       if (a[0] == b[0] || a[0] == b[1] || a[1] == b[0] || a[1] == b[1]) return;
-      pair(PairKind::edgeEdge, std::array<std::uint32_t, 4>{a[0], a[1], b[0], b[1]});
+      edgeEdge(static_cast<std::uint32_t>(e), static_cast<std::uint32_t>(f));
     });
+  }
+  ++walks_;
+}
+
+void SelfCollision::findCandidates() {
+  const std::size_t n = vertexBox_.size();
+  const Vec3 skin = Vec3::Constant(skin_);
+  Vec3 centre = Vec3::Zero();
+  for (std::size_t v = 0; v < n; ++v) {
+    centre += 0.5 * (vertexBox_[v].lo + vertexBox_[v].hi);
+    grownVertexBox_[v] = {vertexBox_[v].lo - skin, vertexBox_[v].hi + skin};
+  }
+  grownCentre_ = centre / static_cast<double>(std::max<std::size_t>(n, 1));
+  unionBoxes(grownVertexBox_, grownTriangleBox_, grownEdgeBox_);
+  pointTriangleCandidates_.clear();
+  edgeEdgeCandidates_.clear();
+  walk(
+      grownVertexBox_, grownTriangleBox_, grownEdgeBox_,
+      [&](std::uint32_t v, std::uint32_t k) {
+        pointTriangleCandidates_.push_back({v, k});
+      },
+      [&](std::uint32_t e, std::uint32_t f) {
+        edgeEdgeCandidates_.push_back({e, f});
+      });
+  haveCandidates_ = true;
+}
+
+template <class Pair>
+void SelfCollision::forEachCandidate(Pair&& pair) {
+  const auto pointTriangle = [&](std::uint32_t vertex, std::uint32_t k) {
+    const auto& t = triangles_[k];
+    pair(PairKind::pointTriangle, std::array<std::uint32_t, 4>{vertex, t[0], t[1], t[2]});
+  };
+  const auto edgeEdge = [&](std::uint32_t e, std::uint32_t f) {
+    const auto &p = edges_[e], &q = edges_[f];
+    pair(PairKind::edgeEdge, std::array<std::uint32_t, 4>{p[0], p[1], q[0], q[1]});
+  };
+  if (!candidatesHold()) {
+    // A mesh whose parts move by more than the margin in one step would make its list again
+    // at every pass: walk the trees with the boxes of this pass, as without a list.
+    if (!(largestSweep_ < skin_)) {
+      haveCandidates_ = false;
+      walk(vertexBox_, triangleBox_, edgeBox_, pointTriangle, edgeEdge);
+      return;
+    }
+    findCandidates();
+  }
+  // The tree's leaf test, on the boxes of this pass.
+  for (const auto& [vertex, k] : pointTriangleCandidates_) {
+    const Box &a = vertexBox_[vertex], &b = triangleBox_[k];
+    if (overlap(b.lo, b.hi, a.lo, a.hi)) pointTriangle(vertex, k);
+  }
+  for (const auto& [e, f] : edgeEdgeCandidates_) {
+    const Box &a = edgeBox_[e], &b = edgeBox_[f];
+    if (overlap(b.lo, b.hi, a.lo, a.hi)) edgeEdge(e, f);
   }
 }
 
@@ -268,8 +381,6 @@ std::size_t SelfCollision::detect(double h, Pass pass, std::uint64_t& proximityI
   // Proximity looks for pairs within the thickness at the start; continuous detection for
   // pairs that come within its tolerance along the motion, so its boxes are padded by that.
   sweptBoxes(true, pass == Pass::proximityAndRespond ? 1.0 : kContactTolerance);
-  triangleTree_.refit(triangleBox_);
-  edgeTree_.refit(edgeBox_);
   std::size_t count = 0;
   forEachCandidate([&](PairKind kind, const std::array<std::uint32_t, 4>& v) {
     if (!respond) {
@@ -443,6 +554,7 @@ SelfCollisionStats SelfCollision::resolve(std::span<double> state, std::span<con
     throw std::invalid_argument("self-collision step must be positive, got " + formatNumber(h));
   }
   h_ = h;
+  walks_ = 0;
   const std::size_t n = particle_.size();
   for (std::size_t v = 0; v < n; ++v) {
     const std::size_t p = particle_[v];
@@ -490,6 +602,7 @@ SelfCollisionStats SelfCollision::resolve(std::span<double> state, std::span<con
     }
     start_[v] = x1;
   }
+  stats.broadPhaseWalks = walks_;
   return stats;
 }
 

@@ -22,8 +22,15 @@
 /// Then x1 = x0 + h vbar and v1 changes by what vbar did. Impulses act along a pair's normal
 /// with the weights of ccd.hpp and m^-1 (zero for a pinned particle), so a free mesh keeps its
 /// linear momentum. The broad phase is a bounding-volume hierarchy built once per mesh over its
-/// triangles and one over its edges, refitted to the swept boxes every pass; nothing is
-/// allocated per call after the first.
+/// triangles and one over its edges. Walking them costs most of a pass (some 80 nodes per
+/// vertex and per edge of a cloth), so a walk keeps what it finds as a list of candidate pairs,
+/// found with every box grown by a margin (a Verlet list, as molecular dynamics keeps its
+/// neighbours), and later passes test only those pairs while every box, less the mesh's mean
+/// motion since, stays within its grown box: a cloth falling or lying still walks the trees
+/// once. The pairs a pass tests, and their order, are those a walk of its own boxes would give.
+/// Boxes sweep each primitive's motion less the mean motion of the whole mesh, which leaves
+/// every pair's relative motion as it is. Nothing is allocated per call once the list has grown
+/// to its largest.
 ///
 /// Every surface added is checked against itself and against the other surfaces added; a pair
 /// uses the larger of its particles' thicknesses.
@@ -46,6 +53,9 @@ struct SelfCollisionStats {
   std::uint64_t collisionPasses = 0;    ///< passes of continuous detection, the last included
   std::uint64_t impactZoneSteps = 0;    ///< steps that needed rigid impact zones
   std::uint64_t largestImpactZone = 0;  ///< particles, the largest zone of any step
+  /// Passes that walked the hierarchies to find the candidate pairs again (the others reused
+  /// the last pairs found: the mesh had moved too little since)
+  std::uint64_t broadPhaseWalks = 0;
   /// Wall time (s) of the proximity and continuous passes and of the impact zones (the broad
   /// phase included), for measurements.
   double collisionSeconds = 0, zoneSeconds = 0;
@@ -57,6 +67,7 @@ struct SelfCollisionStats {
     collisionPasses += o.collisionPasses;
     impactZoneSteps += o.impactZoneSteps;
     largestImpactZone = std::max(largestImpactZone, o.largestImpactZone);
+    broadPhaseWalks += o.broadPhaseWalks;
     return *this;
   }
 };
@@ -75,7 +86,8 @@ class SelfCollision {
   /// Continuous passes before impact zones take over (>= 1); 8 unless set.
   void setMaxPasses(int passes);
 
-  /// The next step starts from `state` (after the state was replaced by hand).
+  /// The next step starts from `state` (after the state was replaced by hand); the next pass
+  /// walks the hierarchies (the candidate pairs kept were found for other positions).
   void restart(std::span<const double> state);
 
   /// Resolves the step of length h (s, > 0) that ended in `state` (changed in place). `mass`,
@@ -135,8 +147,23 @@ class SelfCollision {
   // inside one impact zone). The first pass also repulses pairs within the thickness at x0
   // (counted in proximityImpulses) before checking their motion.
   std::size_t detect(double h, Pass pass, std::uint64_t& proximityImpulses);
+  // Calls pair(kind, vertices) for each candidate pair whose boxes overlap now, from the list
+  // of candidates (made again first where the boxes have left their grown boxes).
   template <class Pair>
-  void forEachCandidate(Pair&& pair) const;
+  void forEachCandidate(Pair&& pair);
+  // Whether every vertex box, less the mean motion since the list was made, lies within its
+  // grown box (with a margin for rounding).
+  bool candidatesHold() const;
+  // Refits the trees to the boxes given and calls pointTriangle(vertex, triangle) and
+  // edgeEdge(edge, edge) for each pair of primitives that share no vertex and whose boxes
+  // overlap, in the trees' depth-first order.
+  template <class PointTriangle, class EdgeEdge>
+  void walk(std::span<const Box> vertex, std::span<const Box> triangle, std::span<const Box> edge,
+            PointTriangle&& pointTriangle, EdgeEdge&& edgeEdge);
+  // Walks the trees with every box grown by skin_ and keeps the pairs found.
+  void findCandidates();
+  // The triangle and edge boxes as the unions of their vertices' boxes.
+  void unionBoxes(std::span<const Box> vertex, std::span<Box> triangle, std::span<Box> edge) const;
   // Raises the pair's relative normal velocity to targetSpeed; false when it was not below.
   bool impulse(const std::array<std::uint32_t, 4>& v, const Proximity& near, double targetSpeed);
   bool impactZones(double h, SelfCollisionStats& stats);
@@ -159,6 +186,15 @@ class SelfCollision {
   std::vector<std::uint8_t> vpinned_;
   std::vector<Box> vertexBox_, triangleBox_, edgeBox_;
   Tree triangleTree_, edgeTree_;
+  // The candidate pairs, (vertex, triangle) and (edge, edge), in the order of a walk, and the
+  // grown boxes they were found with.
+  std::vector<std::array<std::uint32_t, 2>> pointTriangleCandidates_, edgeEdgeCandidates_;
+  std::vector<Box> grownVertexBox_, grownTriangleBox_, grownEdgeBox_;
+  Vec3 grownCentre_ = Vec3::Zero();  // the mean centre of the vertex boxes then
+  double skin_ = 0;                  // how far the boxes were grown on every side
+  bool haveCandidates_ = false;
+  double largestSweep_ = 0;  // of any vertex in the last boxes, less the mean motion (m)
+  std::uint64_t walks_ = 0;  // broadPhaseWalks of the call in progress
   std::vector<Found> found_;
   std::vector<std::uint32_t> zone_;  // union–find parent
   std::vector<std::uint8_t> zoneTouched_;

@@ -238,6 +238,9 @@ void bindOdeSystem(py::module_& m) {
       .def_property_readonly(
           "split_steps", [](const IntegrateReport& r) { return r.result.stats.splitSteps; },
           "Fixed steps taken in halves because Newton failed on them whole (max_step_splits).")
+      .def_property_readonly(
+          "split_pieces", [](const IntegrateReport& r) { return r.result.stats.splitPieces; },
+          "The pieces those split steps were taken in (a step halved once is 2 pieces).")
       .def_property_readonly("times",
                              [](const IntegrateReport& r) {
                                return py::array_t<double>(static_cast<py::ssize_t>(r.times.size()),

@@ -172,7 +172,7 @@ def test_a_newton_failure_is_named():
     square = Square()
     r = phase.integrate(square, 0.0, 0.3, method="backward_euler", dt=0.3)
     assert r.ok, r.message
-    assert r.steps == 1 and r.split_steps == 1
+    assert r.steps == 1 and r.split_steps == 1 and r.split_pieces == 2
     half = (1 - np.sqrt(1 - 0.6)) / 0.3
     expected = (1 - np.sqrt(1 - 0.6 * half)) / 0.3
     assert abs(square.y[0] - expected) < 1e-9 * expected

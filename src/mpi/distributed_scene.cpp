@@ -401,7 +401,8 @@ void DistributedScene::recutIfUnbalanced(std::size_t firstBorn) {
   // The emitted particles each rank has kept since the last migration (births of this step
   // are on every rank alike and go where the new cut puts them).
   const int mine = static_cast<int>(firstBorn - initialLocal_);
-  std::vector<int> counts(static_cast<std::size_t>(size_));
+  std::vector<int>& counts = recutCounts_;  // checked every step: kept, not allocated
+  counts.resize(static_cast<std::size_t>(size_));
   MPI_Allgather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
   const long total = std::accumulate(counts.begin(), counts.end(), 0L);
   const long most = *std::max_element(counts.begin(), counts.end());

@@ -137,6 +137,7 @@ class DistributedScene final : public OdeSystem, public WorldReduction {
   bool clothActs_ = false;  // a strain limit or self-collision (rank 0, on the mirror)
   std::uint64_t migrated_ = 0;
   std::uint64_t recuts_ = 0;
+  std::vector<int> recutCounts_;  // recutIfUnbalanced's per-rank counts
   // Ghost exchange with each peer: local indices of the particles sent (owned here) and of
   // the ghosts received, in increasing global id on both sides.
   struct Peer {

@@ -11,6 +11,7 @@
 
 #include "phase/particles/exact_predicates.hpp"
 #include "phase/particles/self_collision.hpp"
+#include "support/grid_triangles.hpp"
 
 namespace phase {
 namespace {
@@ -43,14 +44,7 @@ Sheets sheets(int n, const std::vector<Vec3>& velocities) {
         s.velocity.push_back(velocities[sheet]);
       }
     }
-    const auto nn = static_cast<std::uint32_t>(n);
-    for (std::uint32_t r = 0; r + 1 < nn; ++r) {
-      for (std::uint32_t c = 0; c + 1 < nn; ++c) {
-        const std::uint32_t i = first + r * nn + c;
-        s.triangles.push_back({i, i + 1, i + nn});
-        s.triangles.push_back({i + 1, i + nn + 1, i + nn});
-      }
-    }
+    test::appendGridTriangles(s.triangles, first, static_cast<std::uint32_t>(n));
   }
   return s;
 }

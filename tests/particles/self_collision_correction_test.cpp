@@ -8,6 +8,7 @@
 
 #include "phase/particles/exact_predicates.hpp"
 #include "phase/particles/self_collision.hpp"
+#include "support/grid_triangles.hpp"
 
 namespace phase {
 namespace {
@@ -35,14 +36,7 @@ Sheets sheets(int n, double gap) {
         s.pinned.push_back(0);
       }
     }
-    const auto un = static_cast<std::uint32_t>(n);
-    for (std::uint32_t r = 0; r + 1 < un; ++r) {
-      for (std::uint32_t c = 0; c + 1 < un; ++c) {
-        const std::uint32_t i = first + r * un + c;
-        s.triangles.push_back({i, i + 1, i + un});
-        s.triangles.push_back({i + 1, i + un + 1, i + un});
-      }
-    }
+    test::appendGridTriangles(s.triangles, first, static_cast<std::uint32_t>(n));
   }
   return s;
 }

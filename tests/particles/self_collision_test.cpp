@@ -10,6 +10,7 @@
 #include "phase/particles/ccd.hpp"
 #include "phase/particles/exact_predicates.hpp"
 #include "phase/particles/self_collision.hpp"
+#include "support/grid_triangles.hpp"
 
 namespace phase {
 namespace {
@@ -258,14 +259,7 @@ TwoSheets twoSheets(int n) {
         s.pinned.push_back(0);
       }
     }
-    for (int r = 0; r + 1 < n; ++r) {
-      for (int c = 0; c + 1 < n; ++c) {
-        const auto i = first + static_cast<std::uint32_t>(r * n + c);
-        const auto nn = static_cast<std::uint32_t>(n);
-        s.triangles.push_back({i, i + 1, i + nn});
-        s.triangles.push_back({i + 1, i + nn + 1, i + nn});
-      }
-    }
+    test::appendGridTriangles(s.triangles, first, static_cast<std::uint32_t>(n));
   }
   return s;
 }

@@ -48,6 +48,7 @@ void SelfCollision::Tree::build(std::span<const Box> boxes) {
     nodes.emplace_back();
     if (end - begin == 1) {
       nodes[static_cast<std::size_t>(index)].item = items[begin];
+      nodes[static_cast<std::size_t>(index)].lastItem = items[begin];
       return index;
     }
     Vec3 lo = centre[static_cast<std::size_t>(items[begin])], hi = lo;
@@ -67,8 +68,11 @@ void SelfCollision::Tree::build(std::span<const Box> boxes) {
                      });
     const std::int32_t left = self(self, begin, mid);
     const std::int32_t right = self(self, mid, end);
-    nodes[static_cast<std::size_t>(index)].left = left;
-    nodes[static_cast<std::size_t>(index)].right = right;
+    Node& node = nodes[static_cast<std::size_t>(index)];
+    node.left = left;
+    node.right = right;
+    node.lastItem = std::max(nodes[static_cast<std::size_t>(left)].lastItem,
+                             nodes[static_cast<std::size_t>(right)].lastItem);
     return index;
   };
   split(split, 0, boxes.size());
@@ -90,14 +94,14 @@ void SelfCollision::Tree::refit(std::span<const Box> boxes) {
 }
 
 template <class Visit>
-void SelfCollision::Tree::query(const Box& box, Visit&& visit) const {
+void SelfCollision::Tree::query(const Box& box, Visit&& visit, std::int64_t after) const {
   if (nodes.empty()) return;
   std::array<std::int32_t, 128> stack;  // a median-split tree of 2^60 leaves is 61 deep
   std::size_t top = 0;
   stack[top++] = 0;
   while (top > 0) {
     const Node& n = nodes[static_cast<std::size_t>(stack[--top])];
-    if (!overlap(n.box.lo, n.box.hi, box.lo, box.hi)) continue;
+    if (n.lastItem <= after || !overlap(n.box.lo, n.box.hi, box.lo, box.hi)) continue;
     if (n.left < 0) {
       visit(static_cast<std::size_t>(n.item));
     } else {
@@ -298,12 +302,14 @@ void SelfCollision::walk(std::span<const Box> vertex, std::span<const Box> trian
   }
   for (std::size_t e = 0; e < edges_.size(); ++e) {
     const auto& a = edges_[e];
-    edgeTree_.query(edge[e], [&](std::size_t f) {
-      if (f <= e) return;  // each pair once
-      const auto& b = edges_[f];
-      if (a[0] == b[0] || a[0] == b[1] || a[1] == b[0] || a[1] == b[1]) return;
-      edgeEdge(static_cast<std::uint32_t>(e), static_cast<std::uint32_t>(f));
-    });
+    edgeTree_.query(
+        edge[e],
+        [&](std::size_t f) {  // f > e: each pair once
+          const auto& b = edges_[f];
+          if (a[0] == b[0] || a[0] == b[1] || a[1] == b[0] || a[1] == b[1]) return;
+          edgeEdge(static_cast<std::uint32_t>(e), static_cast<std::uint32_t>(f));
+        },
+        static_cast<std::int64_t>(e));
   }
   ++walks_;
 }

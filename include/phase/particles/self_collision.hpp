@@ -118,13 +118,17 @@ class SelfCollision {
     Box box;
     std::int32_t left = -1, right = -1;  // children; a leaf has left < 0
     std::int32_t item = -1;              // a leaf's primitive
+    std::int32_t lastItem = -1;          // the largest primitive index below the node
   };
   struct Tree {
     std::vector<Node> nodes;  // parents before children (refit runs backwards)
     void build(std::span<const Box> boxes);
     void refit(std::span<const Box> boxes);
+    // Calls visit(k) for every primitive k > after whose box overlaps `box`, in depth-first
+    // order (subtrees holding no such k are skipped: an edge's query needs only the edges after
+    // it, and a cloth's edges, sorted by particle, are numbered much as they lie).
     template <class Visit>
-    void query(const Box& box, Visit&& visit) const;
+    void query(const Box& box, Visit&& visit, std::int64_t after = -1) const;
   };
   // A collision found in a detection pass: kind, the four local vertices, what was found.
   struct Found {

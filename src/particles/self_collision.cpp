@@ -48,7 +48,6 @@ void SelfCollision::Tree::build(std::span<const Box> boxes) {
     nodes.emplace_back();
     if (end - begin == 1) {
       nodes[static_cast<std::size_t>(index)].item = items[begin];
-      nodes[static_cast<std::size_t>(index)].lastItem = items[begin];
       return index;
     }
     Vec3 lo = centre[static_cast<std::size_t>(items[begin])], hi = lo;
@@ -71,8 +70,8 @@ void SelfCollision::Tree::build(std::span<const Box> boxes) {
     Node& node = nodes[static_cast<std::size_t>(index)];
     node.left = left;
     node.right = right;
-    node.lastItem = std::max(nodes[static_cast<std::size_t>(left)].lastItem,
-                             nodes[static_cast<std::size_t>(right)].lastItem);
+    node.item = std::max(nodes[static_cast<std::size_t>(left)].item,
+                         nodes[static_cast<std::size_t>(right)].item);
     return index;
   };
   split(split, 0, boxes.size());
@@ -101,7 +100,7 @@ void SelfCollision::Tree::query(const Box& box, Visit&& visit, std::int64_t afte
   stack[top++] = 0;
   while (top > 0) {
     const Node& n = nodes[static_cast<std::size_t>(stack[--top])];
-    if (n.lastItem <= after || !overlap(n.box.lo, n.box.hi, box.lo, box.hi)) continue;
+    if (n.item <= after || !overlap(n.box.lo, n.box.hi, box.lo, box.hi)) continue;
     if (n.left < 0) {
       visit(static_cast<std::size_t>(n.item));
     } else {
@@ -263,13 +262,17 @@ void SelfCollision::unionBoxes(std::span<const Box> vertex, std::span<Box> trian
   }
 }
 
-bool SelfCollision::candidatesHold() const {
-  if (!haveCandidates_) return false;
-  const std::size_t n = vertexBox_.size();
+Vec3 SelfCollision::meanVertexCentre() const {
   Vec3 centre = Vec3::Zero();
   for (const Box& b : vertexBox_)
     centre += 0.5 * (b.lo + b.hi);
-  const Vec3 shift = centre / static_cast<double>(std::max<std::size_t>(n, 1)) - grownCentre_;
+  return centre / static_cast<double>(std::max<std::size_t>(vertexBox_.size(), 1));
+}
+
+bool SelfCollision::candidatesHold() const {
+  if (!haveCandidates_) return false;
+  const std::size_t n = vertexBox_.size();
+  const Vec3 shift = meanVertexCentre() - grownCentre_;
   // Boxes that overlap now, moved alike by -shift, still overlap, and lie inside their grown
   // boxes with room to spare for the rounding of the shift: the grown boxes overlap, and the
   // pair is in the list. NaN fails every comparison, and the trees are walked.
@@ -317,12 +320,9 @@ void SelfCollision::walk(std::span<const Box> vertex, std::span<const Box> trian
 void SelfCollision::findCandidates() {
   const std::size_t n = vertexBox_.size();
   const Vec3 skin = Vec3::Constant(skin_);
-  Vec3 centre = Vec3::Zero();
-  for (std::size_t v = 0; v < n; ++v) {
-    centre += 0.5 * (vertexBox_[v].lo + vertexBox_[v].hi);
+  for (std::size_t v = 0; v < n; ++v)
     grownVertexBox_[v] = {vertexBox_[v].lo - skin, vertexBox_[v].hi + skin};
-  }
-  grownCentre_ = centre / static_cast<double>(std::max<std::size_t>(n, 1));
+  grownCentre_ = meanVertexCentre();
   unionBoxes(grownVertexBox_, grownTriangleBox_, grownEdgeBox_);
   pointTriangleCandidates_.clear();
   edgeEdgeCandidates_.clear();

@@ -117,8 +117,8 @@ class SelfCollision {
   struct Node {
     Box box;
     std::int32_t left = -1, right = -1;  // children; a leaf has left < 0
-    std::int32_t item = -1;              // a leaf's primitive
-    std::int32_t lastItem = -1;          // the largest primitive index below the node
+    // A leaf's primitive; an inner node's largest primitive index below it (query's `after`).
+    std::int32_t item = -1;
   };
   struct Tree {
     std::vector<Node> nodes;  // parents before children (refit runs backwards)
@@ -155,6 +155,8 @@ class SelfCollision {
   // of candidates (made again first where the boxes have left their grown boxes).
   template <class Pair>
   void forEachCandidate(Pair&& pair);
+  // The mean of the vertex boxes' centres.
+  Vec3 meanVertexCentre() const;
   // Whether every vertex box, less the mean motion since the list was made, lies within its
   // grown box (with a margin for rounding).
   bool candidatesHold() const;

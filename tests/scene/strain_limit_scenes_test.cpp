@@ -96,9 +96,8 @@ TEST_P(ShippedClothScenes, NoSpringIsEverPastTheStretchLimit) {
     SCOPED_TRACE(file.filename().string());
     Scene scene = loadScene(file);
     const std::size_t particles = scene.particles->particleCount();
-    // The 100 x 100 flag is left out: a step costs some 0.2 s there, and the limiter does not
-    // yet meet the bound on it (it stops at its sweep limit in about half the steps; see
-    // docs/cloth.md).
+    // The 100 x 100 flag and the 256 x 256 cloth run only their own method (LargeClothScenes,
+    // below): the explicit methods need thousands of steps a second there.
     const bool large = particles > 2000;
     if (large) continue;
     // cloth-fold's 2 g particles on 300 N/m springs are past the explicit methods' stability at
@@ -137,6 +136,37 @@ TEST_P(ShippedClothScenes, NoSpringIsEverPastTheStretchLimit) {
       EXPECT_EQ(r.scene.stepsPastStrainLimit, 0u);
     }
   }
+}
+
+// flag-large (10^4 particles) and cloth-large (65 536) under their own method, baraff_witkin at
+// 1/60 s, through what loads the limiter most: flag-large's first gusts, cloth-large's draping
+// over the ball (with the limiter's old 100 sweeps a call, it ended steps of 0.5-0.9 s up to
+// 1.3 % of rest past the limit, and flag-large with its old, softer springs 30 %).
+TEST(LargeClothScenes, NoSpringIsEverPastTheStretchLimitUnderTheirOwnMethod) {
+#ifdef PHASE_SANITIZED
+  GTEST_SKIP() << "a step of cloth-large takes 0.4 s in Release, some 20 times that here";
+#endif
+  int large = 0;
+  for (const auto& file : shippedClothScenes()) {
+    Scene scene = loadScene(file);
+    if (scene.particles->particleCount() <= 2000) continue;
+    SCOPED_TRACE(file.filename().string());
+    ++large;
+    ASSERT_EQ(scene.settings.integrator, "baraff_witkin");
+    SettingsOverrides overrides;
+    overrides.duration = std::min(scene.settings.duration, 1.0);
+    applyOverrides(scene.settings, overrides);
+    const auto& link = scene.particles->strainLimiter().links().front();
+    const double maxStretch = link.maxLength / link.restLength - 1;
+    double worst = -1;
+    const SceneRunResult r = runScene(
+        scene, [](double, std::span<const double>) {},
+        [&](double) { worst = std::max(worst, worstExcess(*scene.particles, maxStretch)); });
+    ASSERT_TRUE(r.ok()) << r.message;
+    EXPECT_GT(r.scene.strainCorrections, 0u);
+    EXPECT_LE(worst, 0.005) << "a spring was " << 100 * worst << " % of rest past the limit";
+  }
+  EXPECT_EQ(large, 2);  // flag-large, cloth-large
 }
 
 // An explicit method past its stability limit keeps a finite state under the strain limit (the

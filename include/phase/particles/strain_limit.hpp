@@ -59,7 +59,9 @@ class StrainLimiter {
   bool empty() const { return links_.empty(); }
   const std::vector<Link>& links() const { return links_; }
 
-  /// Sweeps at most this many times per call (>= 1); 100 unless set.
+  /// Sweeps at most this many times per call (>= 1); 300 unless set. With 100, a 256 x 256
+  /// cloth draping over a ball (scenes/cloth-large.toml) ended steps 1.3 % of rest past its
+  /// limit; with 300, 0.1 %. A call that converges stops sooner, so only those steps pay.
   void setMaxSweeps(int sweeps);
   /// Successive over-relaxation of the position sweeps: a link past its limit is shortened by
   /// this many times its excess, never below its rest length; in [1, 2), 1 being Provot's plain
@@ -98,7 +100,7 @@ class StrainLimiter {
   std::vector<Group> groups_;
   std::vector<std::uint8_t> corrected_;  // per link, during apply()
   std::vector<Vec3> angularChange_;      // per group, during apply()
-  int maxSweeps_ = 100;
+  int maxSweeps_ = 300;
   double tolerance_ = 1e-3;
   double overRelaxation_ = 1.8;
 };

@@ -45,13 +45,38 @@ struct BaraffWitkin::Matrices {
   detail::BlockFilter filter;
   std::vector<double> velocityChange, positionChange, force;
   std::vector<double> fullRhs, reaction, trial;  // b before A z; A dv - b; a trial end state
-  bool constrained = false;                      // this step has block constraints
+  // The filter, z, y and force of a pass solved to the trial tolerance, to tell whether its
+  // refinement needs A and b assembled again.
+  std::vector<double> looseConstraints;
+  bool constrained = false;  // this step has block constraints
+
+  /// Copies (keep) or compares (!keep) the block constraints with looseConstraints.
+  bool sameConstraints(bool keep) {
+    const std::span<const double> S = filter.values();
+    const std::size_t size = S.size() + 3 * velocityChange.size();
+    if (keep) looseConstraints.resize(size);  // once: the sizes stay with the system
+    double* saved = looseConstraints.data();
+    bool same = looseConstraints.size() == size;
+    for (const std::span<const double> part :
+         {S, std::span<const double>(velocityChange), std::span<const double>(positionChange),
+          std::span<const double>(force)}) {
+      if (keep) {
+        std::copy(part.begin(), part.end(), saved);
+      } else if (same) {
+        same = std::equal(part.begin(), part.end(), saved);
+      }
+      saved += part.size();
+    }
+    return same;
+  }
 };
 
 BaraffWitkin::BaraffWitkin(const BaraffWitkinOptions& options)
     : options_(options), matrices_(std::make_shared<Matrices>()) {
   if (!(options.cgTolerance > 0))
     throw std::invalid_argument("baraff_witkin: cgTolerance must be > 0");
+  if (!(options.cgTrialTolerance >= 0) || !std::isfinite(options.cgTrialTolerance))
+    throw std::invalid_argument("baraff_witkin: cgTrialTolerance must be >= 0");
   if (options.cgMaxIterations < 0) {
     throw std::invalid_argument("baraff_witkin: cgMaxIterations must be >= 0");
   }
@@ -154,12 +179,21 @@ void BaraffWitkin::step(OdeSystem& system, double t, double h) {
     dv_[d] = scale == 0.0 ? 0.0 : scale * dv_[d];
   lastIterations_ = 0;
   lastConstraintPasses_ = 0;
+  lastRefinements_ = 0;
   std::size_t held = 0;
   // With block constraints, a pass solves with the constraints so far; the system then sees
   // the state the step would end in (trial) and may add constraints (a particle the step
   // would take into a collider), and the step is solved again, at most kMaxPasses times.
+  // The first pass is solved only to cgTrialTolerance: its dv serves to find the constraints.
+  // When the next trial adds none, the step is solved on from there to cgTolerance, and its
+  // end state tried once more. (Later passes loose too let the
+  // last pass, which no trial checks, move particles into a collider: 31 fail-safe
+  // projections in the cloth bench's 2 s of 100 x 100 cloth against 1.)
   constexpr int kMaxPasses = 3;
+  const double trialTolerance = std::max(options_.cgTrialTolerance, options_.cgTolerance);
+  bool loose = false;  // the last solve stopped at trialTolerance
   for (;;) {
+    bool refine = false;
     ++lastConstraintPasses_;
     if (m.constrained) {
       const std::span<const double> trial =
@@ -184,17 +218,30 @@ void BaraffWitkin::step(OdeSystem& system, double t, double h) {
       }
       if (lastConstraintPasses_ > 1 && now == held) {  // nothing new: the last pass stands
         --lastConstraintPasses_;
-        break;
+        if (!loose) break;
+        refine = true;  // ... once solved to cgTolerance
+        ++lastRefinements_;
       }
       held = now;
     }
-    assemble(h);
-    ++counters_.factorizations;
+    // A refinement assembles again only where the system wrote its constraints anew otherwise
+    // for the trial (the same number held, but a friction force or a static/sliding choice may
+    // differ); else A and b are those of the loose pass.
+    if (!refine || !m.sameConstraints(false)) {
+      assemble(h);
+      ++counters_.factorizations;
+    }
+    // dv = S y + z: S removes z (it lies in the constrained directions) and keeps S y.
     m.filter.apply(dv_, dv_);
+    loose = m.constrained && !refine && lastConstraintPasses_ == 1 &&
+            trialTolerance > options_.cgTolerance;
+    tolerance_ = loose ? trialTolerance : options_.cgTolerance;
     const bool sweeps =
         options_.preconditioner == BaraffWitkinPreconditioner::symmetricGaussSeidel &&
         m.preconditioner.allDefinite();
     const int iterations = sweeps ? solveEisenstat() : solve();
+    loose = loose && !metTolerance_;  // a loose pass may have reached cgTolerance anyway
+    if (loose) m.sameConstraints(true);
     lastIterations_ += iterations;
     ++counters_.linearSolves;
     counters_.linearIterations += static_cast<std::uint64_t>(iterations);
@@ -334,7 +381,7 @@ template <class Product, class Precondition>
 int conjugateGradients(const Product& product, const Precondition& precondition,
                        std::vector<double>& x, std::vector<double>& r, std::vector<double>& c,
                        std::vector<double>& q, std::vector<double>& z, double stop,
-                       int maxIterations, std::uint64_t& limitHits) {
+                       int maxIterations, std::uint64_t& limitHits, double& finalDelta) {
   const std::size_t n = x.size();
   double delta = precondition(r, z);
   c = z;
@@ -365,6 +412,7 @@ int conjugateGradients(const Product& product, const Precondition& precondition,
         c[d] = z[d] + beta * c[d];
     });
   }
+  finalDelta = delta;
   return iterations;
 }
 
@@ -398,9 +446,12 @@ int BaraffWitkin::solve() {
   const auto precondition = [&](const std::vector<double>& r, std::vector<double>& z) {
     return m.preconditioner.apply(m.filter, r, z);
   };
-  const double stop = options_.cgTolerance * options_.cgTolerance * delta0;
-  return conjugateGradients(product, precondition, dv_, r_, c_, q_, s_, stop, maxIterations(),
-                            limitHits_);
+  const double stop = tolerance_ * tolerance_ * delta0;
+  double finalDelta = 0;
+  const int iterations = conjugateGradients(product, precondition, dv_, r_, c_, q_, s_, stop,
+                                            maxIterations(), limitHits_, finalDelta);
+  metTolerance_ = finalDelta <= options_.cgTolerance * options_.cgTolerance * delta0;
+  return iterations;
 }
 
 int BaraffWitkin::solveEisenstat() {
@@ -437,9 +488,11 @@ int BaraffWitkin::solveEisenstat() {
   const auto precondition = [&](const std::vector<double>& r, std::vector<double>& z) {
     return detail::multiplyDiagonal(A, r, z);
   };
-  const double stop = options_.cgTolerance * options_.cgTolerance * delta0;
+  const double stop = tolerance_ * tolerance_ * delta0;
+  double finalDelta = 0;
   const int iterations = conjugateGradients(product, precondition, y_, r_, c_, q_, s_, stop,
-                                            maxIterations(), limitHits_);
+                                            maxIterations(), limitHits_, finalDelta);
+  metTolerance_ = finalDelta <= options_.cgTolerance * options_.cgTolerance * delta0;
   detail::solveUpper(A, D, y_, dv_);
   return iterations;
 }
@@ -457,6 +510,9 @@ void addBaraffWitkinSteppers(std::vector<StepperEntry>& registry) {
       {"cg_tolerance", formatNumber(d.cgTolerance),
        "CG stops when the residual, in the preconditioner's norm, is this fraction of the "
        "right-hand side's; > 0"},
+      {"cg_trial_tolerance", formatNumber(d.cgTrialTolerance),
+       "with contacts, CG's tolerance for a pass that only finds the contacts (the last is "
+       "solved on to cg_tolerance); >= 0, at most cg_tolerance: every pass to cg_tolerance"},
       {"cg_iterations", std::to_string(d.cgMaxIterations),
        "CG iteration cap per step (0: the number of degrees of freedom, at least 10)"},
       {"preconditioner", choiceName(d.preconditioner, kPreconditioners),
@@ -473,6 +529,7 @@ void addBaraffWitkinSteppers(std::vector<StepperEntry>& registry) {
          const OptionReader r("baraff_witkin", given);
          BaraffWitkinOptions o;
          o.cgTolerance = r.number("cg_tolerance", o.cgTolerance, 0, false);
+         o.cgTrialTolerance = r.number("cg_trial_tolerance", o.cgTrialTolerance, 0, true);
          o.cgMaxIterations = r.whole("cg_iterations", o.cgMaxIterations, 0);
          o.preconditioner = r.choice("preconditioner", o.preconditioner, kPreconditioners);
          o.warmStart = r.boolean("warm_start", o.warmStart);

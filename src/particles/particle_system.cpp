@@ -498,9 +498,15 @@ void ParticleSystem::blockConstraints(std::span<const double> X, std::span<const
         S[3 * r + c] = (r == c ? 1.0 : 0.0) - nn[r] * nn[c];
     }
     // Sliding friction against the current tangential relative velocity (the prediction's
-    // direction from rest).
-    const Vec3 sliding = (v - colliderVelocity) - (v - colliderVelocity).dot(nn) * nn;
-    const Vec3 direction = sliding.norm() > 0 ? sliding : tangential;
+    // direction from rest). A particle moving along the normal has a tangential part at the
+    // level of rounding, whose direction is noise: from rest too, then. The direction is
+    // projected once more, so that the force has no normal part beyond rounding (a noisy
+    // direction had one of 1e-3 of the force, against the normal the contact prescribes).
+    const Vec3 relative = v - colliderVelocity;
+    const Vec3 sliding = relative - relative.dot(nn) * nn;
+    const bool moving = sliding.norm() > 1e-9 * relative.norm();
+    Vec3 direction = moving ? sliding : tangential;
+    direction -= direction.dot(nn) * nn;
     const double speed = direction.norm();
     const Vec3 friction = mu > 0 && speed > 0
                               ? Vec3((-mu * mass_[i] * normalChange / h / speed) * direction)

@@ -97,7 +97,9 @@ lifetime = 1
 
 TEST(RunScene, CountsTheSolverWorkOfAnImplicitMethod) {
   // A small cloth on a ball under baraff_witkin, stepped by the scene runner (it has a
-  // collider): one Jacobian and one linear solve per step, and the CG iterations are counted.
+  // collider): one Jacobian per step, a factorisation per solve (one per step, or more where
+  // the step's first pass, solved to the trial tolerance, is solved on, or where the contacts
+  // take more passes), and the CG iterations are counted.
   Scene scene = parseScene(R"(
 [simulation]
 integrator = "baraff_witkin"
@@ -118,8 +120,9 @@ radius = 0.3
   ASSERT_TRUE(result.ok()) << result.message;
   EXPECT_EQ(result.stats.steps, 30u);
   EXPECT_EQ(result.stats.jacobians, result.stats.steps);
-  EXPECT_EQ(result.stats.factorizations, result.stats.steps);
-  EXPECT_GE(result.stats.linearIterations, result.stats.steps);  // at least one per step
+  EXPECT_GE(result.stats.factorizations, result.stats.steps);
+  EXPECT_LE(result.stats.factorizations, 4 * result.stats.steps);  // 3 passes, the first refined
+  EXPECT_GE(result.stats.linearIterations, result.stats.steps);    // at least one per step
   EXPECT_GT(result.scene.contacts, 0u);
 }
 

@@ -46,6 +46,13 @@ struct BaraffWitkinOptions {
   /// CG stops when r^T P^-1 r <= cgTolerance^2 * b^T P^-1 b (r, b filtered): the residual,
   /// measured in the preconditioner's norm, relative to the right-hand side.
   double cgTolerance = 1e-3;
+  /// With block constraints (contacts): the first pass stops CG at this looser tolerance, since
+  /// its dv only serves to find the constraints the step would need; when the next trial adds
+  /// none, the same system is solved on to cgTolerance (lastRefinements()) and its end state
+  /// tried once more. 0, or any value up to cgTolerance: every pass to cgTolerance. On the
+  /// cloth bench's 100 x 100 cloth on the ball, 1e-2 takes 28 % fewer CG iterations than
+  /// solving every pass to cgTolerance (docs/cloth.md).
+  double cgTrialTolerance = 1e-2;
   /// CG stops after this many iterations (the step is then taken with the last iterate, and
   /// the stepper counts it in cgLimitHits()); 0: the number of degrees of freedom
   /// (dimension() / 2), but at least 10.
@@ -76,10 +83,13 @@ class BaraffWitkin final : public Stepper, public CountsSolverWork {
   /// Blocks the last step held by a block constraint of the system (MechanicalSystem::
   /// blockConstraints: a general filter block, a contact) besides the fixed ones.
   std::size_t lastConstrainedBlocks() const { return lastConstrainedBlocks_; }
-  /// Solves the last step took: 1, or with block constraints up to 3 (a pass after which the
+  /// Passes the last step took: 1, or with block constraints up to 3 (a pass after which the
   /// system added constraints for the state the step would end in is solved again);
-  /// lastIterations() sums the passes.
+  /// lastIterations() sums the passes and the refinements.
   int lastConstraintPasses() const { return lastConstraintPasses_; }
+  /// Solves of the last step that took a pass solved to cgTrialTolerance on to cgTolerance
+  /// (its constraints unchanged; not counted as passes).
+  int lastRefinements() const { return lastRefinements_; }
 
  private:
   void setUp(const class MechanicalSystem& system, std::size_t n);
@@ -102,6 +112,9 @@ class BaraffWitkin final : public Stepper, public CountsSolverWork {
   std::uint64_t limitHits_ = 0;
   std::size_t lastConstrainedBlocks_ = 0;
   int lastConstraintPasses_ = 0;
+  int lastRefinements_ = 0;
+  double tolerance_ = 0;       // CG's tolerance for the solve under way
+  bool metTolerance_ = false;  // the last solve reached cgTolerance
 };
 
 }  // namespace phase

@@ -238,6 +238,41 @@ TEST(ContactSolve, ClothOnABallNeedsNoFailSafeOnceItLiesThere) {
       100 * drop.maxStretch(), deepest, static_cast<double>(passes) / steps);
 }
 
+TEST(ContactSolve, SlidingFrictionOfAParticleMovingAlongTheNormalIsTangential) {
+  // A particle moving straight into a tilted plane: its tangential velocity is rounding, whose
+  // direction is noise. A tangential push (the explicit acceleration) makes the prediction
+  // slide, so friction is the sliding force, of full size: it must lie in the plane and oppose
+  // the prediction's tangential velocity, as from rest.
+  const Vec3 normal = Vec3(1, 2, 0.5).normalized();
+  const Vec3 along = Vec3(2, -1, 0).normalized();  // in the plane
+  ParticleSystem system;
+  // Within the contact distance, at 1.3 m/s into the plane (1 m/s would leave no rounding).
+  system.addParticle({0.0005 * normal, -1.3 * normal, 0.2, false});
+  Colliders plane;
+  plane.add(std::make_unique<PlaneCollider>(Vec3::Zero(), normal, ContactMaterial{0.0, 0.5}));
+  system.setContactColliders(&plane);
+  const Vec3 v = system.particle(0).velocity;
+  const double rounding = (v - v.dot(normal) * normal).norm();  // the tangential part
+  ASSERT_GT(rounding, 0.0);
+  ASSERT_LE(rounding, 1e-15);
+  std::vector<double> X(system.state().begin(), system.state().end()), f(6, 0.0);
+  for (int r = 0; r < 3; ++r) {
+    f[r] = v[r];
+    f[3 + r] = 90 * along[r];  // 1.5 m/s of tangential velocity in a step
+  }
+  std::vector<double> S{1, 0, 0, 0, 1, 0, 0, 0, 1}, z(3, 0.0), y(3, 0.0), force(3, 0.0);
+  system.blockConstraints(X, f, 0, kFrame, {S, z, y, force, {}});
+  const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> Sb(S.data());
+  const Eigen::Map<const Vec3> fb(force.data());
+  ASSERT_LE((Sb - (Eigen::Matrix3d::Identity() - normal * normal.transpose())).norm(), 1e-15)
+      << "held sliding on the plane";
+  // mu m dv_n / h, dv_n = the normal velocity the contact takes out (1.3 m/s less 0.5 mm / h).
+  const double expected = 0.5 * 0.2 * (1.3 - 0.0005 / kFrame) / kFrame;
+  EXPECT_NEAR(fb.norm(), expected, 1e-12 * expected);
+  EXPECT_LE(std::abs(fb.dot(normal)), 1e-14 * fb.norm()) << "friction is tangential";
+  EXPECT_NEAR(fb.normalized().dot(along), -1.0, 1e-12) << "against the tangential push";
+}
+
 TEST(ContactSolve, TheFiltersAreSymmetricProjectionsAndZLiesInTheConstrainedDirections) {
   DroppedCloth drop;
   BaraffWitkin stepper;

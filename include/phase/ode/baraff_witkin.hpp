@@ -50,7 +50,7 @@ struct BaraffWitkinOptions {
   /// its dv only serves to find the constraints the step would need; when the next trial adds
   /// none, the same system is solved on to cgTolerance (lastRefinements()) and its end state
   /// tried once more. 0, or any value up to cgTolerance: every pass to cgTolerance. On the
-  /// cloth bench's 100 x 100 cloth on the ball, 1e-2 takes 28 % fewer CG iterations than
+  /// cloth bench's 100 x 100 cloth on the ball, 1e-2 takes 27 % fewer CG iterations than
   /// solving every pass to cgTolerance (docs/cloth.md).
   double cgTrialTolerance = 1e-2;
   /// CG stops after this many iterations (the step is then taken with the last iterate, and

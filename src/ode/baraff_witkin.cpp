@@ -2,6 +2,7 @@
 
 #include <Eigen/SparseCore>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -50,24 +51,32 @@ struct BaraffWitkin::Matrices {
   std::vector<double> looseConstraints;
   bool constrained = false;  // this step has block constraints
 
-  /// Copies (keep) or compares (!keep) the block constraints with looseConstraints.
-  bool sameConstraints(bool keep) {
-    const std::span<const double> S = filter.values();
-    const std::size_t size = S.size() + 3 * velocityChange.size();
-    if (keep) looseConstraints.resize(size);  // once: the sizes stay with the system
+  std::array<std::span<const double>, 4> constraintParts() {
+    return {filter.values(), velocityChange, positionChange, force};
+  }
+  std::size_t constraintSize() {
+    std::size_t size = 0;
+    for (const auto part : constraintParts())
+      size += part.size();
+    return size;
+  }
+  /// Keeps the block constraints in looseConstraints (resized only when the system's size is
+  /// new).
+  void keepConstraints() {
+    looseConstraints.resize(constraintSize());
     double* saved = looseConstraints.data();
-    bool same = looseConstraints.size() == size;
-    for (const std::span<const double> part :
-         {S, std::span<const double>(velocityChange), std::span<const double>(positionChange),
-          std::span<const double>(force)}) {
-      if (keep) {
-        std::copy(part.begin(), part.end(), saved);
-      } else if (same) {
-        same = std::equal(part.begin(), part.end(), saved);
-      }
+    for (const auto part : constraintParts())
+      saved = std::copy(part.begin(), part.end(), saved);
+  }
+  /// Whether the block constraints are those kept.
+  bool sameConstraints() {
+    if (constraintSize() != looseConstraints.size()) return false;
+    const double* saved = looseConstraints.data();
+    for (const auto part : constraintParts()) {
+      if (!std::equal(part.begin(), part.end(), saved)) return false;
       saved += part.size();
     }
-    return same;
+    return true;
   }
 };
 
@@ -186,9 +195,9 @@ void BaraffWitkin::step(OdeSystem& system, double t, double h) {
   // would take into a collider), and the step is solved again, at most kMaxPasses times.
   // The first pass is solved only to cgTrialTolerance: its dv serves to find the constraints.
   // When the next trial adds none, the step is solved on from there to cgTolerance, and its
-  // end state tried once more. (Later passes loose too let the
-  // last pass, which no trial checks, move particles into a collider: 31 fail-safe
-  // projections in the cloth bench's 2 s of 100 x 100 cloth against 1.)
+  // end state tried once more. (With later passes loose too, the last pass, which no trial
+  // checks, moved particles into a collider: 31 fail-safe projections in the cloth bench's 2 s
+  // of 100 x 100 cloth, against 1.)
   constexpr int kMaxPasses = 3;
   const double trialTolerance = std::max(options_.cgTrialTolerance, options_.cgTolerance);
   bool loose = false;  // the last solve stopped at trialTolerance
@@ -227,7 +236,7 @@ void BaraffWitkin::step(OdeSystem& system, double t, double h) {
     // A refinement assembles again only where the system wrote its constraints anew otherwise
     // for the trial (the same number held, but a friction force or a static/sliding choice may
     // differ); else A and b are those of the loose pass.
-    if (!refine || !m.sameConstraints(false)) {
+    if (!refine || !m.sameConstraints()) {
       assemble(h);
       ++counters_.factorizations;
     }
@@ -235,13 +244,13 @@ void BaraffWitkin::step(OdeSystem& system, double t, double h) {
     m.filter.apply(dv_, dv_);
     loose = m.constrained && !refine && lastConstraintPasses_ == 1 &&
             trialTolerance > options_.cgTolerance;
-    tolerance_ = loose ? trialTolerance : options_.cgTolerance;
+    const double tolerance = loose ? trialTolerance : options_.cgTolerance;
     const bool sweeps =
         options_.preconditioner == BaraffWitkinPreconditioner::symmetricGaussSeidel &&
         m.preconditioner.allDefinite();
-    const int iterations = sweeps ? solveEisenstat() : solve();
-    loose = loose && !metTolerance_;  // a loose pass may have reached cgTolerance anyway
-    if (loose) m.sameConstraints(true);
+    const auto [iterations, reached] = sweeps ? solveEisenstat(tolerance) : solve(tolerance);
+    loose = loose && !reached;
+    if (loose) m.keepConstraints();
     lastIterations_ += iterations;
     ++counters_.linearSolves;
     counters_.linearIterations += static_cast<std::uint64_t>(iterations);
@@ -427,7 +436,7 @@ int BaraffWitkin::maxIterations() const {
                                       : static_cast<int>(std::max<std::size_t>(b_.size(), 10));
 }
 
-int BaraffWitkin::solve() {
+BaraffWitkin::Solved BaraffWitkin::solve(double tolerance) {
   // Baraff & Witkin 1998, section 5.3, with z = 0 (fixed DOFs keep their velocity), started
   // from dv_ (filtered) and preconditioned by P (see BaraffWitkinPreconditioner). A is the
   // filtered matrix S A S + (I - S) (filterMatrix) and b is filtered here, so the iterates stay
@@ -446,15 +455,14 @@ int BaraffWitkin::solve() {
   const auto precondition = [&](const std::vector<double>& r, std::vector<double>& z) {
     return m.preconditioner.apply(m.filter, r, z);
   };
-  const double stop = tolerance_ * tolerance_ * delta0;
+  const double stop = tolerance * tolerance * delta0;
   double finalDelta = 0;
   const int iterations = conjugateGradients(product, precondition, dv_, r_, c_, q_, s_, stop,
                                             maxIterations(), limitHits_, finalDelta);
-  metTolerance_ = finalDelta <= options_.cgTolerance * options_.cgTolerance * delta0;
-  return iterations;
+  return {iterations, finalDelta <= options_.cgTolerance * options_.cgTolerance * delta0};
 }
 
-int BaraffWitkin::solveEisenstat() {
+BaraffWitkin::Solved BaraffWitkin::solveEisenstat(double tolerance) {
   // PCG with P = T_L D^-1 T_U (T_L = D + L, T_U = D + L^T = T_L^T) is plain PCG, with D as
   // its preconditioner, on the transformed system (Eisenstat, SIAM J. Sci. Stat. Comput. 2,
   // 1981): A~ y = b~, A~ = T_L^-1 A T_U^-1, b~ = T_L^-1 b, dv = T_U^-1 y. Because
@@ -488,13 +496,12 @@ int BaraffWitkin::solveEisenstat() {
   const auto precondition = [&](const std::vector<double>& r, std::vector<double>& z) {
     return detail::multiplyDiagonal(A, r, z);
   };
-  const double stop = tolerance_ * tolerance_ * delta0;
+  const double stop = tolerance * tolerance * delta0;
   double finalDelta = 0;
   const int iterations = conjugateGradients(product, precondition, y_, r_, c_, q_, s_, stop,
                                             maxIterations(), limitHits_, finalDelta);
-  metTolerance_ = finalDelta <= options_.cgTolerance * options_.cgTolerance * delta0;
   detail::solveUpper(A, D, y_, dv_);
-  return iterations;
+  return {iterations, finalDelta <= options_.cgTolerance * options_.cgTolerance * delta0};
 }
 
 namespace detail {

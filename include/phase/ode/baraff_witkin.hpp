@@ -95,8 +95,12 @@ class BaraffWitkin final : public Stepper, public CountsSolverWork {
   void setUp(const class MechanicalSystem& system, std::size_t n);
   void assemble(double h);  // A and b from the force Jacobians
   void filterMatrix();      // A = S A S + (I - S)
-  int solve();              // the modified PCG on A dv = b, returns iterations
-  int solveEisenstat();     // the same with the symmetric Gauss–Seidel preconditioner
+  struct Solved {
+    int iterations = 0;
+    bool reachedCgTolerance = false;  // a looser solve may have reached it anyway
+  };
+  Solved solve(double tolerance);           // the modified PCG on A dv = b
+  Solved solveEisenstat(double tolerance);  // the same with the symmetric Gauss–Seidel one
   int maxIterations() const;
 
   BaraffWitkinOptions options_;
@@ -113,8 +117,6 @@ class BaraffWitkin final : public Stepper, public CountsSolverWork {
   std::size_t lastConstrainedBlocks_ = 0;
   int lastConstraintPasses_ = 0;
   int lastRefinements_ = 0;
-  double tolerance_ = 0;       // CG's tolerance for the solve under way
-  bool metTolerance_ = false;  // the last solve reached cgTolerance
 };
 
 }  // namespace phase

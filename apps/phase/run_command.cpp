@@ -132,17 +132,7 @@ int runCommand(const SimulationSettings& settings, std::ostream& out,
              "real time)\n",
              result.stats.steps, result.stats.rejected, result.stats.evaluations, frames, wall,
              wall > 0 ? s.duration / wall : 0.0);
-  if (result.stats.jacobians + result.stats.linearIterations > 0) {
-    const auto steps = std::max<std::uint64_t>(result.stats.steps, 1);
-    const std::string reduced =
-        result.stats.reducedFactorizations > 0
-            ? fmt::format(" ({} of the velocities alone)", result.stats.reducedFactorizations)
-            : "";
-    fmt::print(
-        out, "  Jacobians {}, factorisations {}{}, linear-solver iterations {} ({:.3g} per step)\n",
-        result.stats.jacobians, result.stats.factorizations, reduced, result.stats.linearIterations,
-        static_cast<double>(result.stats.linearIterations) / static_cast<double>(steps));
-  }
+  printSolverWork(out, result.stats);
   if (s.integrator == "auto") {
     const IntegrateStats& st = result.stats;
     fmt::print(
@@ -157,11 +147,9 @@ int runCommand(const SimulationSettings& settings, std::ostream& out,
   }
   printSplitSteps(out, result.stats, s.dt);
   if (result.scene.contacts + result.scene.born + result.scene.expired > 0) {
-    fmt::print(out,
-               "  contacts {} ({} held in the solve, {} projected between steps), particles born "
-               "{}, expired {}\n",
-               result.scene.contacts, result.scene.contacts - result.scene.failSafeProjections,
-               result.scene.failSafeProjections, result.scene.born, result.scene.expired);
+    printContacts(
+        out, result.scene,
+        fmt::format(", particles born {}, expired {}", result.scene.born, result.scene.expired));
   }
   printStrainLimit(out, result.scene, result.stats.steps, "");
   if (scene.particles != nullptr && !scene.particles->selfCollision().empty())

@@ -213,16 +213,17 @@ int runDistributedCommand(const SimulationSettings& settings, std::ostream& out,
       "real time)\n",
       result.stats.steps, result.stats.rejected, result.stats.evaluations, frames, wall,
       wall > 0 ? s.duration / wall : 0.0);
+  printSolverWork(out, result.stats);
   fmt::print(out,
              "  split by x into {} slabs: {} ghost particles, {} messages of {} doubles per f "
              "evaluation in all\n",
              size, total[0], total[1], total[2]);
   if (result.scene.contacts + result.scene.born + result.scene.expired > 0) {
-    fmt::print(out,
-               "  contacts {}, particles born {}, expired {}, migrated between ranks {}, slabs "
-               "cut again {} times\n",
-               result.scene.contacts, result.scene.born, result.scene.expired, run.migrated(),
-               run.recuts());
+    printContacts(
+        out, result.scene,
+        fmt::format(", particles born {}, expired {}, migrated between ranks {}, "
+                    "slabs cut again {} times",
+                    result.scene.born, result.scene.expired, run.migrated(), run.recuts()));
   }
   printStrainLimit(out, result.scene, result.stats.steps, " (on rank 0)");
   if (scene.particles != nullptr && !scene.particles->selfCollision().empty())

@@ -7,6 +7,25 @@
 
 namespace phase::cli {
 
+void printSolverWork(std::ostream& out, const IntegrateStats& stats) {
+  if (stats.jacobians + stats.linearIterations == 0) return;
+  const auto steps = std::max<std::uint64_t>(stats.steps, 1);
+  const std::string reduced =
+      stats.reducedFactorizations > 0
+          ? fmt::format(" ({} of the velocities alone)", stats.reducedFactorizations)
+          : "";
+  fmt::print(out,
+             "  Jacobians {}, factorisations {}{}, linear-solver iterations {} ({:.3g} per step)\n",
+             stats.jacobians, stats.factorizations, reduced, stats.linearIterations,
+             static_cast<double>(stats.linearIterations) / static_cast<double>(steps));
+}
+
+void printContacts(std::ostream& out, const SceneRunStats& acted, const std::string& more) {
+  fmt::print(out, "  contacts {} ({} held in the solve, {} projected between steps){}\n",
+             acted.contacts, acted.contacts - acted.failSafeProjections, acted.failSafeProjections,
+             more);
+}
+
 void printSplitSteps(std::ostream& out, const IntegrateStats& stats, double dt) {
   if (stats.splitSteps == 0) return;
   fmt::print(out,

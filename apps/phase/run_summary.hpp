@@ -3,10 +3,18 @@
 // the line's name: "" on one process, " (on rank 0)" under mpirun, where rank 0 does that work.
 #include <cstdint>
 #include <ostream>
+#include <string>
 
 #include "phase/scene/run_scene.hpp"
 
 namespace phase::cli {
+
+/// "  Jacobians ..., factorisations ..., linear-solver iterations ..." of an implicit method,
+/// when it did any of that work.
+void printSolverWork(std::ostream& out, const IntegrateStats& stats);
+
+/// "  contacts N (H held in the solve, P projected between steps)" and what `more` adds.
+void printContacts(std::ostream& out, const SceneRunStats& acted, const std::string& more);
 
 /// "  steps split where Newton failed: ..." (fixed steps taken in halves), when any was.
 void printSplitSteps(std::ostream& out, const IntegrateStats& stats, double dt);

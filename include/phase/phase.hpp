@@ -25,6 +25,7 @@
 #include "phase/ode/reduction.hpp"
 #include "phase/ode/rosenbrock.hpp"
 #include "phase/ode/second_order_system.hpp"
+#include "phase/ode/split_system.hpp"
 #include "phase/ode/state_view.hpp"
 #include "phase/ode/stepper.hpp"
 #include "phase/ode/symplectic.hpp"

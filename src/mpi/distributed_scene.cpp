@@ -4,12 +4,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 #include <string>
 
+#include "phase/ode/baraff_witkin.hpp"
 #include "phase/ode/explicit_rk.hpp"
 #include "phase/ode/stepper.hpp"
+#include "phase/ode/symplectic.hpp"
 #include "phase/ode/threads.hpp"
 
 namespace phase::mpi {
@@ -163,6 +166,11 @@ DistributedScene::DistributedScene(Scene& scene, std::unique_ptr<Scene> mirror)
       peer.receive.push_back(localOf[j]);
     peers_.push_back(std::move(peer));
   }
+  for (const Peer& p : peers_) {
+    haloLocal_.insert(haloLocal_.end(), p.receive.begin(), p.receive.end());
+    for (std::uint32_t j : p.receive)
+      local_.setGhost(j, true);
+  }
   reindex();
 }
 
@@ -171,8 +179,11 @@ void DistributedScene::reindex() {
   for (std::size_t i = initialLocal_; i < local_.particleCount(); ++i)
     owned_.push_back(static_cast<std::uint32_t>(i));
   ownedIds_.resize(owned_.size());
-  for (std::size_t k = 0; k < owned_.size(); ++k)
+  ownedAt_.assign(local_.particleCount(), std::numeric_limits<std::uint32_t>::max());
+  for (std::size_t k = 0; k < owned_.size(); ++k) {
     ownedIds_[k] = id_[owned_[k]];
+    ownedAt_[owned_[k]] = static_cast<std::uint32_t>(k);
+  }
   x_.resize(local_.dimension());
   f_.resize(local_.dimension());
 }
@@ -213,6 +224,13 @@ void DistributedScene::evaluateDerivatives(std::span<const double> X, double t,
     local_.evaluateDerivatives(X, t, dXdt);
     return;
   }
+  pullGhosts(X);
+  local_.evaluateDerivatives(x_, t, f_);
+  for (std::size_t k = 0; k < owned_.size(); ++k)
+    std::copy_n(f_.begin() + 6 * owned_[k], 6, dXdt.begin() + 6 * k);
+}
+
+void DistributedScene::pullGhosts(std::span<const double> X) const {
   for (std::size_t k = 0; k < owned_.size(); ++k)
     std::copy_n(X.begin() + 6 * k, 6, x_.begin() + 6 * owned_[k]);
   // The ghosts' states from their owners: one message each way per peer.
@@ -251,9 +269,6 @@ void DistributedScene::evaluateDerivatives(std::span<const double> X, double t,
                   x_.begin() + 6 * p.receive[k]);
     ro += 6 * p.receive.size();
   }
-  local_.evaluateDerivatives(x_, t, f_);
-  for (std::size_t k = 0; k < owned_.size(); ++k)
-    std::copy_n(f_.begin() + 6 * owned_[k], 6, dXdt.begin() + 6 * k);
 }
 
 void DistributedScene::gather(std::span<const double> owned, std::vector<double>& out) {
@@ -435,7 +450,9 @@ SceneRunStats DistributedScene::actBetweenSteps(double t0, double t1, bool& chan
   SceneRunStats acted;
   // Colliders act on each particle alone: each rank on its own (and its ghosts, which the
   // next exchange overwrites).
+  const std::uint64_t projectedBefore = local_.contactStats().failSafeProjections;
   const std::size_t contacts = scene_.colliders.resolve(local_, t1);
+  const std::uint64_t projected = local_.contactStats().failSafeProjections - projectedBefore;
   if (clothActs_) actOnWholeCloth(acted, t0, t1);
   const std::size_t firstBorn = local_.particleCount();
   for (Emitter& emitter : scene_.emitters)
@@ -456,7 +473,7 @@ SceneRunStats DistributedScene::actBetweenSteps(double t0, double t1, bool& chan
   }
   // Rank 0 acted on the cloth (the others' counts are zero there); the sums are alike on every
   // rank, so every rank resets its method alike.
-  double sums[10] = {static_cast<double>(contacts),
+  double sums[11] = {static_cast<double>(contacts),
                      static_cast<double>(acted.strainCorrections),
                      static_cast<double>(acted.strainSweeps),
                      static_cast<double>(acted.strainUnconverged),
@@ -465,7 +482,8 @@ SceneRunStats DistributedScene::actBetweenSteps(double t0, double t1, bool& chan
                      static_cast<double>(acted.selfCollisionImpulses),
                      static_cast<double>(acted.impactZoneSteps),
                      static_cast<double>(acted.strainCollisionRounds),
-                     static_cast<double>(acted.stepsPastStrainLimit)};
+                     static_cast<double>(acted.stepsPastStrainLimit),
+                     static_cast<double>(projected)};
   sumOverProcesses(sums);
   acted.contacts = static_cast<std::uint64_t>(sums[0]);
   acted.strainCorrections = static_cast<std::uint64_t>(sums[1]);
@@ -477,19 +495,24 @@ SceneRunStats DistributedScene::actBetweenSteps(double t0, double t1, bool& chan
   acted.impactZoneSteps = static_cast<std::uint64_t>(sums[7]);
   acted.strainCollisionRounds = static_cast<std::uint64_t>(sums[8]);
   acted.stepsPastStrainLimit = static_cast<std::uint64_t>(sums[9]);
+  acted.failSafeProjections = static_cast<std::uint64_t>(sums[10]);
   changed = acted.acted() || sums[5] > 0;
   return acted;
 }
 
 void DistributedScene::checkMethod(const SceneSettings& s) {
-  // The Runge-Kutta family needs f alone; the implicit methods would need distributed
-  // Jacobians and linear solves, the symplectic ones the masses (MechanicalSystem).
+  // The Runge-Kutta family and the symplectic splittings need f alone, and baraff_witkin
+  // takes the halo (SplitMechanicalSystem). The other implicit methods factor a whole
+  // Jacobian (LU), which no rank holds.
   const auto stepper = makeStepper(s.integrator, s.options);
-  if (dynamic_cast<const ExplicitRungeKutta*>(stepper.get()) == nullptr) {
+  const Stepper* p = stepper.get();
+  if (dynamic_cast<const ExplicitRungeKutta*>(p) == nullptr &&
+      dynamic_cast<const SymplecticStepper*>(p) == nullptr &&
+      dynamic_cast<const BaraffWitkin*>(p) == nullptr) {
     throw std::invalid_argument("integrator '" + s.integrator +
                                 "' does not run on a state split among ranks: under mpirun "
                                 "use an explicit or adaptive Runge-Kutta method (rk4, dopri5, "
-                                "dop853, ...)");
+                                "dop853, ...), a symplectic one (verlet, ...) or baraff_witkin");
   }
 }
 
@@ -500,6 +523,8 @@ SceneRunResult DistributedScene::run(const DistributedFrameObserver& frame,
   if (s.threads > 0) setThreads(s.threads);
   checkMethod(s);
   auto stepper = makeStepper(s.integrator, s.options);
+  // As runScene: the contacts of an implicit step's solve from its first step on.
+  if (!scene_.colliders.empty()) local_.setContactColliders(&scene_.colliders);
   IntegrateOptions options;
   options.rtol = s.rtol;
   options.atol = s.atol;

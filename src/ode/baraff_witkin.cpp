@@ -12,7 +12,9 @@
 #include "option_reader.hpp"
 #include "phase/ode/algebra.hpp"
 #include "phase/ode/block_sparse_matrix.hpp"
+#include "phase/ode/reduction.hpp"
 #include "phase/ode/second_order_system.hpp"
+#include "phase/ode/split_system.hpp"
 #include "phase/ode/threads.hpp"
 #include "stepper_families.hpp"
 
@@ -50,6 +52,45 @@ struct BaraffWitkin::Matrices {
   // refinement needs A and b assembled again.
   std::vector<double> looseConstraints;
   bool constrained = false;  // this step has block constraints
+  // A split system's coupling to its halo (SplitMechanicalSystem): per coupled pair {own
+  // block, halo block}, the w x w blocks of dF/dq, dF/dv and A (filtered as A is), the halo's
+  // filter blocks, and the halo's values of the vector being multiplied.
+  const SplitMechanicalSystem* split = nullptr;
+  std::vector<std::array<std::uint32_t, 2>> halo;
+  std::vector<double> haloDFdq, haloDFdv, haloA, haloFilter, haloValues;
+
+  /// y += C x_halo for the coupling blocks C (haloDFdq, haloDFdv or haloA), the halo's values
+  /// of x from their owners; nothing without a split system. Collective.
+  void addHaloProduct(const std::vector<double>& blocks, std::span<const double> x,
+                      std::span<double> y) {
+    if (split == nullptr) return;
+    const std::size_t w = A.blockWidth();
+    split->exchangeHalo(x, haloValues, w);
+    for (std::size_t k = 0; k < halo.size(); ++k) {
+      const double* C = blocks.data() + k * w * w;
+      const double* xh = haloValues.data() + halo[k][1] * w;
+      double* yo = y.data() + halo[k][0] * w;
+      for (std::size_t r = 0; r < w; ++r) {
+        double sum = 0;
+        for (std::size_t c = 0; c < w; ++c)
+          sum += C[r * w + c] * xh[c];
+        yo[r] += sum;
+      }
+    }
+  }
+  /// The products of the whole system's rows that this process owns: y = A x, dF/dq x, dF/dv x.
+  void multiplyA(std::span<const double> x, std::span<double> y) {
+    A.multiply(x, y);
+    addHaloProduct(haloA, x, y);
+  }
+  void multiplyDFdq(std::span<const double> x, std::span<double> y) {
+    dFdq.multiply(x, y);
+    addHaloProduct(haloDFdq, x, y);
+  }
+  void multiplyDFdv(std::span<const double> x, std::span<double> y) {
+    dFdv.multiply(x, y);
+    addHaloProduct(haloDFdv, x, y);
+  }
 
   std::array<std::span<const double>, 4> constraintParts() {
     return {filter.values(), velocityChange, positionChange, force};
@@ -68,15 +109,16 @@ struct BaraffWitkin::Matrices {
     for (const auto part : constraintParts())
       saved = std::copy(part.begin(), part.end(), saved);
   }
-  /// Whether the block constraints are those kept.
+  /// Whether the block constraints are those kept (on every process). Collective.
   bool sameConstraints() {
-    if (constraintSize() != looseConstraints.size()) return false;
+    bool same = constraintSize() == looseConstraints.size();
     const double* saved = looseConstraints.data();
     for (const auto part : constraintParts()) {
-      if (!std::equal(part.begin(), part.end(), saved)) return false;
+      if (!same) break;
+      same = std::equal(part.begin(), part.end(), saved);
       saved += part.size();
     }
-    return true;
+    return globalAll(same);
   }
 };
 
@@ -131,6 +173,24 @@ void BaraffWitkin::setUp(const MechanicalSystem& system, std::size_t n) {
   for (auto* v : {&m.velocityChange, &m.positionChange, &m.force, &m.fullRhs, &m.reaction})
     v->assign(system.hasBlockConstraints() ? dofs : 0, 0.0);
   m.trial.assign(system.hasBlockConstraints() ? n : 0, 0.0);
+  m.split = dynamic_cast<const SplitMechanicalSystem*>(&system);
+  m.halo.clear();
+  if (m.split != nullptr) {
+    if (!m.writesBlocks) {
+      throw std::invalid_argument(
+          "baraff_witkin: a split system must write its force Jacobians as blocks");
+    }
+    m.halo = m.split->haloCouplings();
+    const std::size_t haloBlocks = m.split->haloBlockCount();
+    for (const auto& [own, far] : m.halo) {
+      if (own >= dofs / w || far >= haloBlocks)
+        throw std::invalid_argument("baraff_witkin: a halo coupling names a block out of range");
+    }
+    for (auto* v : {&m.haloDFdq, &m.haloDFdv, &m.haloA})
+      v->assign(m.halo.size() * w * w, 0.0);
+    m.haloFilter.assign(haloBlocks * w * w, 0.0);
+    m.haloValues.assign(haloBlocks * w, 0.0);
+  }
   lastStep_ = 0;  // no warm start from another system's dv
 }
 
@@ -160,6 +220,9 @@ void BaraffWitkin::step(OdeSystem& system, double t, double h) {
   m.constrained = mechanical->hasBlockConstraints();
   if (m.writesBlocks) {
     mechanical->forceJacobianBlocks(X_, t, m.dFdq, m.dFdv, ForceJacobianMode::definite);
+    if (m.split != nullptr) {
+      m.split->haloJacobianBlocks(X_, t, m.haloDFdq, m.haloDFdv, ForceJacobianMode::definite);
+    }
   } else {
     mechanical->forceJacobians(X_, t, m.compressedDFdq, m.compressedDFdv,
                                ForceJacobianMode::definite);
@@ -189,7 +252,7 @@ void BaraffWitkin::step(OdeSystem& system, double t, double h) {
   lastIterations_ = 0;
   lastConstraintPasses_ = 0;
   lastRefinements_ = 0;
-  std::size_t held = 0;
+  double held = 0;
   // With block constraints, a pass solves with the constraints so far; the system then sees
   // the state the step would end in (trial) and may add constraints (a particle the step
   // would take into a collider), and the step is solved again, at most kMaxPasses times.
@@ -217,7 +280,7 @@ void BaraffWitkin::step(OdeSystem& system, double t, double h) {
           S[(d / w) * w * w + (d % w) * w + c] = S[(d / w) * w * w + c * w + d % w] = 0;
       }
       m.filter.classify();
-      std::size_t now = 0;
+      double now = 0;  // summed over every process, so that each decides alike
       for (std::size_t b = 0; b < dofs / w; ++b) {
         if (m.filter.kind(b) == detail::BlockFilter::identity) continue;
         bool free = false;  // held by a block constraint, not only fixed
@@ -225,6 +288,7 @@ void BaraffWitkin::step(OdeSystem& system, double t, double h) {
           free = free || filter_[b * w + c] != 0.0;
         now += free ? 1 : 0;
       }
+      now = globalSum(now);
       if (lastConstraintPasses_ > 1 && now == held) {  // nothing new: the last pass stands
         --lastConstraintPasses_;
         if (!loose) break;
@@ -247,7 +311,7 @@ void BaraffWitkin::step(OdeSystem& system, double t, double h) {
     const double tolerance = loose ? trialTolerance : options_.cgTolerance;
     const bool sweeps =
         options_.preconditioner == BaraffWitkinPreconditioner::symmetricGaussSeidel &&
-        m.preconditioner.allDefinite();
+        globalAll(m.preconditioner.allDefinite());
     const auto [iterations, reached] = sweeps ? solveEisenstat(tolerance) : solve(tolerance);
     loose = loose && !reached;
     if (loose) m.keepConstraints();
@@ -270,12 +334,12 @@ void BaraffWitkin::step(OdeSystem& system, double t, double h) {
     }
   }
   lastStep_ = h;
-  lastConstrainedBlocks_ = held;
+  lastConstrainedBlocks_ = static_cast<std::size_t>(held);
   if (m.constrained) {
     // The constraints' impulse, A dv - b with A and b unfiltered and b before the prescribed
     // change: M dv - h dF/dv dv - h^2 dF/dq dv - b.
-    m.dFdv.multiply(dv_, kv_);
-    m.dFdq.multiply(dv_, t_);
+    m.multiplyDFdv(dv_, kv_);
+    m.multiplyDFdq(dv_, t_);
     for (std::size_t d = 0; d < dofs; ++d)
       m.reaction[d] = mass_[d] * dv_[d] - h * kv_[d] - h * h * t_[d] - m.fullRhs[d];
     if (auto* reacting = dynamic_cast<MechanicalSystem*>(&system))
@@ -302,10 +366,12 @@ void BaraffWitkin::assemble(double h) {
     for (std::size_t k = begin; k < end; ++k)
       a[k] = -h * kv[k] - h2 * kq[k];
   });
+  for (std::size_t k = 0; k < m.haloA.size(); ++k)  // off the diagonal: no mass
+    m.haloA[k] = -h * m.haloDFdv[k] - h2 * m.haloDFdq[k];
   const std::size_t w = m.A.blockWidth(), dofs = mass_.size();
   for (std::size_t d = 0; d < dofs; ++d)
     m.A.block(m.A.diagonalBlock(d / w))[(d % w) * (w + 1)] += mass_[d];
-  m.dFdq.multiply(v_, kv_);
+  m.multiplyDFdq(v_, kv_);
   for (std::size_t d = 0; d < dofs; ++d)
     b_[d] = h * (force_[d] + h * kv_[d]);
   if (m.constrained) {
@@ -313,22 +379,24 @@ void BaraffWitkin::assemble(double h) {
       b_[d] += h * m.force[d];
     // With dv = z + S y and q1 = q0 + h v1 + y_pos (section 6): the forces see the position
     // change, b += h dF/dq y_pos, and the unknown is the rest of dv, b -= A z (A unfiltered).
+    // (Decided alike on every process: a split system's products exchange values.)
     const auto nonZero = [](const std::vector<double>& v) {
-      return std::any_of(v.begin(), v.end(), [](double x) { return x != 0.0; });
+      return !globalAll(std::all_of(v.begin(), v.end(), [](double x) { return x == 0.0; }));
     };
     if (nonZero(m.positionChange)) {
-      m.dFdq.multiply(m.positionChange, kv_);
+      m.multiplyDFdq(m.positionChange, kv_);
       for (std::size_t d = 0; d < dofs; ++d)
         b_[d] += h * kv_[d];
     }
     std::copy(b_.begin(), b_.end(), m.fullRhs.begin());
     if (nonZero(m.velocityChange)) {
-      m.A.multiply(m.velocityChange, kv_);
+      m.multiplyA(m.velocityChange, kv_);
       for (std::size_t d = 0; d < dofs; ++d)
         b_[d] -= kv_[d];
     }
   }
   if (!m.filter.allIdentity()) filterMatrix();
+  if (m.split != nullptr) filterHalo();
   m.preconditioner.factor(m.A, m.filter,
                           options_.preconditioner == BaraffWitkinPreconditioner::diagonal);
 }
@@ -377,6 +445,22 @@ void BaraffWitkin::filterMatrix() {
         }
       }
     }
+  }
+}
+
+void BaraffWitkin::filterHalo() {
+  // The coupling blocks as filterMatrix() filters A: C becomes S_b C S_h, with the halo
+  // blocks' filters from their owners (their rows on the owner's process get S_h C^T S_b).
+  Matrices& m = *matrices_;
+  const std::size_t w = m.A.blockWidth();
+  const auto S = m.filter.values();
+  m.split->exchangeHalo(S, m.haloFilter, w * w);
+  constexpr std::size_t kMax = 16;
+  double T[kMax * kMax];
+  for (std::size_t k = 0; k < m.halo.size(); ++k) {
+    double* C = m.haloA.data() + k * w * w;
+    multiplyBlocks(C, m.haloFilter.data() + m.halo[k][1] * w * w, T, w);
+    multiplyBlocks(S.data() + m.halo[k][0] * w * w, T, C, w);
   }
 }
 
@@ -433,7 +517,7 @@ double dot(const std::vector<double>& x, const std::vector<double>& y) {
 
 int BaraffWitkin::maxIterations() const {
   return options_.cgMaxIterations > 0 ? options_.cgMaxIterations
-                                      : static_cast<int>(std::max<std::size_t>(b_.size(), 10));
+                                      : static_cast<int>(std::max(globalCount(b_.size()), 10.0));
 }
 
 BaraffWitkin::Solved BaraffWitkin::solve(double tolerance) {
@@ -442,18 +526,19 @@ BaraffWitkin::Solved BaraffWitkin::solve(double tolerance) {
   // filtered matrix S A S + (I - S) (filterMatrix) and b is filtered here, so the iterates stay
   // zero on fixed DOFs without the filter products of the paper's loop.
   const std::size_t dofs = b_.size();
-  const Matrices& m = *matrices_;
+  Matrices& m = *matrices_;
   m.filter.apply(b_, s_);
-  const double delta0 = m.preconditioner.apply(m.filter, s_, c_);  // (S b)^T P^-1 (S b)
-  m.A.multiply(dv_, q_);
+  // (S b)^T P^-1 (S b); P of a split system holds each process's own blocks.
+  const double delta0 = globalSum(m.preconditioner.apply(m.filter, s_, c_));
+  m.multiplyA(dv_, q_);
   for (std::size_t d = 0; d < dofs; ++d)
     r_[d] = s_[d] - q_[d];
   const auto product = [&](const std::vector<double>& c, std::vector<double>& q) {
-    m.A.multiply(c, q);
+    m.multiplyA(c, q);
     return dot(c, q);
   };
   const auto precondition = [&](const std::vector<double>& r, std::vector<double>& z) {
-    return m.preconditioner.apply(m.filter, r, z);
+    return globalSum(m.preconditioner.apply(m.filter, r, z));
   };
   const double stop = tolerance * tolerance * delta0;
   double finalDelta = 0;
@@ -469,32 +554,37 @@ BaraffWitkin::Solved BaraffWitkin::solveEisenstat(double tolerance) {
   // A = T_L + T_U - D, a product A~ c = t + T_L^-1 (c - D t) with t = T_U^-1 c takes one
   // backward and one forward sweep. The residual r~ = T_L^-1 r has r~^T D r~ = r^T P^-1 r,
   // so the stopping test is the one of solve(). A is already filtered (filterMatrix).
+  //   A split system's sweeps run over each process's own blocks (P is block diagonal over
+  // the processes), and A has the coupling C to the halo besides: A = T_L + T_U - D + C, so
+  // A~ c = t + T_L^-1 (c - D t + C t), one exchange of t per product.
   const std::size_t dofs = b_.size();
-  const BlockSparseMatrix& A = matrices_->A;
-  const detail::BlockJacobi& D = matrices_->preconditioner;
+  Matrices& m = *matrices_;
+  const BlockSparseMatrix& A = m.A;
+  const detail::BlockJacobi& D = m.preconditioner;
   // b~ (in kv_) and its size in the D norm.
-  matrices_->filter.apply(b_, kv_);
+  m.filter.apply(b_, kv_);
   detail::solveLower(A, D, kv_, kv_);
-  const double delta0 = detail::multiplyDiagonal(A, kv_, s_);
+  const double delta0 = globalSum(detail::multiplyDiagonal(A, kv_, s_));
   // The start: y = T_U dv0, r~ = T_L^-1 (S b - A dv0).
   detail::multiplyUpperTriangle(A, dv_, y_);
-  A.multiply(dv_, q_);
-  matrices_->filter.apply(b_, r_);
+  m.multiplyA(dv_, q_);
+  m.filter.apply(b_, r_);
   for (std::size_t d = 0; d < dofs; ++d)
     r_[d] -= q_[d];
   detail::solveLower(A, D, r_, r_);
   const auto product = [&](const std::vector<double>& c, std::vector<double>& q) {
     detail::solveUpper(A, D, c, t_, q);  // t = T_U^-1 c, q = c - D t
+    m.addHaloProduct(m.haloA, t_, q);    // + C t
     detail::solveLower(A, D, q, q);
     double cq = 0;
     for (std::size_t d = 0; d < dofs; ++d) {
       q[d] += t_[d];
       cq += c[d] * q[d];
     }
-    return cq;
+    return globalSum(cq);
   };
   const auto precondition = [&](const std::vector<double>& r, std::vector<double>& z) {
-    return detail::multiplyDiagonal(A, r, z);
+    return globalSum(detail::multiplyDiagonal(A, r, z));
   };
   const double stop = tolerance * tolerance * delta0;
   double finalDelta = 0;

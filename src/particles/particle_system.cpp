@@ -27,6 +27,7 @@ std::size_t ParticleSystem::addParticle(const Particle& p) {
   mass_.push_back(p.mass);
   inverseMass_.push_back(1.0 / p.mass);
   pinned_.push_back(p.pinned ? 1 : 0);
+  ghost_.push_back(0);
   expiresAt_.push_back(p.expiresAt);
   bornAt_.push_back(p.bornAt);
   return mass_.size() - 1;
@@ -42,6 +43,11 @@ void ParticleSystem::setPinned(std::size_t i, bool pinned) {
   if (i >= particleCount()) throw std::out_of_range("particle index out of range");
   pinned_[i] = pinned ? 1 : 0;
   if (pinned) std::fill_n(state_.begin() + static_cast<std::ptrdiff_t>(6 * i + 3), 3, 0.0);
+}
+
+void ParticleSystem::setGhost(std::size_t i, bool ghost) {
+  if (i >= particleCount()) throw std::out_of_range("particle index out of range");
+  ghost_[i] = ghost ? 1 : 0;
 }
 
 void ParticleSystem::setPosition(std::size_t i, const Vec3& position) {
@@ -80,6 +86,7 @@ void ParticleSystem::removeParticles(std::vector<std::size_t> indices) {
     mass_[kept] = mass_[i];
     inverseMass_[kept] = inverseMass_[i];
     pinned_[kept] = pinned_[i];
+    ghost_[kept] = ghost_[i];
     expiresAt_[kept] = expiresAt_[i];
     bornAt_[kept] = bornAt_[i];
     ++kept;
@@ -88,6 +95,7 @@ void ParticleSystem::removeParticles(std::vector<std::size_t> indices) {
   mass_.resize(kept);
   inverseMass_.resize(kept);
   pinned_.resize(kept);
+  ghost_.resize(kept);
   expiresAt_.resize(kept);
   bornAt_.resize(kept);
   // survivorsBefore[k]: how many of the first k triangles remain, so that each surface's range
@@ -417,7 +425,7 @@ void ParticleSystem::blockConstraints(std::span<const double> X, std::span<const
   const auto& colliders = contactColliders_->all();
   std::uint64_t held = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    if (pinned_[i] || (trialPass && contactHeld_[i])) continue;
+    if (pinned_[i] || ghost_[i] || (trialPass && contactHeld_[i])) continue;
     const Eigen::Map<const Vec3> x(X.data() + kParticleStride * i);
     const Eigen::Map<const Vec3> v(X.data() + kParticleStride * i + 3);
     const Eigen::Map<const Vec3> a(dXdt.data() + kParticleStride * i + 3);

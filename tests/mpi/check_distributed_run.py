@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """`phase run` under mpirun -np 2 against the one-rank run of the same scene: states.csv and
-energy.csv agree to 1e-12 (the fixed-step scenes bit for bit: f of each particle is the same
-sum in the same order on its rank), the summary says how many ranks and threads ran, emitted
+energy.csv agree to 1e-12 (the explicit fixed-step scenes bit for bit: f of each particle is
+the same sum in the same order on its rank; baraff_witkin to rounding, as CG's sums add up per
+rank), the summary says how many ranks and threads ran, emitted
 particles migrated, and --format vtk reads back with VTK's XMLPPolyDataReader as one data set
 per frame holding every particle of that frame's states.csv row once, at its position, by id,
 the ghost points that the pieces' triangles reach, and the one-rank run's triangles, lines and
@@ -154,6 +155,12 @@ def main():
         # self-collision (on rank 0's whole cloth), rk4 at a quarter of the scene's step
         ("fold", [str(scenes / "cloth-fold.toml"), "--duration", "1.1", "--integrator", "rk4",
                   "--dt", str(1 / 480)], False),
+        # baraff_witkin, the coupling to the ghosts exchanged at every product, contacts with
+        # the ball in the solve from 0.23 s; block_diagonal, which the split leaves as it is:
+        # equal to rounding (CG's sums add up per rank)
+        ("cloth-implicit", [str(scenes / "cloth-on-sphere.toml"), "--duration", "0.3",
+                            "--integrator", "baraff_witkin", "--dt", str(1 / 60), "--option",
+                            "preconditioner=block_diagonal"], True),
         # truly adaptive: step sizes from the error norms summed over the ranks
         ("chain", [str(scenes / "pendulum-chain.toml"), "--duration", "0.5",
                    "--integrator", "dopri5"], False),
@@ -172,6 +179,9 @@ def main():
         if name == "cloth":
             check("ghost particles" in summary and " 0 ghost" not in summary,
                   f"cloth: no ghosts: {summary}")
+        if name == "cloth-implicit":
+            check("linear-solver iterations" in summary and "held in the solve" in summary,
+                  f"cloth-implicit: no solver work or contacts in the summary: {summary}")
         if name == "fold":
             line = [l for l in summary.splitlines() if "self-collision (on rank 0):" in l]
             check(line and int(line[0].split(":")[1].split()[0]) > 0,

@@ -4,6 +4,8 @@
 // order on its rank: the frames must agree bit for bit.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <vector>
 
@@ -19,31 +21,40 @@ struct Frames {
   std::vector<std::vector<double>> states;
 };
 
-// dt 0: the file's step.
-phase::Scene load(const std::string& file, double duration, const std::string& integrator,
-                  double dt = 0) {
-  phase::Scene scene = phase::loadScene(std::filesystem::path(PHASE_SCENES_DIR) / file);
-  scene.settings.duration = duration;
-  scene.settings.integrator = integrator;
+// One comparison: a scene file, cut short, under a method; dt 0: the file's step.
+struct Case {
+  std::string file;
+  double duration = 0;
+  std::string integrator;
+  double dt = 0;
+  phase::MethodOptions options = {};
+  double tolerance = 0;  // the largest difference allowed; 0: bit for bit
+  bool expectGhosts = false;
+  bool expectMigration = false;
+};
+
+phase::Scene load(const Case& c) {
+  phase::Scene scene = phase::loadScene(std::filesystem::path(PHASE_SCENES_DIR) / c.file);
+  scene.settings.duration = c.duration;
+  scene.settings.integrator = c.integrator;
+  scene.settings.options = c.options;
   scene.settings.threads = 1;
-  if (dt > 0) scene.settings.dt = dt;
+  if (c.dt > 0) scene.settings.dt = c.dt;
   return scene;
 }
 
-void compare(const std::string& file, double duration, const std::string& integrator,
-             bool expectGhosts, bool expectMigration, double dt = 0) {
+void compare(const Case& c) {
   Frames alone, split;
-  phase::Scene whole = load(file, duration, integrator, dt);
+  phase::Scene whole = load(c);
   const auto serial = phase::runScene(whole, [&](double t, std::span<const double> X) {
     alone.times.push_back(t);
     alone.states.emplace_back(X.begin(), X.end());
   });
   ASSERT_TRUE(serial.ok()) << serial.message;
 
-  phase::Scene mine = load(file, duration, integrator, dt);
+  phase::Scene mine = load(c);
   std::unique_ptr<phase::Scene> mirror;
-  if (phase::mpi::worldRank() == 0)
-    mirror = std::make_unique<phase::Scene>(load(file, duration, integrator, dt));
+  if (phase::mpi::worldRank() == 0) mirror = std::make_unique<phase::Scene>(load(c));
   phase::mpi::DistributedScene run(mine, std::move(mirror));
   const auto result = run.run([&](const phase::mpi::DistributedFrame& f) {
     split.times.push_back(f.t);
@@ -53,53 +64,121 @@ void compare(const std::string& file, double duration, const std::string& integr
   EXPECT_EQ(result.stats.steps, serial.stats.steps);
   EXPECT_EQ(result.scene.born, serial.scene.born);
   EXPECT_EQ(result.scene.expired, serial.scene.expired);
+  // A ghost's contacts are its owner's (ParticleSystem::setGhost): each is counted once.
+  EXPECT_EQ(result.scene.contacts, serial.scene.contacts);
+  EXPECT_EQ(result.scene.failSafeProjections, serial.scene.failSafeProjections);
   EXPECT_EQ(result.scene.strainCorrections, serial.scene.strainCorrections);
   EXPECT_EQ(result.scene.selfCollisionImpulses, serial.scene.selfCollisionImpulses);
   EXPECT_EQ(result.scene.strainCollisionRounds, serial.scene.strainCollisionRounds);
-  if (expectGhosts) {
+  if (c.expectGhosts) {
     EXPECT_GT(run.ghostCount(), 0u);
     EXPECT_GT(run.ghostDoublesSent(), 0u);
   }
-  if (expectMigration) {
+  if (c.expectMigration) {
     EXPECT_GT(run.migrated(), 0u);
   }
   ASSERT_EQ(split.times, alone.times);
   if (phase::mpi::worldRank() != 0) return;  // the gathered frames are rank 0's
-  for (std::size_t k = 0; k < alone.states.size(); ++k)
-    ASSERT_EQ(split.states[k], alone.states[k]) << file << " at t = " << alone.times[k];
+  for (std::size_t k = 0; k < alone.states.size(); ++k) {
+    if (c.tolerance == 0) {
+      ASSERT_EQ(split.states[k], alone.states[k]) << c.file << " at t = " << alone.times[k];
+      continue;
+    }
+    ASSERT_EQ(split.states[k].size(), alone.states[k].size());
+    double worst = 0;
+    for (std::size_t i = 0; i < alone.states[k].size(); ++i)
+      worst = std::max(worst, std::abs(split.states[k][i] - alone.states[k][i]));
+    ASSERT_LE(worst, c.tolerance) << c.file << " at t = " << alone.times[k];
+  }
 }
 
 TEST(DistributedScene, SmokeMatchesTheOneRankRunBitForBit) {
   // Births on both sides of the cut, migration, and expiry (lifetime 3 s; sanitized builds,
   // four times slower, stop before it: the CLI test covers it).
 #ifdef PHASE_SANITIZED
-  compare("smoke.toml", 1.0, "rk4", false, true);
+  compare({.file = "smoke.toml", .duration = 1.0, .integrator = "rk4", .expectMigration = true});
 #else
-  compare("smoke.toml", 3.1, "rk4", false, true);
+  compare({.file = "smoke.toml", .duration = 3.1, .integrator = "rk4", .expectMigration = true});
 #endif
 }
 
 TEST(DistributedScene, ClothMatchesTheOneRankRunBitForBit) {
   // Springs across the cut (ghosts), colliders, the strain limit on rank 0.
-  compare("cloth-on-sphere.toml", 0.2, "dopri5", true, false);
+  compare({.file = "cloth-on-sphere.toml",
+           .duration = 0.2,
+           .integrator = "dopri5",
+           .expectGhosts = true});
+  // A symplectic method needs f alone too.
+  compare({.file = "cloth-on-sphere.toml",
+           .duration = 0.3,
+           .integrator = "verlet",
+           .dt = 1e-3,
+           .expectGhosts = true});
 }
 
 TEST(DistributedScene, SelfCollidingClothMatchesTheOneRankRunBitForBit) {
   // cloth-fold: self-collision (and the strain limit after it) on rank 0's whole cloth. rk4
   // runs it at 1/480 s; by t = 1 s its halves have met (hundreds of impulses).
-  compare("cloth-fold.toml", 1.0, "rk4", true, false, 1.0 / 480);
+  compare({.file = "cloth-fold.toml",
+           .duration = 1.0,
+           .integrator = "rk4",
+           .dt = 1.0 / 480,
+           .expectGhosts = true});
+}
+
+// baraff_witkin on the split state: each rank's rows of the system, the coupling to the ghosts
+// exchanged at every product, CG's sums over the ranks. The sums' order differs from the
+// one-rank run's (a partial sum per rank), so the runs agree to rounding, not bit for bit.
+// The contacts in the solve are a discontinuous choice (held or not, sticking or sliding):
+// once the cloth lies on the ball, the one-rank run itself departs by 1e-2 m within 0.25 s
+// from a start raised by one unit in the last place (docs/scaling.md), so these runs stop
+// at 0.3 s, 0.07 s after the cloth reached the ball.
+TEST(DistributedScene, BaraffWitkinMatchesTheOneRankRunToRounding) {
+  // The block-diagonal preconditioner is the same split or not.
+  phase::MethodOptions blockDiagonal;
+  blockDiagonal.set("preconditioner", "block_diagonal");
+  compare({.file = "cloth-on-sphere.toml",
+           .duration = 0.3,
+           .integrator = "baraff_witkin",
+           .dt = 1.0 / 60,
+           .options = blockDiagonal,
+           .tolerance = 1e-12,
+           .expectGhosts = true});
+  // cloth-fold's own method: the strain limit and self-collision on rank 0 after each step.
+  compare({.file = "cloth-fold.toml",
+           .duration = 0.3,
+           .integrator = "baraff_witkin",
+           .options = blockDiagonal,
+           .tolerance = 1e-12,
+           .expectGhosts = true});
+}
+
+TEST(DistributedScene, BaraffWitkinWithGaussSeidelSolvesTheSameSystem) {
+  // Gauss-Seidel sweeps run over each rank's own particles (the preconditioner is block
+  // diagonal over the ranks), so CG's iterates differ from the one-rank run's by up to its
+  // tolerance; solved to 1e-10, the steps agree to 1e-8 m.
+  phase::MethodOptions tight;
+  tight.set("cg_tolerance", "1e-10");
+  tight.set("cg_trial_tolerance", "0");
+  compare({.file = "cloth-on-sphere.toml",
+           .duration = 0.3,
+           .integrator = "baraff_witkin",
+           .dt = 1.0 / 60,
+           .options = tight,
+           .tolerance = 1e-8,
+           .expectGhosts = true});
 }
 
 TEST(DistributedScene, RunawayClothEndsTheRunOnEveryRankAsOnOne) {
   // rk4 at cloth-fold's own step (1/120 s) is unstable: the strain limiter keeps the state
   // finite, and the runaway check ends the run as diverged, at the same step as on one rank.
-  phase::Scene whole = load("cloth-fold.toml", 1.0, "rk4");
+  const Case runaway{.file = "cloth-fold.toml", .duration = 1.0, .integrator = "rk4"};
+  phase::Scene whole = load(runaway);
   const auto serial = phase::runScene(whole, [](double, std::span<const double>) {});
   ASSERT_FALSE(serial.ok());
-  phase::Scene mine = load("cloth-fold.toml", 1.0, "rk4");
+  phase::Scene mine = load(runaway);
   std::unique_ptr<phase::Scene> mirror;
-  if (phase::mpi::worldRank() == 0)
-    mirror = std::make_unique<phase::Scene>(load("cloth-fold.toml", 1.0, "rk4"));
+  if (phase::mpi::worldRank() == 0) mirror = std::make_unique<phase::Scene>(load(runaway));
   phase::mpi::DistributedScene run(mine, std::move(mirror));
   const auto result = run.run([](const phase::mpi::DistributedFrame&) {});
   ASSERT_FALSE(result.ok());
@@ -171,7 +250,7 @@ acceleration = [1, 0.5, 0]
 }
 
 TEST(DistributedScene, SlabsCutAtTheQuantilesOfX) {
-  phase::Scene cloth = load("cloth-on-sphere.toml", 0.1, "rk4");
+  phase::Scene cloth = load({.file = "cloth-on-sphere.toml", .duration = 0.1, .integrator = "rk4"});
   const auto slabs = phase::mpi::SlabPartition::of(cloth, 2);
   ASSERT_EQ(slabs.bounds.size(), 1u);
   // 20 columns from x = -0.8 to 0.8: the cut lies between the 10th and 11th, at x = 0.

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include "phase/ode/baraff_witkin.hpp"
 #include "phase/ode/stepper.hpp"
@@ -301,6 +302,42 @@ TEST(ContactSolve, TheFiltersAreSymmetricProjectionsAndZLiesInTheConstrainedDire
   step(*drop.cloth, drop.ball, stepper, 40);
   EXPECT_EQ(stepper.cgLimitHits(), 0u);
   EXPECT_GE(stepper.lastConstrainedBlocks(), static_cast<std::size_t>(held));
+}
+
+TEST(ContactSolve, AGhostIsLeftToItsOwner) {
+  // Three particles inside the ground; the middle one a ghost (a copy that another process
+  // advances, phase::mpi): the solve holds the other two only, the projection moves the other
+  // two only, and the mark follows the ghost when a particle before it is removed.
+  ParticleSystem system;
+  for (const double x : {0.0, 1.0, 2.0})
+    system.addParticle({Vec3(x, -0.01, 0), Vec3(0, -0.5, 0), 1.0, false});
+  system.addForce(std::make_unique<Gravity>(Vec3(0, -kG, 0)));
+  system.setGhost(1, true);
+  EXPECT_TRUE(system.ghost(1));
+  EXPECT_FALSE(system.ghost(0));
+  Colliders ground;
+  ground.add(std::make_unique<PlaneCollider>(Vec3::Zero(), Vec3(0, 1, 0)));
+  system.setContactColliders(&ground);
+  const std::size_t n = system.dimension();
+  std::vector<double> X(system.state().begin(), system.state().end()), f(n);
+  system.evaluateDerivatives(X, 0, f);
+  std::vector<double> filter(27, 0.0), change(9, 0.0), shift(9, 0.0), force(9, 0.0);
+  for (std::size_t b = 0; b < 3; ++b)
+    filter[9 * b] = filter[9 * b + 4] = filter[9 * b + 8] = 1;
+  system.blockConstraints(X, f, 0, kFrame, {filter, change, shift, force, {}});
+  EXPECT_EQ(system.contactStats().solveContacts, 2u);
+  for (std::size_t c = 0; c < 3; ++c) {
+    EXPECT_EQ(shift[3 + c], 0.0);  // the ghost: untouched
+    EXPECT_EQ(change[3 + c], 0.0);
+  }
+  EXPECT_NEAR(shift[1], 0.01, 1e-15);  // the others: moved out by the depth
+  EXPECT_NEAR(shift[7], 0.01, 1e-15);
+  EXPECT_EQ(ground.resolve(system, 0), 2u + 2u);  // two projected, two held in the solve
+  EXPECT_EQ(system.particle(1).position.y(), -0.01);
+  EXPECT_GE(system.particle(0).position.y(), 0.0);
+  system.removeParticles({0});
+  EXPECT_TRUE(system.ghost(0));
+  EXPECT_FALSE(system.ghost(1));
 }
 
 }  // namespace

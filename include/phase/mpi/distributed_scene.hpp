@@ -17,6 +17,13 @@
 /// one-rank run's order (particles of the scene, then births), so gathered states match that run's
 /// columns.
 ///
+/// It is also a MechanicalSystem over its own particles and a SplitMechanicalSystem whose halo
+/// is its ghosts, so that the Baraff–Witkin step runs on it: the force Jacobians of the local
+/// system (own particles and ghosts) give the own blocks and their coupling to the ghosts, and
+/// the halo's values of a vector come from the ghosts' owners, one message per peer and product.
+/// A ghost is marked as one in the local system (ParticleSystem::setGhost), so that only its
+/// owner holds its contacts.
+///
 /// What stays serial: the cloth strain limiter (a Gauss–Seidel sweep over all links with a
 /// momentum correction per cloth) runs on rank 0 on the gathered state, and rank 0 keeps a
 /// mirror of the whole scene for it and for the energy of the frames.
@@ -30,7 +37,10 @@
 #include <mpi.h>
 
 #include "phase/mpi/communicator.hpp"
+#include "phase/ode/block_sparse_matrix.hpp"
 #include "phase/ode/ode_system.hpp"
+#include "phase/ode/second_order_system.hpp"
+#include "phase/ode/split_system.hpp"
 #include "phase/scene/run_scene.hpp"
 #include "phase/scene/scene.hpp"
 
@@ -62,16 +72,20 @@ struct DistributedFrame {
 };
 using DistributedFrameObserver = std::function<void(const DistributedFrame&)>;
 
-class DistributedScene final : public OdeSystem, public WorldReduction {
+class DistributedScene final : public OdeSystem,
+                               public WorldReduction,
+                               public MechanicalSystem,
+                               public SplitMechanicalSystem {
  public:
   /// `scene`: the whole scene as loaded on this rank; it is cut down to this rank's part.
   /// `mirror`: on rank 0 a second copy of the whole scene (null on the others). Throws
   /// std::invalid_argument for a scene without particles.
   DistributedScene(Scene& scene, std::unique_ptr<Scene> mirror);
 
-  /// Runs the scene with its settings, like runScene, on every rank. Only methods that need
-  /// nothing but f are offered (the explicit and adaptive Runge–Kutta family): others throw
-  /// std::invalid_argument naming the method.
+  /// Runs the scene with its settings, like runScene, on every rank. The methods offered are
+  /// those that need nothing but f and the reductions (the explicit and adaptive Runge–Kutta
+  /// family, the symplectic splittings) and baraff_witkin; others throw std::invalid_argument
+  /// naming the method.
   SceneRunResult run(const DistributedFrameObserver& frame, const StepObserver& afterStep = {});
   /// Throws run()'s std::invalid_argument for a method that needs more than f.
   static void checkMethod(const SceneSettings& settings);
@@ -104,7 +118,42 @@ class DistributedScene final : public OdeSystem, public WorldReduction {
   void evaluateDerivatives(std::span<const double> X, double t,
                            std::span<double> dXdt) const override;
 
+  // MechanicalSystem over the own particles (3 DOFs each, in the order of the state).
+  std::size_t blockWidth() const override { return 3; }
+  void massDiagonal(std::span<double> m) const override;
+  void constraintFilter(std::span<double> s) const override;
+  bool hasForceJacobians() const override { return local_.hasForceJacobians(); }
+  /// The couplings among own particles (those to ghosts: haloCouplings()).
+  Eigen::SparseMatrix<double> forceJacobianPattern() const override;
+  /// Collective (the ghosts' states come from their owners).
+  void forceJacobians(std::span<const double> X, double t, Eigen::SparseMatrix<double>& dFdq,
+                      Eigen::SparseMatrix<double>& dFdv, ForceJacobianMode mode) const override;
+  bool hasForceJacobianBlocks() const override { return local_.hasForceJacobianBlocks(); }
+  /// Collective (the ghosts' states come from their owners).
+  void forceJacobianBlocks(std::span<const double> X, double t, BlockSparseMatrix& dFdq,
+                           BlockSparseMatrix& dFdv, ForceJacobianMode mode) const override;
+  bool hasBlockConstraints() const override { return local_.hasBlockConstraints(); }
+  void blockConstraints(std::span<const double> X, std::span<const double> dXdt, double t, double h,
+                        const BlockConstraints& out) const override;
+  void constraintImpulses(std::span<const double> X, std::span<const double> impulse) override;
+
+  // SplitMechanicalSystem: the halo is the ghosts, in the order of the peers' messages.
+  std::size_t haloBlockCount() const override { return haloLocal_.size(); }
+  std::vector<std::array<std::uint32_t, 2>> haloCouplings() const override;
+  /// From the local Jacobians of the last forceJacobianBlocks() or forceJacobians(), which must
+  /// have been called with the same X, t and mode (std::logic_error otherwise).
+  void haloJacobianBlocks(std::span<const double> X, double t, std::span<double> dFdq,
+                          std::span<double> dFdv, ForceJacobianMode mode) const override;
+  void exchangeHalo(std::span<const double> own, std::span<double> halo,
+                    std::size_t perBlock) const override;
+
  private:
+  /// x_ = the local state with the own particles' from X and the ghosts' from their owners.
+  /// Collective.
+  void pullGhosts(std::span<const double> X) const;
+  /// The local system's force Jacobians at X (own states; ghosts pulled) into localDFdq_ and
+  /// localDFdv_. Collective.
+  void localJacobians(std::span<const double> X, double t, ForceJacobianMode mode) const;
   /// What acts between steps, distributed: colliders on each rank, the strain limit on rank
   /// 0, births kept where they are born, migration, expiry. Collective.
   SceneRunStats actBetweenSteps(double t0, double t1, bool& changed);
@@ -145,6 +194,21 @@ class DistributedScene final : public OdeSystem, public WorldReduction {
     std::vector<std::uint32_t> send, receive;
   };
   std::vector<Peer> peers_;
+  std::vector<std::uint32_t> haloLocal_;  // local index of each halo block (ghost)
+  std::vector<std::uint32_t> ownedAt_;    // per local particle: its place in owned_, or npos
+  // The local system's force Jacobians (own particles and ghosts, full storage), the state and
+  // settings they were taken at, and where the own pattern's blocks are in them.
+  mutable BlockSparseMatrix localDFdq_, localDFdv_;
+  mutable std::vector<double> jacobianState_;
+  mutable double jacobianTime_ = 0;
+  mutable ForceJacobianMode jacobianMode_ = ForceJacobianMode::exact;
+  mutable std::vector<std::size_t> ownBlockSource_;
+  mutable std::uint64_t ownBlockStructure_ = 0, ownBlockLocalStructure_ = 0;
+  mutable std::vector<std::size_t> haloSource_;  // of each halo coupling, in the local ones
+  mutable std::uint64_t haloSourceStructure_ = 0;
+  // blockConstraints() and constraintImpulses() on the local system.
+  mutable std::vector<double> localFilter_, localChange_, localPosition_, localForce_, localTrial_,
+      localImpulse_;
   mutable std::vector<double> x_, f_, sendBuffer_, receiveBuffer_;
   mutable std::vector<MPI_Request> requests_;
   // Gathering (rank 0): per-rank counts and the order of the ids gathered.

@@ -95,6 +95,7 @@ class BaraffWitkin final : public Stepper, public CountsSolverWork {
   void setUp(const class MechanicalSystem& system, std::size_t n);
   void assemble(double h);  // A and b from the force Jacobians
   void filterMatrix();      // A = S A S + (I - S)
+  void filterHalo();        // the coupling C of a split system to S_b C S_h
   struct Solved {
     int iterations = 0;
     bool reachedCgTolerance = false;  // a looser solve may have reached it anyway

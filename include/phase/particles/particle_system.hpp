@@ -95,6 +95,13 @@ class ParticleSystem : public PhysicalSystem,
   Particle particle(std::size_t i) const;
   bool pinned(std::size_t i) const { return pinned_[i] != 0; }
   void setPinned(std::size_t i, bool pinned);
+  /// Marks particle i as a ghost: a copy of a particle that another process advances
+  /// (phase::mpi::DistributedScene), its state written from there. Forces read it as any
+  /// other; the contacts of the solve (blockConstraints) and the colliders' projection
+  /// (Colliders::resolve) skip it, so that a contact is held and counted once, by the
+  /// particle's owner. Default false.
+  void setGhost(std::size_t i, bool ghost);
+  bool ghost(std::size_t i) const { return ghost_[i] != 0; }
   double mass(std::size_t i) const { return mass_[i]; }
   std::span<const double> masses() const { return mass_; }
   const std::vector<std::unique_ptr<Force>>& forces() const { return forces_; }
@@ -211,7 +218,8 @@ class ParticleSystem : public PhysicalSystem,
   /// held when it is inside (d < 0), would reach the surface by its velocity alone
   /// (d + h (v - u_c) . n <= 0), or lies within kContactDistance of it, these two unless
   /// that contact pulled it in over the last step (constraintImpulses: released, section
-  /// 5.3); and, on a later pass of the step, when the trial end state is inside. Of several
+  /// 5.3); and, on a later pass of the step, when the trial end state is inside (a ghost never
+  /// is: its owner holds it). Of several
   /// colliders, the one it approaches fastest. A held particle ends the step on the surface: its
   /// relative normal velocity is set to -max(d, 0) / h (z along n, S = I - n n^T), and one inside
   /// is moved out by y = -d n (position alteration), not by a velocity that would throw it off
@@ -246,6 +254,7 @@ class ParticleSystem : public PhysicalSystem,
   std::vector<double> mass_;
   std::vector<double> inverseMass_;
   std::vector<std::uint8_t> pinned_;
+  std::vector<std::uint8_t> ghost_;
   std::vector<double> expiresAt_;
   std::vector<double> bornAt_;
   std::vector<Triangle> triangles_;

@@ -20,7 +20,7 @@ std::size_t Colliders::resolve(ParticleSystem& system, double t) const {
   system.setContactColliders(this);
   std::size_t contacts = 0;
   for (std::size_t i = 0; i < system.particleCount(); ++i) {
-    if (system.pinned(i)) continue;
+    if (system.pinned(i) || system.ghost(i)) continue;  // a ghost's owner resolves it
     const ParticleState state(system.state(), system.masses());
     Vec3 x = state.position(i);
     Vec3 v = state.velocity(i);

@@ -20,6 +20,11 @@
 /// stays first order, but such a force is integrated as by forward Euler, so a stiff one limits the
 /// stable step. The matrix is kept in a block layout built once per system (one w x w block per
 /// coupled pair of blocks), its values rewritten in place each step; nothing allocates after setup.
+/// A system split among processes (SplitMechanicalSystem: phase::mpi::DistributedScene) is
+/// solved as the whole system: each process's rows, the coupling to its halo multiplied beside
+/// them (one exchange per product), every sum, count and choice taken over all processes
+/// (reduction.hpp). The preconditioner is each process's own blocks, so Gauss–Seidel's sweeps
+/// stop at the cut (block Jacobi between the processes).
 
 #include <cstdint>
 #include <memory>

@@ -163,6 +163,11 @@ if(PHASE_HAVE_MPI)
                                                      $<$<BOOL:${PHASE_SANITIZE}>:PHASE_SANITIZED>)
   add_test(NAME mpi_library COMMAND ${PHASE_MPIRUN} $<TARGET_FILE:phase_mpi_tests>)
   set_tests_properties(mpi_library PROPERTIES TIMEOUT 120 ENVIRONMENT "${PHASE_MPI_ENV}")
+  # Three ranks: the middle one has two neighbours, and a small scene leaves slabs nearly empty.
+  add_test(NAME mpi_library_3_ranks
+           COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe --allow-run-as-root
+                   ${MPIEXEC_NUMPROC_FLAG} 3 $<TARGET_FILE:phase_mpi_tests>)
+  set_tests_properties(mpi_library_3_ranks PROPERTIES TIMEOUT 180 ENVIRONMENT "${PHASE_MPI_ENV}")
 endif()
 # Installs the library into a scratch prefix and builds an outside project against it with
 # find_package(phase CONFIG REQUIRED); where MPI was found, phase::mpi's consumer runs under

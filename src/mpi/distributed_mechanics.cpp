@@ -67,14 +67,15 @@ std::vector<std::array<std::uint32_t, 2>> DistributedScene::haloCouplings() cons
 void DistributedScene::localJacobians(std::span<const double> X, double t,
                                       ForceJacobianMode mode) const {
   requireSize(X.size(), dimension(), "DistributedScene: the force Jacobians' state");
-  if (localDFdq_.blockRows() != local_.particleCount()) {
-    // Emitted particles couple to nothing, so the local pattern changes only with the count.
+  if (localDFdq_.blockWidth() != 3 || localDFdq_.blockRows() != local_.particleCount()) {
+    // Emitted particles couple to nothing, so the local pattern changes only with the count
+    // (and a rank that starts empty builds it too: an empty structure of width 3).
     localDFdq_.build(local_.forceJacobianPattern(), 3, BlockStorage::full);
     localDFdv_ = localDFdq_;
   }
   pullGhosts(X);
   local_.forceJacobianBlocks(x_, t, localDFdq_, localDFdv_, mode);
-  jacobianState_.assign(X.begin(), X.end());
+  jacobianState_ = X.data();
   jacobianTime_ = t;
   jacobianMode_ = mode;
 }
@@ -130,10 +131,11 @@ void DistributedScene::forceJacobians(std::span<const double> X, double t,
 void DistributedScene::haloJacobianBlocks(std::span<const double> X, double t,
                                           std::span<double> dFdq, std::span<double> dFdv,
                                           ForceJacobianMode mode) const {
-  if (t != jacobianTime_ || mode != jacobianMode_ ||
-      !std::equal(X.begin(), X.end(), jacobianState_.begin(), jacobianState_.end())) {
+  // The same call on every rank (no test of the values, which a NaN would fail on one rank
+  // only and leave the others waiting in the next exchange).
+  if (X.data() != jacobianState_ || t != jacobianTime_ || mode != jacobianMode_) {
     throw std::logic_error(
-        "DistributedScene::haloJacobianBlocks: call forceJacobianBlocks at the same state first");
+        "DistributedScene::haloJacobianBlocks: call forceJacobianBlocks with the same state first");
   }
   if (haloSourceStructure_ != localDFdq_.structureId()) {  // where each coupling's block is
     const auto pairs = haloCouplings();

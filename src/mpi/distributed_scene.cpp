@@ -19,8 +19,9 @@ namespace phase::mpi {
 namespace {
 
 constexpr int kGhostTag = 17;
-// A migrating particle: id, x, v, mass, pinned, expiresAt, bornAt.
-constexpr std::size_t kPacked = 11;
+// A migrating particle: id, x, v, mass, pinned, expiresAt, bornAt, and what the contacts of an
+// implicit step remember of it (held in the last step, the impulse then).
+constexpr std::size_t kPacked = 13;
 // The slabs are cut again (at the quantiles of the emitted particles' x) when the fullest
 // rank holds more than this times the mean, and the scene has at least kRecutMinimum emitted
 // particles per rank; at most about kRecutSample x values cross the network for it.
@@ -28,10 +29,16 @@ constexpr double kRecutImbalance = 1.25;
 constexpr long kRecutMinimum = 64;
 constexpr std::size_t kRecutSample = 1 << 14;
 
-void pack(std::vector<double>& out, std::uint64_t id, const Particle& p) {
-  out.insert(out.end(), {static_cast<double>(id), p.position.x(), p.position.y(), p.position.z(),
-                         p.velocity.x(), p.velocity.y(), p.velocity.z(), p.mass,
-                         p.pinned ? 1.0 : 0.0, p.expiresAt, p.bornAt});
+void pack(std::vector<double>& out, std::uint64_t id, const Particle& p,
+          const ParticleSystem::ContactMemory& memory) {
+  out.insert(out.end(),
+             {static_cast<double>(id), p.position.x(), p.position.y(), p.position.z(),
+              p.velocity.x(), p.velocity.y(), p.velocity.z(), p.mass, p.pinned ? 1.0 : 0.0,
+              p.expiresAt, p.bornAt, memory.held ? 1.0 : 0.0, memory.impulse});
+}
+
+ParticleSystem::ContactMemory unpackContactMemory(const double* v) {
+  return {v[11] != 0, v[12]};
 }
 
 Particle unpack(const double* v, std::uint64_t& id) {
@@ -367,7 +374,7 @@ void DistributedScene::migrate(std::size_t firstBorn, double t1, std::uint64_t& 
       remove.push_back(i);
     } else if (owner != rank_) {
       if (!born) {
-        pack(outgoing[owner], id_[i], p);
+        pack(outgoing[owner], id_[i], p, local_.contactMemory(i));
         ++moved;
       }
       remove.push_back(i);
@@ -406,7 +413,8 @@ void DistributedScene::migrate(std::size_t firstBorn, double t1, std::uint64_t& 
   }
   for (std::size_t k = 0; k + kPacked <= receiveBuffer.size(); k += kPacked) {
     std::uint64_t id = 0;
-    local_.addParticle(unpack(receiveBuffer.data() + k, id));
+    const std::size_t i = local_.addParticle(unpack(receiveBuffer.data() + k, id));
+    local_.setContactMemory(i, unpackContactMemory(receiveBuffer.data() + k));
     id_.push_back(id);
   }
 }

@@ -203,8 +203,15 @@ void BaraffWitkin::step(OdeSystem& system, double t, double h) {
         "see MechanicalSystem); this system is not one, or cannot linearise its forces: "
         "choose backward_euler or rosenbrock23, which need only f");
   }
+  // A split system's sums and choices go over every process, called from integrate() or not.
+  const ReductionScope reductions(
+      activeReduction() != nullptr ? activeReduction() : dynamic_cast<const Reduction*>(&system));
   const std::size_t n = system.dimension();
-  if (n != n_ || system_ != &system) setUp(*mechanical, n);
+  const bool sameSystem = n == n_ && system_ == &system;
+  if (!sameSystem) setUp(*mechanical, n);
+  // Every process drops the warm start when one has another layout (a split system's
+  // particles moved between its processes), so that all start CG alike.
+  if (!globalAll(sameSystem)) lastStep_ = 0;
   system_ = &system;
   const std::size_t w = mechanical->blockWidth();
   const std::size_t dofs = n / 2;

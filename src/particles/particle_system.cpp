@@ -28,6 +28,10 @@ std::size_t ParticleSystem::addParticle(const Particle& p) {
   inverseMass_.push_back(1.0 / p.mass);
   pinned_.push_back(p.pinned ? 1 : 0);
   ghost_.push_back(0);
+  contactHeld_.push_back(0);
+  contactHeldLast_.push_back(0);
+  contactImpulse_.push_back(0.0);
+  contactNormal_.push_back(Vec3::Zero());
   expiresAt_.push_back(p.expiresAt);
   bornAt_.push_back(p.bornAt);
   return mass_.size() - 1;
@@ -48,6 +52,17 @@ void ParticleSystem::setPinned(std::size_t i, bool pinned) {
 void ParticleSystem::setGhost(std::size_t i, bool ghost) {
   if (i >= particleCount()) throw std::out_of_range("particle index out of range");
   ghost_[i] = ghost ? 1 : 0;
+}
+
+ParticleSystem::ContactMemory ParticleSystem::contactMemory(std::size_t i) const {
+  if (i >= particleCount()) throw std::out_of_range("particle index out of range");
+  return {contactHeldLast_[i] != 0, contactImpulse_[i]};
+}
+
+void ParticleSystem::setContactMemory(std::size_t i, const ContactMemory& memory) {
+  if (i >= particleCount()) throw std::out_of_range("particle index out of range");
+  contactHeldLast_[i] = memory.held ? 1 : 0;
+  contactImpulse_[i] = memory.impulse;
 }
 
 void ParticleSystem::setPosition(std::size_t i, const Vec3& position) {
@@ -87,6 +102,10 @@ void ParticleSystem::removeParticles(std::vector<std::size_t> indices) {
     inverseMass_[kept] = inverseMass_[i];
     pinned_[kept] = pinned_[i];
     ghost_[kept] = ghost_[i];
+    contactHeld_[kept] = contactHeld_[i];
+    contactHeldLast_[kept] = contactHeldLast_[i];
+    contactImpulse_[kept] = contactImpulse_[i];
+    contactNormal_[kept] = contactNormal_[i];
     expiresAt_[kept] = expiresAt_[i];
     bornAt_[kept] = bornAt_[i];
     ++kept;
@@ -96,6 +115,10 @@ void ParticleSystem::removeParticles(std::vector<std::size_t> indices) {
   inverseMass_.resize(kept);
   pinned_.resize(kept);
   ghost_.resize(kept);
+  contactHeld_.resize(kept);
+  contactHeldLast_.resize(kept);
+  contactImpulse_.resize(kept);
+  contactNormal_.resize(kept);
   expiresAt_.resize(kept);
   bornAt_.resize(kept);
   // survivorsBefore[k]: how many of the first k triangles remain, so that each surface's range
@@ -415,12 +438,6 @@ void ParticleSystem::blockConstraints(std::span<const double> X, std::span<const
   if (contactColliders_ == nullptr) return;
   const std::size_t n = particleCount();
   const bool trialPass = !out.trial.empty();
-  if (contactHeld_.size() != n) {  // particles added or removed: start afresh
-    contactHeld_.assign(n, 0);
-    contactHeldLast_.assign(n, 0);
-    contactImpulse_.assign(n, 0.0);
-    contactNormal_.assign(n, Vec3::Zero());
-  }
   if (!trialPass) std::fill(contactHeld_.begin(), contactHeld_.end(), 0);
   const auto& colliders = contactColliders_->all();
   std::uint64_t held = 0;
@@ -529,7 +546,6 @@ void ParticleSystem::constraintImpulses(std::span<const double> X,
                                         std::span<const double> impulse) {
   requireSize(X.size(), state_.size(), "ParticleSystem::constraintImpulses (X)");
   requireSize(impulse.size(), 3 * particleCount(), "ParticleSystem::constraintImpulses");
-  if (contactHeld_.size() != particleCount()) return;
   for (std::size_t i = 0; i < particleCount(); ++i) {
     contactHeldLast_[i] = contactHeld_[i];
     contactImpulse_[i] = contactHeld_[i]

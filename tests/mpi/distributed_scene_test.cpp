@@ -23,9 +23,10 @@ struct Frames {
 
 // One comparison: a scene file, cut short, under a method; dt 0: the file's step.
 struct Case {
-  std::string file;
+  std::string file = {};  // in scenes/, or the name of `text`
+  std::string text = {};  // a scene's TOML; empty: the file
   double duration = 0;
-  std::string integrator;
+  std::string integrator = {};
   double dt = 0;
   phase::MethodOptions options = {};
   double tolerance = 0;  // the largest difference allowed; 0: bit for bit
@@ -34,7 +35,9 @@ struct Case {
 };
 
 phase::Scene load(const Case& c) {
-  phase::Scene scene = phase::loadScene(std::filesystem::path(PHASE_SCENES_DIR) / c.file);
+  phase::Scene scene = c.text.empty()
+                           ? phase::loadScene(std::filesystem::path(PHASE_SCENES_DIR) / c.file)
+                           : phase::parseScene(c.text, c.file);
   scene.settings.duration = c.duration;
   scene.settings.integrator = c.integrator;
   scene.settings.options = c.options;
@@ -76,6 +79,22 @@ void compare(const Case& c) {
   }
   if (c.expectMigration) {
     EXPECT_GT(run.migrated(), 0u);
+    // What the contacts remember at the end went along with the particles that migrated (a
+    // ghost remembers nothing: its owner holds it): as many held, with the same impulses.
+    double mineSums[2] = {0, 0}, wholeSums[2] = {0, 0};
+    for (std::size_t i = 0; i < mine.particles->particleCount(); ++i) {
+      const auto memory = mine.particles->contactMemory(i);
+      mineSums[0] += memory.held ? 1 : 0;
+      mineSums[1] += memory.impulse;
+    }
+    for (std::size_t i = 0; i < whole.particles->particleCount(); ++i) {
+      const auto memory = whole.particles->contactMemory(i);
+      wholeSums[0] += memory.held ? 1 : 0;
+      wholeSums[1] += memory.impulse;
+    }
+    MPI_Allreduce(MPI_IN_PLACE, mineSums, 2, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
+    EXPECT_EQ(mineSums[0], wholeSums[0]);
+    EXPECT_NEAR(mineSums[1], wholeSums[1], 1e-9 + 1e-6 * std::abs(wholeSums[1]));
   }
   ASSERT_EQ(split.times, alone.times);
   if (phase::mpi::worldRank() != 0) return;  // the gathered frames are rank 0's
@@ -153,6 +172,66 @@ TEST(DistributedScene, BaraffWitkinMatchesTheOneRankRunToRounding) {
            .expectGhosts = true});
 }
 
+TEST(DistributedScene, BaraffWitkinOnSmokeMatchesTheOneRankRunToRounding) {
+  // Emitted particles only: every rank starts empty, births land on both sides of the cut and
+  // migrate; each particle's block is its own, so CG ends where the one-rank run's does.
+#ifdef PHASE_SANITIZED
+  compare({.file = "smoke.toml",
+           .duration = 1.0,
+           .integrator = "baraff_witkin",
+           .tolerance = 1e-12,
+           .expectMigration = true});
+#else
+  compare({.file = "smoke.toml",
+           .duration = 3.2,
+           .integrator = "baraff_witkin",
+           .tolerance = 1e-12,
+           .expectMigration = true});
+#endif
+}
+
+// cloth-on-sphere with a jet of particles that slides along the ground across the cut, beside
+// the cloth: particles the ground holds migrate with what the contacts remember of them
+// (ParticleSystem::ContactMemory), and the cloth's particles keep theirs while particles come
+// and go on their rank.
+const std::string kClothAndJet = R"(
+[simulation]
+integrator = "baraff_witkin"
+dt = 0.016666666666666666
+fps = 30
+[[cloth]]
+columns = 20
+rows = 20
+width = 1.6
+height = 1.6
+mass = 0.002
+origin = [-0.8, 1.2, -0.8]
+orientation = "horizontal"
+structural = { stiffness = 200, damping = 0.05 }
+shear = { stiffness = 40, damping = 0.02 }
+flex = { stiffness = 2, damping = 0.005 }
+[drag]
+coefficient = 0.002
+[[collider]]
+type = "sphere"
+center = [0, 0.5, 0]
+radius = 0.5
+friction = 0.3
+[[collider]]
+type = "plane"
+point = [0, 0, 0]
+normal = [0, 1, 0]
+friction = 0.5
+[[emitter]]
+position = [-0.3, 0.01, 0.95]
+radius = 0.005
+rate = 200
+lifetime = 0.4
+velocity = [3, 0, 0]
+spread = 0.05
+mass = 0.001
+)";
+
 TEST(DistributedScene, BaraffWitkinWithGaussSeidelSolvesTheSameSystem) {
   // Gauss-Seidel sweeps run over each rank's own particles (the preconditioner is block
   // diagonal over the ranks), so CG's iterates differ from the one-rank run's by up to its
@@ -167,6 +246,17 @@ TEST(DistributedScene, BaraffWitkinWithGaussSeidelSolvesTheSameSystem) {
            .options = tight,
            .tolerance = 1e-8,
            .expectGhosts = true});
+  // With particles migrating and held. (Not with the loose first pass: its trial end state,
+  // solved to 1e-2 only, differs by that between the preconditioners, and so may the contacts
+  // it finds: 1e-5 m after 0.3 s here. The block-diagonal test above runs that pass.)
+  compare({.file = "cloth-and-jet",
+           .text = kClothAndJet,
+           .duration = 0.3,
+           .integrator = "baraff_witkin",
+           .options = tight,
+           .tolerance = 1e-8,
+           .expectGhosts = true,
+           .expectMigration = true});
 }
 
 TEST(DistributedScene, RunawayClothEndsTheRunOnEveryRankAsOnOne) {

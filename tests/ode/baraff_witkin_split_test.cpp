@@ -3,6 +3,8 @@
 // pattern and offered as the coupling to a halo instead, the halo being the chain's own blocks
 // (exchangeHalo copies them). The step must be the chain's own: a split only moves where the
 // coupling's products are added, and, with Gauss–Seidel, keeps the sweeps from crossing the cut.
+// The halo numbers its blocks backwards (halo block h is own block B - 1 - h), so that an own
+// index used for a halo one, or the reverse, shows.
 // A block constraint on the body at the cut makes the coupling's filter (S_b C S_h) matter.
 #include <gtest/gtest.h>
 
@@ -82,20 +84,26 @@ class CutChain final : public OdeSystem, public MechanicalSystem, public SplitMe
                         const BlockConstraints& out) const override {
     chain_.blockConstraints(X, dXdt, t, h, out);
   }
+  void constraintImpulses(std::span<const double> X, std::span<const double> impulse) override {
+    chain_.constraintImpulses(X, impulse);
+  }
 
-  // SplitMechanicalSystem: the halo is a copy of the own blocks; the coupling, the two blocks
-  // of the link across the cut.
+  // SplitMechanicalSystem: the halo is a copy of the own blocks, numbered backwards; the
+  // coupling, the two blocks of the link across the cut.
   std::size_t haloBlockCount() const override { return chain_.dofs() / blockWidth(); }
+  std::uint32_t haloOf(std::size_t own) const {
+    return static_cast<std::uint32_t>(haloBlockCount() - 1 - own);
+  }
   std::vector<std::array<std::uint32_t, 2>> haloCouplings() const override {
     const auto a = static_cast<std::uint32_t>(cut_ - 1), b = static_cast<std::uint32_t>(cut_);
-    return {{a, b}, {b, a}};
+    return {{a, haloOf(b)}, {b, haloOf(a)}};
   }
   void haloJacobianBlocks(std::span<const double>, double, std::span<double> dFdq,
                           std::span<double> dFdv, ForceJacobianMode) const override {
     const std::size_t n = blockWidth() * blockWidth();
     std::size_t k = 0;
     for (const auto& [own, far] : haloCouplings()) {
-      const std::size_t from = fullDFdq_.find(own, far);
+      const std::size_t from = fullDFdq_.find(own, haloOf(far));  // haloOf is its own inverse
       std::copy_n(fullDFdq_.block(from), n, dFdq.begin() + static_cast<std::ptrdiff_t>(k * n));
       std::copy_n(fullDFdv_.block(from), n, dFdv.begin() + static_cast<std::ptrdiff_t>(k * n));
       ++k;
@@ -105,7 +113,9 @@ class CutChain final : public OdeSystem, public MechanicalSystem, public SplitMe
                     std::size_t perBlock) const override {
     EXPECT_EQ(own.size(), halo.size());
     EXPECT_EQ(halo.size(), perBlock * haloBlockCount());
-    std::copy(own.begin(), own.end(), halo.begin());
+    for (std::size_t h = 0; h < haloBlockCount(); ++h)
+      std::copy_n(own.begin() + static_cast<std::ptrdiff_t>(haloOf(h) * perBlock), perBlock,
+                  halo.begin() + static_cast<std::ptrdiff_t>(h * perBlock));
     ++exchanges;
   }
 
@@ -163,7 +173,8 @@ TEST(BaraffWitkinSplit, TakesTheStepOfTheWholeSystem) {
               << "w " << w << " constrained " << constrained << " preconditioner "
               << static_cast<int>(preconditioner) << " step " << k;
         }
-        EXPECT_GT(split.exchanges, 0);
+        // At least one exchange per CG iteration (its product), and some for the set-up.
+        EXPECT_GT(split.exchanges, stepper.lastIterations());
         EXPECT_EQ(stepper.cgLimitHits(), 0u);
       }
     }
@@ -192,6 +203,11 @@ TEST(BaraffWitkinSplit, BlockJacobiIteratesAsOnTheWholeSystem) {
       whole.getState(a);
       split.getState(b);
       EXPECT_LT(largestDifference(a, b), 1e-14) << "constrained " << constrained << " step " << k;
+      // The constraints' impulse, A dv - b, with the coupling's part (N s).
+      EXPECT_EQ(whole.lastImpulse.size(), parted.lastImpulse.size());
+      if (constrained) {
+        EXPECT_LT(largestDifference(whole.lastImpulse, parted.lastImpulse), 1e-14);
+      }
     }
     EXPECT_GT(alone.lastIterations(), 1);
   }

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 #include <vector>
 
 #include "phase/ode/baraff_witkin.hpp"
@@ -329,7 +330,11 @@ TEST(ContactSolve, AGhostIsLeftToItsOwner) {
   for (std::size_t c = 0; c < 3; ++c) {
     EXPECT_EQ(shift[3 + c], 0.0);  // the ghost: untouched
     EXPECT_EQ(change[3 + c], 0.0);
+    EXPECT_EQ(force[3 + c], 0.0);
+    for (std::size_t r = 0; r < 3; ++r)
+      EXPECT_EQ(filter[9 + 3 * r + c], r == c ? 1.0 : 0.0);
   }
+  EXPECT_NE(filter[4], 1.0);           // the others: held against the normal
   EXPECT_NEAR(shift[1], 0.01, 1e-15);  // the others: moved out by the depth
   EXPECT_NEAR(shift[7], 0.01, 1e-15);
   EXPECT_EQ(ground.resolve(system, 0), 2u + 2u);  // two projected, two held in the solve
@@ -338,6 +343,34 @@ TEST(ContactSolve, AGhostIsLeftToItsOwner) {
   system.removeParticles({0});
   EXPECT_TRUE(system.ghost(0));
   EXPECT_FALSE(system.ghost(1));
+}
+
+TEST(ContactSolve, WhatAContactRemembersFollowsItsParticle) {
+  // A particle resting on the ground remembers its last step's contact (held, impulse m g h);
+  // adding a particle and removing the one before it keep that memory with it (they started
+  // afresh before, whenever the count changed: every step of a scene with an emitter).
+  ParticleSystem system;
+  system.addParticle({Vec3(-1, 0.5, 0), Vec3::Zero(), 1.0, false});
+  system.addParticle({Vec3(0, 0, 0), Vec3::Zero(), 0.5, false});
+  system.addForce(std::make_unique<Gravity>(Vec3(0, -kG, 0)));
+  Colliders ground;
+  ground.add(std::make_unique<PlaneCollider>(Vec3::Zero(), Vec3(0, 1, 0)));
+  system.setContactColliders(&ground);
+  BaraffWitkin stepper;
+  step(system, ground, stepper, 0);
+  const auto memory = system.contactMemory(1);
+  EXPECT_TRUE(memory.held);
+  EXPECT_NEAR(memory.impulse, 0.5 * kG * kFrame, 1e-9);
+  EXPECT_FALSE(system.contactMemory(0).held);  // in the air
+  system.addParticle({Vec3(1, 0.5, 0), Vec3::Zero(), 1.0, false});
+  system.removeParticles({0});
+  EXPECT_TRUE(system.contactMemory(0).held);
+  EXPECT_EQ(system.contactMemory(0).impulse, memory.impulse);
+  EXPECT_FALSE(system.contactMemory(1).held);
+  system.setContactMemory(1, {true, 0.25});
+  EXPECT_TRUE(system.contactMemory(1).held);
+  EXPECT_EQ(system.contactMemory(1).impulse, 0.25);
+  EXPECT_THROW(system.contactMemory(2), std::out_of_range);
 }
 
 }  // namespace

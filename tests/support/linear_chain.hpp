@@ -147,6 +147,11 @@ class LinearChain final : public OdeSystem, public MechanicalSystem {
       out.force[d] = c.extraForce[r];
     }
   }
+  /// The constraints' impulse of the last step (constraintImpulses).
+  std::vector<double> lastImpulse;
+  void constraintImpulses(std::span<const double>, std::span<const double> impulse) override {
+    lastImpulse.assign(impulse.begin(), impulse.end());
+  }
   Eigen::MatrixXd filterBlock() const {
     const auto W = static_cast<Eigen::Index>(w_);
     return Eigen::MatrixXd::Identity(W, W) - constraint->normal * constraint->normal.transpose();

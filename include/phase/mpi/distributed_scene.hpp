@@ -141,7 +141,8 @@ class DistributedScene final : public OdeSystem,
   std::size_t haloBlockCount() const override { return haloLocal_.size(); }
   std::vector<std::array<std::uint32_t, 2>> haloCouplings() const override;
   /// From the local Jacobians of the last forceJacobianBlocks() or forceJacobians(), which must
-  /// have been called with the same X, t and mode (std::logic_error otherwise).
+  /// have been called with the same X (the same array), t and mode (std::logic_error
+  /// otherwise).
   void haloJacobianBlocks(std::span<const double> X, double t, std::span<double> dFdq,
                           std::span<double> dFdv, ForceJacobianMode mode) const override;
   void exchangeHalo(std::span<const double> own, std::span<double> halo,
@@ -199,7 +200,7 @@ class DistributedScene final : public OdeSystem,
   // The local system's force Jacobians (own particles and ghosts, full storage), the state and
   // settings they were taken at, and where the own pattern's blocks are in them.
   mutable BlockSparseMatrix localDFdq_, localDFdv_;
-  mutable std::vector<double> jacobianState_;
+  mutable const double* jacobianState_ = nullptr;
   mutable double jacobianTime_ = 0;
   mutable ForceJacobianMode jacobianMode_ = ForceJacobianMode::exact;
   mutable std::vector<std::size_t> ownBlockSource_;

@@ -169,6 +169,16 @@ class ParticleSystem : public PhysicalSystem,
   const ContactStats& contactStats() const { return contactStats_; }
   /// Adds n projections to contactStats().failSafeProjections (Colliders::resolve does).
   void countFailSafeProjections(std::size_t n) { contactStats_.failSafeProjections += n; }
+  /// What the contacts of the solve remember of a particle from the last step: whether one
+  /// held it, and its normal impulse then (N s), for the release test of the next step
+  /// (blockConstraints). It follows the particle when others are added or removed; a particle
+  /// moved into another system (phase::mpi's migration) takes it along with these two.
+  struct ContactMemory {
+    bool held = false;
+    double impulse = 0;
+  };
+  ContactMemory contactMemory(std::size_t i) const;
+  void setContactMemory(std::size_t i, const ContactMemory& memory);
   /// The contacts held in the solve since the last call (Colliders::resolve reports them).
   std::size_t takeSolveContactsSinceResolve() {
     const std::uint64_t since = contactStats_.solveContacts - reportedSolveContacts_;

@@ -164,10 +164,14 @@ if(PHASE_HAVE_MPI)
   add_test(NAME mpi_library COMMAND ${PHASE_MPIRUN} $<TARGET_FILE:phase_mpi_tests>)
   set_tests_properties(mpi_library PROPERTIES TIMEOUT 120 ENVIRONMENT "${PHASE_MPI_ENV}")
   # Three ranks: the middle one has two neighbours, and a small scene leaves slabs nearly empty.
+  # The split cloth and baraff_witkin cases only, and alone: three ranks on a 2-core machine
+  # wait for each other at every exchange, and beside another test took 100 s instead of 4.
   add_test(NAME mpi_library_3_ranks
            COMMAND ${MPIEXEC_EXECUTABLE} --oversubscribe --allow-run-as-root
-                   ${MPIEXEC_NUMPROC_FLAG} 3 $<TARGET_FILE:phase_mpi_tests>)
-  set_tests_properties(mpi_library_3_ranks PROPERTIES TIMEOUT 180 ENVIRONMENT "${PHASE_MPI_ENV}")
+                   ${MPIEXEC_NUMPROC_FLAG} 3 $<TARGET_FILE:phase_mpi_tests>
+                   --gtest_filter=DistributedScene.*BaraffWitkin*:DistributedScene.Cloth*)
+  set_tests_properties(mpi_library_3_ranks PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE
+                                                      ENVIRONMENT "${PHASE_MPI_ENV}")
 endif()
 # Installs the library into a scratch prefix and builds an outside project against it with
 # find_package(phase CONFIG REQUIRED); where MPI was found, phase::mpi's consumer runs under

@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <vector>
 
 #include <mpi.h>
@@ -194,34 +196,10 @@ TEST(DistributedScene, BaraffWitkinOnSmokeMatchesTheOneRankRunToRounding) {
 // the cloth: particles the ground holds migrate with what the contacts remember of them
 // (ParticleSystem::ContactMemory), and the cloth's particles keep theirs while particles come
 // and go on their rank.
-const std::string kClothAndJet = R"(
-[simulation]
-integrator = "baraff_witkin"
-dt = 0.016666666666666666
-fps = 30
-[[cloth]]
-columns = 20
-rows = 20
-width = 1.6
-height = 1.6
-mass = 0.002
-origin = [-0.8, 1.2, -0.8]
-orientation = "horizontal"
-structural = { stiffness = 200, damping = 0.05 }
-shear = { stiffness = 40, damping = 0.02 }
-flex = { stiffness = 2, damping = 0.005 }
-[drag]
-coefficient = 0.002
-[[collider]]
-type = "sphere"
-center = [0, 0.5, 0]
-radius = 0.5
-friction = 0.3
-[[collider]]
-type = "plane"
-point = [0, 0, 0]
-normal = [0, 1, 0]
-friction = 0.5
+std::string clothAndJet() {
+  std::ifstream file(std::filesystem::path(PHASE_SCENES_DIR) / "cloth-on-sphere.toml");
+  std::stringstream text;
+  text << file.rdbuf() << R"(
 [[emitter]]
 position = [-0.3, 0.01, 0.95]
 radius = 0.005
@@ -231,6 +209,8 @@ velocity = [3, 0, 0]
 spread = 0.05
 mass = 0.001
 )";
+  return text.str();
+}
 
 TEST(DistributedScene, BaraffWitkinWithGaussSeidelSolvesTheSameSystem) {
   // Gauss-Seidel sweeps run over each rank's own particles (the preconditioner is block
@@ -250,9 +230,10 @@ TEST(DistributedScene, BaraffWitkinWithGaussSeidelSolvesTheSameSystem) {
   // solved to 1e-2 only, differs by that between the preconditioners, and so may the contacts
   // it finds: 1e-5 m after 0.3 s here. The block-diagonal test above runs that pass.)
   compare({.file = "cloth-and-jet",
-           .text = kClothAndJet,
+           .text = clothAndJet(),
            .duration = 0.3,
            .integrator = "baraff_witkin",
+           .dt = 1.0 / 60,
            .options = tight,
            .tolerance = 1e-8,
            .expectGhosts = true,

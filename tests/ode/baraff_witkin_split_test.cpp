@@ -55,15 +55,10 @@ class CutChain final : public OdeSystem, public MechanicalSystem, public SplitMe
     pattern.makeCompressed();
     return pattern;
   }
-  void forceJacobians(std::span<const double>, double, Eigen::SparseMatrix<double>& dFdq,
-                      Eigen::SparseMatrix<double>& dFdv, ForceJacobianMode) const override {
-    const Eigen::MatrixXd K = chain_.stiffness(), C = chain_.damping();
-    for (Eigen::Index c = 0; c < dFdq.outerSize(); ++c) {
-      for (Eigen::SparseMatrix<double>::InnerIterator it(dFdq, c); it; ++it)
-        it.valueRef() = K(it.row(), it.col());
-      for (Eigen::SparseMatrix<double>::InnerIterator it(dFdv, c); it; ++it)
-        it.valueRef() = C(it.row(), it.col());
-    }
+  // The chain writes K and C at the entries it is given: those of the pruned pattern here.
+  void forceJacobians(std::span<const double> X, double t, Eigen::SparseMatrix<double>& dFdq,
+                      Eigen::SparseMatrix<double>& dFdv, ForceJacobianMode mode) const override {
+    chain_.forceJacobians(X, t, dFdq, dFdv, mode);
   }
   bool hasForceJacobianBlocks() const override { return true; }
   void forceJacobianBlocks(std::span<const double> X, double t, BlockSparseMatrix& dFdq,

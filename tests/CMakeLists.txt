@@ -39,7 +39,8 @@ if(PHASE_BUILD_APPS)
   add_dependencies(phase_app_tests phase_cli)
   target_compile_definitions(phase_app_tests PRIVATE PHASE_CLI="$<TARGET_FILE:phase_cli>"
                                                      PHASE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                                     PHASE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/apps/data")
+                                                     PHASE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/apps/data"
+                                                     $<$<BOOL:${PHASE_SANITIZE}>:PHASE_SANITIZED>)
   # --format vdb: read back with OpenVDB when phase has it (else the test checks the refusal),
   # and with Debian's python3-openvdb where an interpreter imports it.
   if(PHASE_HAVE_OPENVDB)

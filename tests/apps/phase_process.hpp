@@ -12,6 +12,19 @@
 
 namespace phase::testing {
 
+/// The environment of the tests' `phase view` runs: Mesa's software rasteriser, and in
+/// sanitized builds no leak check. The LeakSanitizer of Debian 12's GCC 12 crashes at the
+/// viewer's exit in about half of its runs ("Tracer caught signal 11" while it reads a dynamic
+/// TLS range such as 0x1647-0x1800002749, a bug of the runtime, not a leak); ASan's other checks
+/// and UBSan stay on, and the library's leaks are checked by every other test.
+inline std::string viewerEnvironment() {
+#ifdef PHASE_SANITIZED
+  return "LIBGL_ALWAYS_SOFTWARE=1 ASAN_OPTIONS=detect_leaks=0 ";
+#else
+  return "LIBGL_ALWAYS_SOFTWARE=1 ";
+#endif
+}
+
 struct Outcome {
   int code = -1;
   std::string out;

@@ -65,7 +65,7 @@ class ViewDrag : public phase::testing::ScratchTest {
   /// window coordinates (with the left button held when `press`), and returns the bob's path.
   std::vector<Vec3f> drive(const Eigen::Vector2f& from, const Eigen::Vector2f& to, bool press) {
     const fs::path states = dir_ / (press ? "dragged.csv" : "still.csv");
-    const std::string env = "DISPLAY=:" + display_ + " LIBGL_ALWAYS_SOFTWARE=1 ";
+    const std::string env = "DISPLAY=:" + display_ + " " + phase::testing::viewerEnvironment();
     background(env + "timeout 60 " + PHASE_CLI + " view pendulum --set angle=0 --width " +
                    std::to_string(kWidth) + " --height " + std::to_string(kHeight) +
                    " --record-states " + states.string(),

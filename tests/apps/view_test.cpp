@@ -16,7 +16,7 @@ class View : public phase::testing::ScratchTest {};
 TEST_F(View, ScriptedRunUnderXvfbSwitchesTheIntegratorAndTakesAScreenshot) {
   const fs::path shot = dir_ / "shot.png";
   const Outcome o =
-      shell("LIBGL_ALWAYS_SOFTWARE=1 xvfb-run -a -s '-screen 0 1024x768x24' " +
+      shell(phase::testing::viewerEnvironment() + "xvfb-run -a -s '-screen 0 1024x768x24' " +
             std::string(PHASE_CLI) + " view string --frames 30 --script integrator=euler@10 " +
             "--width 640 --height 400 --screenshot " + shot.string());
   ASSERT_EQ(o.code, 0) << o.out << o.err;
@@ -68,10 +68,11 @@ ClothPixels clothPixels(const phase::render::Image& image) {
 // not half under it.
 TEST_F(View, ClothSceneShowsTheMeshRightOfThePanel) {
   const fs::path shot = dir_ / "cloth.png";
-  const Outcome o = shell("LIBGL_ALWAYS_SOFTWARE=1 xvfb-run -a -s '-screen 0 1024x768x24' " +
-                          std::string(PHASE_CLI) + " view " + PHASE_SOURCE_DIR +
-                          "/scenes/cloth-on-sphere.toml --frames 24 --width 960 --height 540 " +
-                          "--screenshot " + shot.string());
+  const Outcome o =
+      shell(phase::testing::viewerEnvironment() + "xvfb-run -a -s '-screen 0 1024x768x24' " +
+            std::string(PHASE_CLI) + " view " + PHASE_SOURCE_DIR +
+            "/scenes/cloth-on-sphere.toml --frames 24 --width 960 --height 540 " + "--screenshot " +
+            shot.string());
   ASSERT_EQ(o.code, 0) << o.out << o.err;
   const auto image = phase::render::readPng(shot);
   ASSERT_EQ(image.width, 960);
@@ -89,7 +90,7 @@ TEST_F(View, SwitchingToBaraffWitkinAtAFrameStepKeepsTheClothScenesRunning) {
     SCOPED_TRACE(scene);
     const fs::path shot = dir_ / (std::string(scene) + ".png");
     const Outcome o =
-        shell("LIBGL_ALWAYS_SOFTWARE=1 xvfb-run -a -s '-screen 0 1024x768x24' " +
+        shell(phase::testing::viewerEnvironment() + "xvfb-run -a -s '-screen 0 1024x768x24' " +
               std::string(PHASE_CLI) + " view " + PHASE_SOURCE_DIR + "/scenes/" + scene +
               ".toml --frames 40 --script integrator=baraff_witkin@10,dt=0.0166666666666667@10 " +
               "--width 640 --height 400 --screenshot " + shot.string());
@@ -109,8 +110,9 @@ TEST_F(View, SwitchingToBaraffWitkinAtAFrameStepKeepsTheClothScenesRunning) {
 // state finite; the viewer says so in the panel and runs on (exit 0, the last good frame kept)
 // instead of crawling through self-collision's wild motion; a reset and baraff_witkin go on.
 TEST_F(View, ExplicitMethodsRunningAwayOnClothFoldAreReportedAndTheViewerRunsOn) {
-  const std::string view = "LIBGL_ALWAYS_SOFTWARE=1 xvfb-run -a -s '-screen 0 1024x768x24' " +
-                           std::string(PHASE_CLI) + " view " + PHASE_SOURCE_DIR +
+  const std::string view = phase::testing::viewerEnvironment() +
+                           "xvfb-run -a -s '-screen 0 1024x768x24' " + std::string(PHASE_CLI) +
+                           " view " + PHASE_SOURCE_DIR +
                            "/scenes/cloth-fold.toml --width 320 --height 200 ";
   for (const char* method : {"rk4", "verlet"}) {
     SCOPED_TRACE(method);
@@ -137,8 +139,8 @@ TEST_F(View, ExplicitMethodsRunningAwayOnClothFoldAreReportedAndTheViewerRunsOn)
 // An adaptive method on a scene where nothing acts between steps runs error-controlled at the
 // tolerances; on a scene with colliders it takes fixed steps of dt, as `phase run` does.
 TEST_F(View, AdaptiveMethodsAreErrorControlledUnlessSomethingActsBetweenSteps) {
-  const std::string view = "LIBGL_ALWAYS_SOFTWARE=1 xvfb-run -a " + std::string(PHASE_CLI) +
-                           " view --width 320 --height 200 --frames 20 ";
+  const std::string view = phase::testing::viewerEnvironment() + "xvfb-run -a " +
+                           std::string(PHASE_CLI) + " view --width 320 --height 200 --frames 20 ";
   const Outcome loose = shell(view + "--script integrator=dopri5@0,rtol=1e-3@0,atol=1e-3@0");
   ASSERT_EQ(loose.code, 0) << loose.out << loose.err;
   EXPECT_NE(loose.out.find("integrator dopri5 (error-controlled)"), std::string::npos) << loose.out;
@@ -166,8 +168,8 @@ TEST_F(View, WithoutADisplayOneLineSuggestingRender) {
 }
 
 TEST_F(View, ABadScriptIsAUsageError) {
-  const Outcome o = shell("LIBGL_ALWAYS_SOFTWARE=1 xvfb-run -a " + std::string(PHASE_CLI) +
-                          " view --frames 2 --script integrator=euler");
+  const Outcome o = shell(phase::testing::viewerEnvironment() + "xvfb-run -a " +
+                          std::string(PHASE_CLI) + " view --frames 2 --script integrator=euler");
   EXPECT_EQ(o.code, 2) << o.err;
   EXPECT_NE(o.err.find("--script"), std::string::npos) << o.err;
 }

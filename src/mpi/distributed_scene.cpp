@@ -18,7 +18,6 @@
 namespace phase::mpi {
 namespace {
 
-constexpr int kGhostTag = 17;
 // A migrating particle: id, x, v, mass, pinned, expiresAt, bornAt, and what the contacts of an
 // implicit step remember of it (held in the last step, the impulse then).
 constexpr std::size_t kPacked = 13;
@@ -240,42 +239,12 @@ void DistributedScene::evaluateDerivatives(std::span<const double> X, double t,
 void DistributedScene::pullGhosts(std::span<const double> X) const {
   for (std::size_t k = 0; k < owned_.size(); ++k)
     std::copy_n(X.begin() + 6 * k, 6, x_.begin() + 6 * owned_[k]);
-  // The ghosts' states from their owners: one message each way per peer.
-  std::size_t sendSize = 0, receiveSize = 0;
-  for (const Peer& p : peers_) {
-    sendSize += 6 * p.send.size();
-    receiveSize += 6 * p.receive.size();
-  }
-  sendBuffer_.resize(sendSize);
-  receiveBuffer_.resize(receiveSize);
-  std::vector<MPI_Request>& requests = requests_;  // kept: f allocates nothing once sized
-  requests.clear();
-  std::size_t so = 0, ro = 0;
-  for (const Peer& p : peers_) {
-    if (!p.receive.empty()) {
-      requests.emplace_back();
-      MPI_Irecv(receiveBuffer_.data() + ro, static_cast<int>(6 * p.receive.size()), MPI_DOUBLE,
-                p.rank, kGhostTag, MPI_COMM_WORLD, &requests.back());
-      ro += 6 * p.receive.size();
-    }
-    if (!p.send.empty()) {
-      double* out = sendBuffer_.data() + so;
-      for (std::size_t k = 0; k < p.send.size(); ++k)
-        std::copy_n(x_.begin() + 6 * p.send[k], 6, out + 6 * k);
-      requests.emplace_back();
-      MPI_Isend(out, static_cast<int>(6 * p.send.size()), MPI_DOUBLE, p.rank, kGhostTag,
-                MPI_COMM_WORLD, &requests.back());
-      so += 6 * p.send.size();
-    }
-  }
-  MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
-  ro = 0;
-  for (const Peer& p : peers_) {
-    for (std::size_t k = 0; k < p.receive.size(); ++k)
-      std::copy_n(receiveBuffer_.begin() + static_cast<std::ptrdiff_t>(ro + 6 * k), 6,
-                  x_.begin() + 6 * p.receive[k]);
-    ro += 6 * p.receive.size();
-  }
+  // The ghosts' states from their owners (one message each way per peer), in the halo's order.
+  receiveBuffer_.resize(6 * haloLocal_.size());
+  exchangeHalo(X, receiveBuffer_, 6);
+  for (std::size_t h = 0; h < haloLocal_.size(); ++h)
+    std::copy_n(receiveBuffer_.begin() + static_cast<std::ptrdiff_t>(6 * h), 6,
+                x_.begin() + 6 * haloLocal_[h]);
 }
 
 void DistributedScene::gather(std::span<const double> owned, std::vector<double>& out) {

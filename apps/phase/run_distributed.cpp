@@ -179,8 +179,13 @@ int runDistributedCommand(const SimulationSettings& settings, std::ostream& out,
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   // Alike on every rank: rank 0 says it, the others only exit non-zero (cli.cpp prints nothing
-  // for an empty message), so the user reads it once.
-  if (!result.ok()) throw RunFailure(rank == 0 ? result.message : std::string());
+  // for an empty message), so the user reads it once. Rank 0 says it here, before the session
+  // ends: once a rank has exited non-zero, mpirun stops the others, and a reason printed after
+  // MPI_Finalize (by cli.cpp) was lost in some runs (tests/mpi/check_distributed_run.py).
+  if (!result.ok()) {
+    if (rank == 0) std::cerr << "phase: error: " << result.message << std::endl;
+    throw RunFailure(std::string());
+  }
   fs::path vtkFolder;
   if (pieces) vtkFolder = pieces->commit();
   // Ghosts and messages per rank, for the summary.
